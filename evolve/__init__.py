@@ -1,0 +1,1 @@
+"""tailwalker.evolve"""

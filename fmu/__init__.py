@@ -1,0 +1,1 @@
+"""tailwalker.fmu"""
