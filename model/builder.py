@@ -1,0 +1,236 @@
+"""Build the biped as an Exudyn multibody system.
+
+Eleven rigid bodies (per leg: foot, rear bar, front bar, top link; then torso, paral link, tail) and
+thirteen revolute joints (eight in the legs, four in the frontal chain, one for the tail). The
+``redundant`` variant makes all thirteen full revolute joints, as the design card asks: each of the
+three planar four-bar loops then carries three redundant constraints, nine in all, which Exudyn
+solves with a dense full-pivot LU (``ignoreSingularJacobian``). The ``minimal`` variant closes each
+loop with a generic joint that fixes only the two in-plane translations, so no constraint is
+redundant and the sparse solver works; the two must give the same motion (tests/test_builder.py).
+
+The reference configuration is the upright robot (ankle angle 0), so every torsional spring measures
+its angle from upright; the robot starts from the given :class:`~.geometry.Pose` through initial
+displacements and rotations.
+"""
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import dataclass, field
+
+import exudyn as exu
+import exudyn.utilities as eu
+import numpy as np
+
+from .geometry import SIDES, Pose, gravity_vector, pose, tail_com_distance, tail_direction
+from .parameters import ModelParameters, RobotParameters
+from .tail import TailReference, symbolic_servo_torque
+
+#: Ground quad for the foot contact, large enough for any trial: x from -20 m to 200 m.
+GROUND_X = (-20.0, 200.0)
+GROUND_Z = 5.0
+
+
+@dataclass
+class LegHandles:
+    """Exudyn indices of one leg."""
+
+    foot: int
+    rear_bar: int
+    front_bar: int
+    top: int
+    ankle_spring: int
+
+
+@dataclass
+class BipedHandles:
+    """Indices of everything the simulation reads or changes while it runs."""
+
+    legs: dict[int, LegHandles]
+    torso: int
+    paral: int
+    tail: int
+    tail_servo: int
+    roll_stop: int | None
+    bodies: dict[str, int]                       #: body name -> object index
+    masses: dict[str, float]                     #: body name -> mass [kg]
+    gravity_loads: dict[str, int]                #: body name -> load index of its weight
+    joints: list[int] = field(default_factory=list)
+    contacts: dict[int, list[int]] = field(default_factory=dict)  #: side -> contact objects
+    tail_inertia: float = 0.0                    #: tail's moment of inertia about its pivot axis
+    symbolic_functions: list = field(default_factory=list)  #: kept alive for Exudyn
+
+
+def _rotation_about(axis: np.ndarray, angle: float) -> np.ndarray:
+    """Rotation matrix for ``angle`` about the unit vector ``axis`` (Rodrigues)."""
+    k = np.asarray(axis, dtype=float)
+    kx = np.array([[0, -k[2], k[1]], [k[2], 0, -k[0]], [-k[1], k[0], 0]])
+    return np.eye(3) + math.sin(angle) * kx + (1 - math.cos(angle)) * kx @ kx
+
+
+def _box(mass: float, sides: tuple[float, float, float]) -> eu.RigidBodyInertia:
+    return eu.InertiaCuboid(density=mass / (sides[0] * sides[1] * sides[2]), sideLengths=list(sides))
+
+
+def tail_inertia(robot: RobotParameters) -> eu.RigidBodyInertia:
+    """Tail as a rod along its local x (pointing away from the pivot) plus an optional tip mass,
+    expressed about its centre of mass."""
+    back = -1.0 if robot.tail_backward else 1.0
+    rod_mass = robot.m_tail * (1 - robot.tail_tip_mass_fraction)
+    inertia = _box(max(rod_mass, 1e-9), (robot.l_tail, robot.h_tail, robot.h_tail)).Translated(
+        [back * robot.l_tail / 2, 0, 0])
+    if robot.tail_tip_mass_fraction > 0:
+        inertia = inertia + eu.InertiaMassPoint(robot.m_tail * robot.tail_tip_mass_fraction).Translated(
+            [back * robot.l_tail, 0, 0])
+    return inertia.Translated([-back * tail_com_distance(robot), 0, 0])
+
+
+def body_inertias(robot: RobotParameters) -> dict[str, eu.RigidBodyInertia]:
+    """Inertia of each body kind about its own centre of mass (boxes, the tail a rod)."""
+    return {
+        "foot": _box(robot.m_foot, (robot.foot_length, robot.h_foot, robot.foot_width)),
+        "bar": _box(robot.m_bar, (robot.d_leg, robot.l_bar, robot.d_leg)),
+        "top": _box(robot.m_top, (robot.h_bar, robot.h_top, robot.d_leg)),
+        "torso": _box(robot.m_body, (robot.d_body, robot.h_top, robot.d_body)),
+        "paral": _box(robot.m_paral, (0.01, 0.01, robot.d_body)),
+        "tail": tail_inertia(robot),
+    }
+
+
+def _roll_stop_torque(robot: RobotParameters):
+    """Symbolic spring-torque user function of the roll stop (evaluated in C++ by Exudyn).
+
+    Returns k * (penetration beyond +-angle) + d_stop * omega while engaged + d_roll * omega, with
+    the connector's sign convention (a positive value resists a positive rotation).
+    """
+    lim, k, d, c = robot.roll_stop_angle, robot.roll_stop_stiffness, robot.roll_stop_damping, robot.roll_damping
+    sym = exu.symbolic
+
+    def springTorqueUserFunction(mbs, t, itemNumber, rotation, angularVelocity, stiffness, damping, offset):
+        over = sym.max(rotation - lim, 0.) + sym.min(rotation + lim, 0.)
+        engaged = sym.IfThenElse(sym.abs(rotation) > lim, sym.Real(1.), sym.Real(0.))
+        return k * over + (d * engaged + c) * angularVelocity
+
+    return springTorqueUserFunction
+
+
+def build(mbs: exu.MainSystem, params: ModelParameters, lean: float, theta0: float, stiffness: float,
+          damping: float, tail: TailReference, slope: float = 0.0) -> tuple[BipedHandles, Pose]:
+    """Add the robot to an empty ``mbs`` standing at ankle angle ``lean`` on ground of ``slope``.
+
+    The ankle springs start with ``stiffness``, ``theta0`` and ``damping``; the tail servo follows
+    ``tail`` (its symbolic variables are read at every Newton iteration), starting at rest on the
+    centre line. Returns the handles and the initial pose; ``mbs`` is not yet assembled.
+    """
+    robot, contact, actuator = params.robot, params.contact, params.actuator
+    minimal = params.solver.variant == "minimal"
+    # the soles sink to the static penetration of the corner contacts, so the start is at rest
+    sole = -robot.m_total * 9.81 * math.cos(slope) / (8 * contact.stiffness)
+    ref, start = pose(robot, 0.0, sole_height=sole), pose(robot, lean, sole_height=sole)
+    g = gravity_vector(slope)
+    inertias = body_inertias(robot)
+    ground = mbs.CreateGround(referencePosition=[0, 0, 0])
+    bar_rotation = _rotation_about(np.array([0.0, 0.0, -1.0]), lean)
+    bodies: dict[str, int] = {}
+    masses: dict[str, float] = {}
+    loads: dict[str, int] = {}
+
+    def add(name: str, inertia: eu.RigidBodyInertia, ref_pos: np.ndarray, start_pos: np.ndarray,
+            rotation: np.ndarray | None = None) -> int:
+        info = mbs.CreateRigidBody(name=name, referencePosition=list(ref_pos), inertia=inertia,
+                                   initialDisplacement=list(start_pos - ref_pos),
+                                   initialRotationMatrix=(rotation if rotation is not None else np.eye(3)).tolist(),
+                                   gravity=list(g), returnDict=True)
+        bodies[name], masses[name], loads[name] = info["bodyNumber"], inertia.Mass(), info["loadNumber"]
+        return info["bodyNumber"]
+
+    joints: list[int] = []
+
+    def revolute(b0: int, b1: int, position: np.ndarray, axis: list[float], closing: bool = False) -> None:
+        """A revolute joint; with ``closing`` in the minimal variant, only the translations in the
+        loop's plane (the plane normal to ``axis``) are fixed."""
+        if closing and minimal:
+            normal = np.abs(np.asarray(axis)) > 0.5
+            constrained = [0 if n else 1 for n in normal] + [0, 0, 0]
+            joints.append(mbs.CreateGenericJoint(itemNumbers=[b0, b1], position=list(position),
+                                                 constrainedAxes=constrained, useGlobalFrame=True, show=False))
+        else:
+            joints.append(mbs.CreateRevoluteJoint(itemNumbers=[b0, b1], position=list(position), axis=axis,
+                                                  useGlobalFrame=True, show=False))
+
+    quad = [[GROUND_X[0], 0, GROUND_Z], [GROUND_X[1], 0, GROUND_Z], [GROUND_X[1], 0, -GROUND_Z], [GROUND_X[0], 0, -GROUND_Z]]
+    r = contact.sphere_radius
+    legs: dict[int, LegHandles] = {}
+    contacts: dict[int, list[int]] = {}
+    for side in SIDES:
+        name = "left" if side < 0 else "right"
+        lr, ls = ref.legs[side], start.legs[side]
+        foot = add(f"foot_{name}", inertias["foot"], lr.foot_center, ls.foot_center)
+        rear = add(f"rear_bar_{name}", inertias["bar"], lr.rear_bar_center, ls.rear_bar_center, bar_rotation)
+        front = add(f"front_bar_{name}", inertias["bar"], lr.front_bar_center, ls.front_bar_center, bar_rotation)
+        top = add(f"top_{name}", inertias["top"], lr.top_center, ls.top_center)
+        revolute(foot, rear, lr.rear_ankle, [0, 0, 1])
+        revolute(foot, front, lr.front_ankle, [0, 0, 1])
+        revolute(rear, top, lr.rear_hip, [0, 0, 1])
+        revolute(front, top, lr.front_hip, [0, 0, 1], closing=True)
+        spring = mbs.CreateTorsionalSpringDamper(itemNumbers=[foot, rear], position=list(lr.rear_ankle),
+                                                 axis=[0, 0, -1], stiffness=stiffness, damping=damping,
+                                                 offset=theta0, useGlobalFrame=True, show=False)
+        legs[side] = LegHandles(foot=foot, rear_bar=rear, front_bar=front, top=top, ankle_spring=spring)
+        contacts[side] = []
+        for cx in (-1, 1):
+            for cz in (-1, 1):
+                local = [cx * (robot.foot_length / 2 - r), -robot.h_foot / 2 + r, cz * (robot.foot_width / 2 - r)]
+                info = mbs.CreateSphereQuadContact(
+                    itemNumbers=[foot, ground], localPosition0=local, sphereRadius=r, quadPoints=quad,
+                    contactStiffness=contact.stiffness, contactDamping=contact.damping,
+                    dynamicFriction=contact.friction, frictionProportionalZone=contact.friction_zone)
+                contacts[side] += [info["oContact0"], info["oContact1"]]
+
+    torso = add("torso", inertias["torso"], ref.torso_center, start.torso_center)
+    paral = add("paral", inertias["paral"], ref.paral_center, start.paral_center)
+    for side in SIDES:
+        top = legs[side].top
+        revolute(top, torso, ref.legs[side].top_center, [1, 0, 0])
+        revolute(top, paral, ref.legs[side].paral_joint, [1, 0, 0], closing=side > 0)
+
+    tail_i = inertias["tail"]
+    ref_tail_com = ref.tail_pivot + tail_com_distance(robot) * tail_direction(robot, 0.0)
+    tail_body = add("tail", tail_i, ref_tail_com, start.tail_pivot + (ref_tail_com - ref.tail_pivot))
+    revolute(torso, tail_body, ref.tail_pivot, [0, 1, 0])
+    # inertia about the pivot's vertical axis: the COM inertia shifted back to the pivot
+    d = tail_com_distance(robot)
+    tail_pivot_inertia = float(tail_i.InertiaCOM()[1, 1]) + robot.m_tail * d * d
+    servo_fn = eu.CreateSymbolicUserFunction(
+        mbs, symbolic_servo_torque(tail, actuator.tail_kp, actuator.tail_kd,
+                                   tail_pivot_inertia if actuator.tail_feedforward else 0.0),
+        "springTorqueUserFunction", itemTypeName="ObjectConnectorTorsionalSpringDamper")
+    servo = mbs.CreateTorsionalSpringDamper(itemNumbers=[torso, tail_body], position=list(ref.tail_pivot), axis=[0, 1, 0],
+                                            stiffness=actuator.tail_kp, damping=actuator.tail_kd,
+                                            springTorqueUserFunction=servo_fn, useGlobalFrame=True, show=False)
+    symbolic: list = [servo_fn]
+    roll_stop = None
+    if robot.roll_stop or robot.roll_damping > 0:
+        user = _roll_stop_torque(robot if robot.roll_stop else _no_stop(robot))
+        fn = eu.CreateSymbolicUserFunction(mbs, user, "springTorqueUserFunction",
+                                           itemTypeName="ObjectConnectorTorsionalSpringDamper")
+        symbolic.append(fn)
+        roll_stop = mbs.CreateTorsionalSpringDamper(itemNumbers=[legs[-1].top, torso], position=list(ref.legs[-1].top_center),
+                                                    axis=[1, 0, 0], springTorqueUserFunction=fn,
+                                                    useGlobalFrame=True, show=False)
+    handles = BipedHandles(legs=legs, torso=torso, paral=paral, tail=tail_body, tail_servo=servo, roll_stop=roll_stop,
+                           bodies=bodies, masses=masses, gravity_loads=loads, joints=joints, contacts=contacts,
+                           tail_inertia=tail_pivot_inertia, symbolic_functions=symbolic)
+    return handles, start
+
+
+def _no_stop(robot: RobotParameters) -> RobotParameters:
+    """The robot with a roll stop so far out that it never engages (leaves only roll damping)."""
+    return dataclasses.replace(robot, roll_stop_angle=10.0)
+
+
+def set_slope(mbs: exu.MainSystem, handles: BipedHandles, slope: float) -> None:
+    """Rotate gravity to ground slope ``slope`` [rad] (paper eq. 13), while the robot moves."""
+    g = list(gravity_vector(slope))
+    for load in handles.gravity_loads.values():  # mass-proportional loads: the vector is g itself
+        mbs.SetLoadParameter(load, "loadVector", g)

@@ -1,0 +1,209 @@
+"""Parameters of the biped, its contact, its actuators and the solver.
+
+Every quantity is a dataclass field in SI units (radians for angles) whose metadata carries its unit
+and its source: ``"Table 1"`` for the paper's values, or ``"assumed: <why>"`` for the quantities the
+paper leaves open. :func:`parameter_table` turns that metadata into the table in docs/model.md, so
+the documentation cannot drift from the code.
+"""
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import dataclass, field
+from typing import Any, Iterator, Literal
+
+Variant = Literal["redundant", "minimal"]
+VARIANTS: tuple[str, ...] = ("redundant", "minimal")
+
+
+def _p(default: float, unit: str, source: str, *, minimum: float | None = None,
+       maximum: float | None = None) -> Any:
+    """A float field with unit, source and an optional admissible range in its metadata."""
+    return field(default=default, metadata={"unit": unit, "source": source,
+                                            "min": minimum, "max": maximum})
+
+
+@dataclass(frozen=True)
+class RobotParameters:
+    """Masses and dimensions of Zappa (paper Table 1) and the geometry the table leaves open."""
+
+    # --- Table 1: masses
+    m_body: float = _p(0.050, "kg", "Table 1 (M_body): the torso", minimum=0.0)
+    m_top: float = _p(0.050, "kg", "Table 1 (M_top): top link of one leg, with its hip bracket", minimum=0.0)
+    m_bar: float = _p(0.200, "kg", "Table 1 (M_bar): one bar; M_leg = 2 M_bar + M_top", minimum=1e-6)
+    m_foot: float = _p(0.150, "kg", "Table 1 (M_foot)", minimum=1e-6)
+    m_tail: float = _p(0.700, "kg", "Table 1 (M_tail)", minimum=1e-6)
+    m_paral: float = _p(0.005, "kg", "Table 1 (M_paral): the lower frontal link", minimum=1e-6)
+    # --- Table 1: lengths
+    l_bar: float = _p(0.400, "m", "Table 1 (L_bar): pivot-to-pivot length of a bar", minimum=0.05)
+    h_bar: float = _p(0.200, "m", "Table 1 (h_bar), read as the spacing of a leg's two bars along x", minimum=0.01)
+    l_tail: float = _p(0.150, "m", "Table 1 (L_tail)", minimum=0.01)
+    h_tail: float = _p(0.015, "m", "Table 1 (h_tail), read as the tail's thickness", minimum=0.001)
+    d_body: float = _p(0.050, "m", "Table 1 (d_body), read as the lateral distance of the two legs' planes", minimum=0.005)
+    d_leg: float = _p(0.020, "m", "Table 1 (d_leg), read as a bar's width (inertia only)", minimum=0.001)
+    h_top: float = _p(0.030, "m", "Table 1 (h_top): height of the top link", minimum=0.001)
+    h_foot: float = _p(0.005, "m", "Table 1 (h_foot): thickness of the foot plate", minimum=0.001)
+    ankle_height: float = _p(0.010, "m", "Table 1 (L_foot), read as the height of the ankle pivots above the sole", minimum=0.0)
+    h_paral: float = _p(0.050, "m", "Table 1 (H_paral): distance of the lower frontal link below the hip roll axes", minimum=0.005)
+    l_adv: float = _p(0.000, "m", "Table 1 (L_adv), read as the forward offset of the tail pivot from the hips")
+    # --- open quantities
+    foot_length: float = _p(0.240, "m", "assumed: the bar spacing plus 20 mm of sole beyond each bar pivot", minimum=0.01)
+    foot_width: float = _p(0.100, "m", "assumed: 20 mm feet fall sideways (DESIGN.md §2); 100 mm hold the tail's moment", minimum=0.005)
+    foot_gap: float = _p(0.010, "m", "assumed: lateral gap between the inner edges of the two feet, so they never overlap", minimum=0.0)
+    tail_pivot_height: float = _p(0.030, "m", "assumed: height of the tail pivot above the hip roll axes (negative: below)")
+    tail_tip_mass_fraction: float = _p(0.0, "1", "assumed: share of the tail's mass lumped at its tip (0: uniform rod)", minimum=0.0, maximum=0.95)
+    tail_backward: bool = field(default=True, metadata={"unit": "-", "source": "assumed: at q_tail = 0 the tail points backward (-x); forward barely walks (DESIGN.md §2)"})
+    roll_stop: bool = field(default=True, metadata={"unit": "-", "source": "assumed: a mechanical stop limits the frontal roll, so single support cannot flip about the stance hip (docs/model.md); without it, hang the tail below the roll axes"})
+    roll_stop_angle: float = _p(0.35, "rad", "assumed: frontal roll at which the hip hits its stop; 0.35 gave the cleanest gait (DESIGN.md §2)", minimum=0.01, maximum=1.2)
+    roll_stop_stiffness: float = _p(50.0, "N m/rad", "assumed: stiffness of the roll stop beyond its angle", minimum=0.0)
+    roll_stop_damping: float = _p(0.5, "N m s/rad", "assumed: damping of the roll stop while engaged", minimum=0.0)
+    roll_damping: float = _p(0.0, "N m s/rad", "assumed: viscous damping of the frontal roll joints (the paper: negligible friction)", minimum=0.0)
+
+    @property
+    def m_leg(self) -> float:
+        """Mass of one leg without its foot: two bars and the top link (Table 1: 450 g)."""
+        return 2.0 * self.m_bar + self.m_top
+
+    @property
+    def m_total(self) -> float:
+        """Mass of the whole robot (Table 1: M_T = 1955 g)."""
+        return self.m_body + 2.0 * self.m_leg + 2.0 * self.m_foot + self.m_tail + self.m_paral
+
+    @property
+    def hip_height(self) -> float:
+        """Height of the hip roll axes (the bars' upper pivots) above the soles, legs upright."""
+        return self.ankle_height + self.l_bar
+
+    @property
+    def total_height(self) -> float:
+        """Height of the top of the robot above the soles, legs upright (compare Table 1: H_T)."""
+        return self.hip_height + max(self.h_top / 2.0, self.tail_pivot_height + self.h_tail / 2.0)
+
+
+@dataclass(frozen=True)
+class ContactParameters:
+    """Penalty contact of the eight foot corners with the ground."""
+
+    stiffness: float = _p(3.0e4, "N/m", "assumed: gives about 1 mm static penetration per corner (DESIGN.md §3)", minimum=1.0)
+    damping: float = _p(100.0, "N s/m", "assumed: well damped, no bouncing at touch-down (DESIGN.md §3)", minimum=0.0)
+    friction: float = _p(0.8, "1", "assumed: rubber-like sole on a board; 0.5 vs 0.8 changed speed by 2 % (DESIGN.md §2)", minimum=0.0)
+    friction_zone: float = _p(1.0e-3, "m/s", "assumed: regularisation speed of Coulomb friction", minimum=1e-6)
+    sphere_radius: float = _p(0.004, "m", "assumed: radius of the contact sphere at each sole corner", minimum=1e-4)
+
+
+@dataclass(frozen=True)
+class ActuatorParameters:
+    """The tail's PD servo and how the tail starts."""
+
+    tail_kp: float = _p(20.0, "N m/rad", "assumed: stiff enough to track within about 0.02 rad (DESIGN.md §3)", minimum=0.0)
+    tail_kd: float = _p(0.5, "N m s/rad", "assumed: about critical damping with the tail's inertia", minimum=0.0)
+    tail_feedforward: bool = field(default=True, metadata={"unit": "-", "source": "assumed: add the reference's inertial torque I_tail qddot_ref"})
+    tail_amplitude: float = _p(math.pi / 2.0, "rad", "paper eq. 2: amplitude pi/2", minimum=0.0, maximum=math.pi)
+    tail_ramp_time: float = _p(1.0, "s", "assumed: the amplitude rises along a smoothstep over this time, so the tail starts from rest without a jerk", minimum=0.0)
+
+
+@dataclass(frozen=True)
+class SolverParameters:
+    """Exudyn formulation and time integration."""
+
+    variant: str = field(default="redundant", metadata={"unit": "-", "source": "design card: redundant joints for the parallel linkages (reference); 'minimal' closes each loop with a planar joint"})
+    step_size: float = _p(1.0e-3, "s", "assumed: largest step of the implicit integrator (halving it is checked)", minimum=1e-5, maximum=0.01)
+    control_step: float = _p(1.0e-3, "s", "assumed: period at which the tail reference and ankle parameters reach the solver", minimum=1e-5, maximum=0.1)
+    record_step: float = _p(0.01, "s", "assumed: sampling period of the recorded time series", minimum=1e-4, maximum=1.0)
+    newton_relative_tolerance: float = _p(1.0e-3, "1", "assumed: measured as the main lever on speed (DESIGN.md §3)", minimum=1e-12, maximum=1.0)
+    newton_absolute_tolerance: float = _p(1.0e-5, "1", "assumed: with the relative tolerance above", minimum=1e-14, maximum=1.0)
+    spectral_radius: float = _p(0.8, "1", "assumed: generalized-alpha numerical damping", minimum=0.0, maximum=1.0)
+
+    def __post_init__(self) -> None:
+        if self.variant not in VARIANTS:
+            raise ValueError(f"variant {self.variant!r}: expected one of {', '.join(VARIANTS)}")
+
+
+@dataclass(frozen=True)
+class FallCriteria:
+    """When a run counts as a fall and stops."""
+
+    min_hip_height: float = _p(0.25, "m", "assumed: hips this low mean the robot lies on the ground", minimum=0.0)
+    max_roll: float = _p(0.9, "rad", "assumed: torso rolled this far has tipped over sideways", minimum=0.0)
+    max_pitch: float = _p(0.9, "rad", "assumed: legs leaning this far (relative to the foot or gravity) have fallen", minimum=0.0)
+
+
+@dataclass(frozen=True)
+class ModelParameters:
+    """Everything that defines one simulated robot."""
+
+    robot: RobotParameters = field(default_factory=RobotParameters)
+    contact: ContactParameters = field(default_factory=ContactParameters)
+    actuator: ActuatorParameters = field(default_factory=ActuatorParameters)
+    solver: SolverParameters = field(default_factory=SolverParameters)
+    fall: FallCriteria = field(default_factory=FallCriteria)
+
+    def replace(self, **groups: dict[str, Any]) -> "ModelParameters":
+        """A copy with some fields of some groups changed, e.g. ``replace(solver={"variant": "minimal"})``."""
+        return from_dict(to_dict(self), overrides=groups)
+
+
+def iter_fields(obj: Any) -> Iterator[tuple[str, dataclasses.Field, Any]]:
+    """(name, field, value) of a parameter dataclass."""
+    for f in dataclasses.fields(obj):
+        yield f.name, f, getattr(obj, f.name)
+
+
+def validate(obj: Any, group: str) -> None:
+    """Check every numeric field of a parameter group: finite and inside its admissible range."""
+    for name, f, value in iter_fields(obj):
+        if isinstance(value, bool) or not isinstance(value, (int, float)):
+            continue
+        if not math.isfinite(value):
+            raise ValueError(f"{group}.{name} = {value!r}: expected a finite number ({f.metadata['unit']})")
+        lo, hi = f.metadata.get("min"), f.metadata.get("max")
+        if lo is not None and value < lo or hi is not None and value > hi:
+            raise ValueError(f"{group}.{name} = {value!r}: expected a value in "
+                             f"[{lo if lo is not None else '-inf'}, {hi if hi is not None else 'inf'}] {f.metadata['unit']}")
+
+
+def to_dict(params: ModelParameters) -> dict[str, dict[str, Any]]:
+    """Plain nested dict (for JSON outputs and TOML configs)."""
+    return {name: dataclasses.asdict(value) for name, _, value in iter_fields(params)}
+
+
+def from_dict(data: dict[str, Any], overrides: dict[str, dict[str, Any]] | None = None) -> ModelParameters:
+    """Build validated :class:`ModelParameters` from a nested dict; unknown keys are errors."""
+    merged: dict[str, dict[str, Any]] = {k: dict(v) for k, v in data.items()}
+    for group, values in (overrides or {}).items():
+        merged.setdefault(group, {}).update(values)
+    kwargs: dict[str, Any] = {}
+    defaults = ModelParameters()
+    for name, f, default in iter_fields(defaults):
+        values = merged.pop(name, {})
+        if not isinstance(values, dict):
+            raise ValueError(f"[{name}]: expected a table of parameters, got {values!r}")
+        known = {g.name: g for g in dataclasses.fields(default)}
+        unknown = sorted(set(values) - set(known))
+        if unknown:
+            raise ValueError(f"[{name}] has unknown parameter(s) {', '.join(unknown)}; expected some of {', '.join(known)}")
+        for key, value in values.items():
+            expected = type(getattr(default, key))
+            if expected is float and isinstance(value, int) and not isinstance(value, bool):
+                values[key] = float(value)
+            elif not isinstance(values[key], expected):
+                raise ValueError(f"{name}.{key} = {value!r}: expected a {expected.__name__}")
+        group = type(default)(**values)
+        validate(group, name)
+        kwargs[name] = group
+    if merged:
+        raise ValueError(f"unknown parameter group(s) {', '.join(sorted(merged))}; "
+                         f"expected some of {', '.join(n for n, _, _ in iter_fields(defaults))}")
+    return ModelParameters(**kwargs)
+
+
+def parameter_table(params: ModelParameters | None = None) -> str:
+    """Markdown table of every parameter: group, name, value, unit, source."""
+    params = params or ModelParameters()
+    rows = ["| parameter | value | unit | source |", "| --- | --- | --- | --- |"]
+    for gname, _, group in iter_fields(params):
+        for name, f, value in iter_fields(group):
+            rows.append(f"| `{gname}.{name}` | {value:g} | {f.metadata['unit']} | {f.metadata['source']} |"
+                        if isinstance(value, float) else
+                        f"| `{gname}.{name}` | {value} | {f.metadata['unit']} | {f.metadata['source']} |")
+    return "\n".join(rows)

@@ -1,0 +1,104 @@
+"""Time series of a run: what is sampled at each record step, and how it is saved.
+
+One :class:`Recorder` per run. :meth:`Recorder.sample` reads the simulation at the current time
+(torso, centre of mass, both feet, both ankles, the tail, roll, slope and the gait command) and
+integrates the tail's energy (paper eq. 16, E = integral of |tau qdot| dt, trapezoidal between
+samples); extra columns (a controller's state) can be passed in. The result is a dict of numpy
+arrays, written as CSV (one column per signal) or NPZ.
+"""
+from __future__ import annotations
+
+import csv
+import math
+from pathlib import Path
+
+import numpy as np
+
+from .geometry import SIDES, SIDE_NAMES
+from .simulation import BipedSimulation
+
+#: A foot counts as on the ground while its lowest sole corner is below this height [m]
+#: (the static penetration of the corner contacts is about 0.1 mm).
+CONTACT_HEIGHT = 5e-4
+
+
+class Recorder:
+    """Collects samples of a :class:`~.simulation.BipedSimulation` into columns."""
+
+    def __init__(self) -> None:
+        self.columns: dict[str, list[float]] = {}
+        self._energy = 0.0
+        self._last_power: float | None = None
+        self._last_time: float | None = None
+
+    def sample(self, sim: BipedSimulation, extra: dict[str, float] | None = None) -> None:
+        """Append one row read from ``sim`` at its current time."""
+        row: dict[str, float] = {"t": sim.time, "slope": sim.slope}
+        torso, vtorso = sim.body_position("torso"), sim.body_velocity("torso")
+        com, vcom = sim.center_of_mass()
+        for prefix, vec in (("torso", torso), ("torso_v", vtorso), ("com", com), ("com_v", vcom)):
+            for axis, value in zip("xyz", vec):
+                row[f"{prefix}{'' if prefix.endswith('_v') else '_'}{axis}"] = float(value)
+        row["roll"] = sim.roll()
+        for side in SIDES:
+            name = SIDE_NAMES[side]
+            pos = sim.body_position(f"foot_{name}")
+            for axis, value in zip("xyz", pos):
+                row[f"foot_{name}_{axis}"] = float(value)
+            height = float(sim.foot_corner_heights(side).min())
+            row[f"foot_{name}_height"] = height
+            row[f"foot_{name}_contact"] = float(height < CONTACT_HEIGHT)
+            q, qd, tau = sim.ankle(side)
+            row[f"ankle_{name}_q"], row[f"ankle_{name}_qd"], row[f"ankle_{name}_torque"] = q, qd, tau
+        q, qd, qr, tau = sim.tail_state()
+        power = tau * qd  # paper eq. 15
+        if self._last_power is not None:
+            self._energy += 0.5 * (abs(power) + abs(self._last_power)) * (sim.time - self._last_time)
+        self._last_power, self._last_time = power, sim.time
+        row.update(tail_q=q, tail_qd=qd, tail_q_ref=qr, tail_torque=tau, tail_power=power, tail_energy=self._energy)
+        c = sim.command
+        row.update(f=c.frequency, K=c.stiffness, theta0=c.theta0, b=c.damping)
+        if extra:
+            row.update(extra)
+        for key, value in row.items():
+            self.columns.setdefault(key, []).append(float(value))
+
+    def arrays(self) -> dict[str, np.ndarray]:
+        """The recorded columns as numpy arrays."""
+        return {k: np.asarray(v) for k, v in self.columns.items()}
+
+
+def save_csv(series: dict[str, np.ndarray], path: Path) -> None:
+    """One column per signal, one row per sample, SI units (see README: output files)."""
+    keys = list(series)
+    with open(path, "w", newline="") as fh:
+        w = csv.writer(fh)
+        w.writerow(keys)
+        for row in zip(*(series[k] for k in keys)):
+            w.writerow([f"{v:.9g}" for v in row])
+
+
+def load_csv(path: Path) -> dict[str, np.ndarray]:
+    """Read back a file written by :func:`save_csv`."""
+    with open(path, newline="") as fh:
+        rows = list(csv.reader(fh))
+    if not rows:
+        raise ValueError(f"{path}: empty time-series file")
+    data = np.array([[float(x) for x in r] for r in rows[1:]]) if len(rows) > 1 else np.zeros((0, len(rows[0])))
+    return {k: data[:, i] for i, k in enumerate(rows[0])}
+
+
+def save_series(series: dict[str, np.ndarray], path: Path) -> None:
+    """Write CSV or NPZ by the file's suffix."""
+    path = Path(path)
+    if path.suffix == ".npz":
+        np.savez_compressed(path, **series)
+    elif path.suffix == ".csv":
+        save_csv(series, path)
+    else:
+        raise ValueError(f"time-series file {path}: expected a .csv or .npz suffix")
+
+
+def finite_or_none(value: float) -> float | None:
+    """JSON has no NaN: missing statistics become null."""
+    return value if isinstance(value, (int, float)) and math.isfinite(value) else None

@@ -1,0 +1,251 @@
+"""Stepping the Exudyn biped in time, with inputs that may change at every step.
+
+:class:`BipedSimulation` owns one Exudyn system and its implicit solver. The solver is initialised
+once and then advanced with ``SolveSteps`` to successive end times, so its state (step size, Jacobian,
+contact data) carries across steps: an outer loop (a fixed schedule, or the co-simulation master
+driving the FMU controller) can change the ankle springs, the tail frequency and the slope between
+any two steps without restarting anything.
+
+Within each control step (``solver.control_step``) the tail servo's reference, rate and inertial
+feed-forward are set from :class:`~.tail.TailReference`; the solver may take smaller steps inside.
+A fall or a solver failure never raises: it sets :attr:`status` and the run stops.
+"""
+from __future__ import annotations
+
+import contextlib
+import math
+import time
+from dataclasses import dataclass
+
+import exudyn as exu
+import numpy as np
+
+from .builder import BipedHandles, build, set_slope
+from .geometry import SIDES, static_lean
+from .parameters import ModelParameters
+from .tail import TailReference
+
+OK, FELL, SOLVER_FAILED = "ok", "fell", "solver-failed"
+STATUSES = (OK, FELL, SOLVER_FAILED)
+_OUT = exu.OutputVariableType
+
+
+@dataclass(frozen=True)
+class GaitCommand:
+    """The four quantities the controller sets (paper eqs. 1-2): tail frequency and ankle spring."""
+
+    frequency: float  #: tail frequency f [Hz]
+    stiffness: float  #: ankle stiffness K [N m/rad]
+    theta0: float     #: ankle rest angle theta0 [rad]
+    damping: float    #: ankle damping b [N m s/rad]
+
+    def __post_init__(self) -> None:
+        for name in ("frequency", "stiffness", "theta0", "damping"):
+            value = getattr(self, name)
+            if not math.isfinite(value):
+                raise ValueError(f"{name} = {value!r}: expected a finite number")
+        for name in ("frequency", "stiffness", "damping"):
+            if getattr(self, name) < 0:
+                raise ValueError(f"{name} = {getattr(self, name)!r}: expected a non-negative number")
+
+
+def solver_settings(params: ModelParameters) -> exu.SimulationSettings:
+    """Exudyn settings for a variant: dense full-pivot LU for the redundant joints, sparse otherwise."""
+    sp = params.solver
+    s = exu.SimulationSettings()
+    s.solution.file.write = False
+    s.solution.sensors.active = False
+    s.timeIntegration.verboseMode = 0
+    s.timeIntegration.numberOfSteps = 1
+    s.timeIntegration.endTime = sp.step_size
+    s.timeIntegration.newton.relativeTolerance = sp.newton_relative_tolerance
+    s.timeIntegration.newton.absoluteTolerance = sp.newton_absolute_tolerance
+    s.timeIntegration.generalizedAlpha.spectralRadius = sp.spectral_radius
+    s.timeIntegration.newton.useModifiedNewton = True
+    if sp.variant == "redundant":
+        s.linearSolver.solverType = exu.LinearSolverType.EigenDense
+        s.linearSolver.ignoreSingularJacobian = True
+    else:
+        s.linearSolver.solverType = exu.LinearSolverType.EigenSparse
+        s.linearSolver.reuseAnalyzedPattern = True
+    return s
+
+
+@contextlib.contextmanager
+def _quiet():
+    """Keep Exudyn's console messages (Newton warnings, step reductions) out of the user's terminal."""
+    exu.SetWriteToConsole(False)
+    try:
+        yield
+    finally:
+        exu.SetWriteToConsole(True)
+
+
+class BipedSimulation:
+    """One robot in one Exudyn system, advanced step by step.
+
+    ``command`` sets the ankle springs and tail frequency at the start (and the standing lean:
+    the robot starts at rest in the static equilibrium of :func:`~.geometry.static_lean` on the
+    start slope, tail centred). ``tail_direction`` = -1 starts the tail to the other side.
+    """
+
+    def __init__(self, params: ModelParameters, command: GaitCommand, slope: float = 0.0,
+                 tail_direction: float = 1.0) -> None:
+        self.params = params
+        self.command = command
+        self.slope = slope
+        self.status = OK
+        self.message = ""
+        self.tail = TailReference(amplitude=params.actuator.tail_amplitude,
+                                  ramp_time=params.actuator.tail_ramp_time, direction=tail_direction,
+                                  frequency=command.frequency)
+        self.container = exu.SystemContainer()
+        self.mbs = self.container.AddSystem()
+        lean = static_lean(params.robot, command.stiffness, command.theta0, slope)
+        self.handles, self.start_pose = build(self.mbs, params, lean, command.theta0, command.stiffness,
+                                              command.damping, self.tail, slope)
+        self.mbs.Assemble()
+        self.settings = solver_settings(params)
+        self.solver = exu.MainSolverImplicitSecondOrder()
+        self._nodes = {name: self.mbs.GetObject(obj)["nodeNumber"] for name, obj in self.handles.bodies.items()}
+        self._servo = self.handles.tail_servo
+        self._kff = self.handles.tail_inertia if params.actuator.tail_feedforward else 0.0
+        self.time = 0.0
+        self.wall_time = 0.0
+        with _quiet():
+            ok = self.solver.InitializeSolver(self.mbs, self.settings)
+        if not ok:
+            self._fail("the solver could not be initialised")
+
+    # ---- inputs -------------------------------------------------------------------------------
+    def apply(self, command: GaitCommand) -> None:
+        """Set new ankle spring parameters and tail frequency from now on."""
+        if command.frequency != self.command.frequency:
+            self.tail.set_frequency(command.frequency, self.time)
+            self.tail.publish()
+        if (command.stiffness, command.theta0, command.damping) != (
+                self.command.stiffness, self.command.theta0, self.command.damping):
+            for side in SIDES:
+                spring = self.handles.legs[side].ankle_spring
+                self.mbs.SetObjectParameter(spring, "stiffness", command.stiffness)
+                self.mbs.SetObjectParameter(spring, "damping", command.damping)
+                self.mbs.SetObjectParameter(spring, "offset", command.theta0)
+        self.command = command
+
+    def set_slope(self, slope: float) -> None:
+        """Change the ground slope [rad] from now on (gravity is rotated)."""
+        if slope != self.slope:
+            self.slope = slope
+            set_slope(self.mbs, self.handles, slope)
+
+    def _fail(self, message: str) -> None:
+        self.status, self.message = SOLVER_FAILED, message
+
+    # ---- time stepping ------------------------------------------------------------------------
+    def advance(self, duration: float) -> bool:
+        """Advance by ``duration`` seconds with the inputs as they are; False once the run has ended.
+
+        One call is one communication step: the solver takes steps of at most ``solver.step_size``
+        (smaller where contact events need it) and keeps its state for the next call.
+        """
+        if self.status != OK:
+            return False
+        end = self.time + duration
+        self.tail.publish()
+        self.solver.it.endTime = end
+        t_wall = time.perf_counter()
+        try:
+            with _quiet():
+                ok = self.solver.SolveSteps(self.mbs, self.settings)
+        except Exception as exc:  # Exudyn raises on a diverged Newton or a singular matrix
+            ok = False
+            self.message = (str(exc).strip().splitlines() or [type(exc).__name__])[0]
+        finally:
+            self.wall_time += time.perf_counter() - t_wall
+        if not ok:
+            self._fail(self.message or "the Newton iteration did not converge, even at the smallest step")
+            return False
+        self.time = end
+        if not self._is_up():
+            self.status = FELL
+            return False
+        return True
+
+    def _is_up(self) -> bool:
+        """False when the robot has fallen: hips too low, torso rolled too far, legs leaning too far."""
+        fall = self.params.fall
+        torso = self._nodes["torso"]
+        pos = self.mbs.GetNodeOutput(torso, _OUT.Position)
+        if not np.all(np.isfinite(pos)):
+            return False
+        if pos[1] < fall.min_hip_height:  # the torso sits on the hip axes
+            return False
+        R = self.mbs.GetNodeOutput(torso, _OUT.RotationMatrix).reshape(3, 3)
+        up = R[:, 1]
+        if abs(math.atan2(up[2], up[1])) > fall.max_roll:
+            return False
+        for side in SIDES:
+            q = self.mbs.GetObjectOutput(self.handles.legs[side].ankle_spring, _OUT.Rotation)
+            if abs(q) > fall.max_pitch:
+                return False
+        return True
+
+    # ---- measurements -------------------------------------------------------------------------
+    def body_position(self, name: str) -> np.ndarray:
+        return self.mbs.GetNodeOutput(self._nodes[name], _OUT.Position)
+
+    def body_velocity(self, name: str) -> np.ndarray:
+        return self.mbs.GetNodeOutput(self._nodes[name], _OUT.Velocity)
+
+    def body_rotation(self, name: str) -> np.ndarray:
+        return self.mbs.GetNodeOutput(self._nodes[name], _OUT.RotationMatrix).reshape(3, 3)
+
+    def center_of_mass(self) -> tuple[np.ndarray, np.ndarray]:
+        """Position and velocity of the whole robot's centre of mass."""
+        m = self.handles.masses
+        total = sum(m.values())
+        pos = sum(m[n] * self.body_position(n) for n in m) / total
+        vel = sum(m[n] * self.body_velocity(n) for n in m) / total
+        return pos, vel
+
+    def foot_corner_heights(self, side: int) -> np.ndarray:
+        """Heights above the ground of the four sole corners of one foot."""
+        robot = self.params.robot
+        name = "foot_left" if side < 0 else "foot_right"
+        p, R = self.body_position(name), self.body_rotation(name)
+        corners = np.array([[cx * robot.foot_length / 2, -robot.h_foot / 2, cz * robot.foot_width / 2]
+                            for cx in (-1, 1) for cz in (-1, 1)])
+        return p[1] + corners @ R[1, :]
+
+    def ankle(self, side: int) -> tuple[float, float, float]:
+        """(q, qdot, torque) of one ankle, with eq. 1's sign: torque = -K (q - theta0) - b qdot."""
+        spring = self.handles.legs[side].ankle_spring
+        q = self.mbs.GetObjectOutput(spring, _OUT.Rotation)
+        qd = self.mbs.GetObjectOutput(spring, _OUT.AngularVelocityLocal)
+        c = self.command
+        return q, qd, -c.stiffness * (q - c.theta0) - c.damping * qd
+
+    def tail_state(self) -> tuple[float, float, float, float]:
+        """(q, qdot, q_ref, servo torque on the tail) of the tail joint."""
+        q = self.mbs.GetObjectOutput(self._servo, _OUT.Rotation)
+        qd = self.mbs.GetObjectOutput(self._servo, _OUT.AngularVelocityLocal)
+        qr, qdr, qddr = self.tail.reference(self.time)
+        a = self.params.actuator
+        torque = a.tail_kp * (qr - q) + a.tail_kd * (qdr - qd) + self._kff * qddr
+        return q, qd, qr, torque
+
+    def roll(self) -> float:
+        """Roll of the torso about x [rad]: positive when its top leans toward +z."""
+        up = self.body_rotation("torso")[:, 1]
+        return math.atan2(up[2], up[1])
+
+    @property
+    def realtime_factor(self) -> float:
+        """Simulated seconds per wall-clock second spent stepping so far."""
+        return self.time / self.wall_time if self.wall_time > 0 else float("nan")
+
+    def solver_statistics(self) -> dict[str, int]:
+        it = self.solver.it
+        return {"steps": int(it.currentStepIndex), "newton_iterations": int(it.newtonStepsCount),
+                "jacobians": int(it.newtonJacobiCount),
+                "rejected_steps": int(it.rejectedAutomaticStepSizeSteps)}
