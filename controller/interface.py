@@ -1,0 +1,80 @@
+"""The controller interface the co-simulation master drives, and the settings both implementations share.
+
+Timing contract (same for :class:`~tailwalker.controller.reference.ReferenceController` and
+:class:`~tailwalker.fmu.slave.FmuController`):
+
+- Outputs (f, K, theta0, b) and out_1..out_4 are functions of the network state y only: there is no
+  direct feed-through from the slope to the outputs.
+- ``reset(genes)`` sets t = 0, y = y0 (default 0) and the slope to 0, and returns the outputs at t = 0.
+- ``step(slope, dt)`` holds ``slope`` constant over [t_n, t_n + dt] (zero-order hold), advances the
+  state, and returns the outputs computed from y(t_n + dt).
+- A master therefore applies, during its step n, the outputs returned by the previous call (computed
+  from y(t_n)), then calls ``step(slope(t_n), dt)``: the usual one-step delay of co-simulation.
+- ``delta`` (eq. 14) depends on the input too; it is evaluated at the current y with the slope of the
+  last step (0 after reset), i.e. the value that drove dy/dt at the end of that step.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Protocol, Sequence, runtime_checkable
+
+from .network import Integrator
+from .outputs import ControllerOutputs, OutputRanges
+
+
+class ControllerInputError(ValueError):
+    """A slope, step size or setting that is not a finite number in its allowed range."""
+
+
+def check_finite(name: str, value: float, positive: bool = False) -> float:
+    """Return value as float if finite (and > 0 when ``positive``), else raise ControllerInputError."""
+    v = float(value)
+    if not math.isfinite(v) or (positive and v <= 0.0):
+        expected = "a finite number > 0" if positive else "a finite number"
+        raise ControllerInputError(f"{name} = {value!r}, expected {expected}")
+    return v
+
+
+@dataclass(frozen=True)
+class ControllerSettings:
+    """Integration settings and output ranges shared by every controller implementation."""
+
+    integrator: Integrator = Integrator.RK4
+    internal_step: float = 1e-3  # nominal internal step [s]; each communication step is split evenly
+    ranges: OutputRanges = field(default_factory=OutputRanges)
+
+    def __post_init__(self) -> None:
+        check_finite("internal_step", self.internal_step, positive=True)
+        object.__setattr__(self, "integrator", Integrator(self.integrator))
+
+
+@runtime_checkable
+class Controller(Protocol):
+    """What the co-simulation master needs from a controller (see the module docstring for timing)."""
+
+    def reset(self, genes: Sequence[float], y0: Sequence[float] | None = None) -> ControllerOutputs:
+        """Start a trial with this genome at t = 0; return the outputs at t = 0."""
+
+    def step(self, slope_rad: float, dt: float) -> ControllerOutputs:
+        """Advance by one communication step dt [s] with the slope [rad] held; return new outputs."""
+
+    @property
+    def time(self) -> float:
+        """Current time [s] since reset."""
+
+    @property
+    def outputs(self) -> ControllerOutputs:
+        """Physical outputs at the current state."""
+
+    @property
+    def y(self) -> tuple[float, float]:
+        """Hidden neuron states y_1, y_2."""
+
+    @property
+    def delta(self) -> tuple[float, float]:
+        """Delta_h1, Delta_h2 of eq. 14 (current y, slope of the last step)."""
+
+    @property
+    def out(self) -> tuple[float, float, float, float]:
+        """Network outputs out_1..out_4 in (0, 1)."""

@@ -1,0 +1,50 @@
+"""``tailwalker fmu export``: write the CTRNN controller as an FMU for use in other tools."""
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+from tailwalker.controller.genome import load_genome
+from tailwalker.controller.interface import ControllerSettings
+from tailwalker.controller.network import Integrator
+
+from .export import export_fmu
+
+
+def _positive_float(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a number") from None
+    if not value > 0 or value == float("inf"):
+        raise argparse.ArgumentTypeError(f"{text!r} must be a finite number > 0")
+    return value
+
+
+def register(subparsers: argparse._SubParsersAction) -> None:
+    """Add the ``fmu`` command and its subcommands to the tailwalker command line."""
+    fmu = subparsers.add_parser("fmu", help="the CTRNN controller as an FMU",
+                                description="The CTRNN controller as an FMI co-simulation FMU.")
+    sub = fmu.add_subparsers(dest="fmu_command", metavar="SUBCOMMAND")
+    sub.required = True
+    export = sub.add_parser("export", help="build and write the FMU",
+                            description="Compile the controller with the system C compiler and write an FMU "
+                                        "(sources included, so other platforms can rebuild it).")
+    export.add_argument("--fmi-version", type=int, choices=(2, 3), default=2, help="FMI version (default 2)")
+    export.add_argument("--genome", type=Path, metavar="FILE",
+                        help='JSON file {"genes": [24 numbers in [0, 1]]}: the genes\' start values')
+    export.add_argument("--integrator", choices=[i.name.lower() for i in Integrator], default="rk4",
+                        help="start value of the integrator parameter (default rk4)")
+    export.add_argument("--internal-step", type=_positive_float, default=1e-3, metavar="SECONDS",
+                        help="start value of the internal step (default 0.001 s)")
+    export.add_argument("-o", "--output", type=Path, required=True, metavar="PATH.fmu", help="FMU to write")
+    export.set_defaults(func=run_export)
+
+
+def run_export(args: argparse.Namespace) -> int:
+    """Export the FMU as the parsed arguments say; returns the exit status."""
+    genes = load_genome(args.genome) if args.genome else None
+    settings = ControllerSettings(integrator=Integrator[args.integrator.upper()], internal_step=args.internal_step)
+    path = export_fmu(args.output, args.fmi_version, genes, settings)
+    print(f"wrote {path} (FMI {args.fmi_version}.0 co-simulation)")
+    return 0

@@ -1,0 +1,70 @@
+"""Export the CTRNN controller as an FMI 2.0 or 3.0 co-simulation FMU (zip with sources and binary)."""
+from __future__ import annotations
+
+import os
+import shutil
+import tempfile
+import zipfile
+from pathlib import Path
+from typing import Sequence
+
+from tailwalker.controller.interface import ControllerSettings
+
+from .build import compile_library, library_extension, platform_folder
+from .codegen import generate_header
+from .model_description import build_description, model_description_fmi2, model_description_fmi3
+from .sources import (C_DIR, COMMON_HEADERS, GENERATED_HEADER, check_fmi_version, instantiation_token,
+                      source_files)
+from .variables import MODEL_IDENTIFIER, model_variables
+
+GENERATION_TOOL = "tailwalker.fmu.export"
+
+
+def fmu_files(fmi_version: int, genes: Sequence[float] | None = None,
+              settings: ControllerSettings | None = None) -> dict[str, str]:
+    """Every text file of the FMU (path inside the zip -> content): XML and sources, not the binary."""
+    version = check_fmi_version(fmi_version)
+    variables = model_variables(genes, settings)
+    token = instantiation_token(version, variables)
+    sources = source_files(version)
+    files = {f"sources/{name}": (C_DIR / name).read_text() for name in sources + COMMON_HEADERS}
+    files[f"sources/{GENERATED_HEADER}"] = generate_header(variables, token)
+    if version == 2:
+        files["modelDescription.xml"] = model_description_fmi2(variables, token, sources, GENERATION_TOOL)
+    else:
+        files["modelDescription.xml"] = model_description_fmi3(variables, token, GENERATION_TOOL)
+        files["sources/buildDescription.xml"] = build_description(sources)
+    return files
+
+
+def binary_path(fmi_version: int) -> str:
+    """Path of the binary inside the FMU, e.g. ``binaries/linux64/tailwalker_ctrnn.so``."""
+    return f"binaries/{platform_folder(fmi_version)}/{MODEL_IDENTIFIER}{library_extension()}"
+
+
+def export_fmu(path: str | Path, fmi_version: int = 2, genes: Sequence[float] | None = None,
+               settings: ControllerSettings | None = None) -> Path:
+    """Build the FMU and write it to ``path``; returns the path.
+
+    ``genes`` (checked, GenomeError if invalid) become the start values of gene[1]..gene[24];
+    ``settings`` give the start values of the integrator, internal step and output ranges.
+    """
+    path = Path(path)
+    if path.suffix.lower() != ".fmu":
+        raise ValueError(f"FMU path {str(path)!r} must end in .fmu")
+    if not path.parent.is_dir():
+        raise FileNotFoundError(f"folder {str(path.parent)!r} of the FMU path does not exist")
+    files = fmu_files(fmi_version, genes, settings)
+    with tempfile.TemporaryDirectory(prefix="tailwalker-fmu-") as tmp:
+        root = Path(tmp)
+        for name, text in files.items():
+            (root / name).parent.mkdir(parents=True, exist_ok=True)
+            (root / name).write_text(text)
+        sources = source_files(fmi_version)
+        compile_library(root / "sources", sources, root / binary_path(fmi_version))
+        partial = path.with_name(f"{path.name}.{os.getpid()}.part")
+        with zipfile.ZipFile(partial, "w", zipfile.ZIP_DEFLATED) as zf:
+            for file in sorted(p for p in root.rglob("*") if p.is_file()):
+                zf.write(file, file.relative_to(root).as_posix())
+        shutil.move(partial, path)  # atomic on one file system: readers never see half an FMU
+    return path
