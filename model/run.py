@@ -53,7 +53,7 @@ def run(params: ModelParameters, schedule: GaitCommand | Schedule, slope: SlopeP
         t = k * dt
         sim.apply(plan(t))
         sim.set_slope(slope(t))
-        alive = sim.advance(dt)
+        alive = sim.advance_to((k + 1) * dt)
         if sim.status != "solver-failed":
             rec.sample(sim)
         if progress is not None:

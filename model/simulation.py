@@ -74,11 +74,12 @@ def solver_settings(params: ModelParameters) -> exu.SimulationSettings:
 @contextlib.contextmanager
 def _quiet():
     """Keep Exudyn's console messages (Newton warnings, step reductions) out of the user's terminal."""
-    exu.SetWriteToConsole(False)
+    before = exu.config.printToConsole
+    exu.config.printToConsole = False
     try:
         yield
     finally:
-        exu.SetWriteToConsole(True)
+        exu.config.printToConsole = before
 
 
 class BipedSimulation:
@@ -86,11 +87,12 @@ class BipedSimulation:
 
     ``command`` sets the ankle springs and tail frequency at the start (and the standing lean:
     the robot starts at rest in the static equilibrium of :func:`~.geometry.static_lean` on the
-    start slope, tail centred). ``tail_direction`` = -1 starts the tail to the other side.
+    start slope, tail centred). ``tail_direction`` = -1 starts the tail to the other side;
+    ``tail_phase`` = pi/2 with frequency 0 holds the tail to one side (after its ramp).
     """
 
     def __init__(self, params: ModelParameters, command: GaitCommand, slope: float = 0.0,
-                 tail_direction: float = 1.0) -> None:
+                 tail_direction: float = 1.0, tail_phase: float = 0.0) -> None:
         self.params = params
         self.command = command
         self.slope = slope
@@ -98,7 +100,7 @@ class BipedSimulation:
         self.message = ""
         self.tail = TailReference(amplitude=params.actuator.tail_amplitude,
                                   ramp_time=params.actuator.tail_ramp_time, direction=tail_direction,
-                                  frequency=command.frequency)
+                                  frequency=command.frequency, phase0=tail_phase)
         self.container = exu.SystemContainer()
         self.mbs = self.container.AddSystem()
         lean = static_lean(params.robot, command.stiffness, command.theta0, slope)
@@ -143,14 +145,17 @@ class BipedSimulation:
 
     # ---- time stepping ------------------------------------------------------------------------
     def advance(self, duration: float) -> bool:
-        """Advance by ``duration`` seconds with the inputs as they are; False once the run has ended.
+        """Advance by ``duration`` seconds; see :meth:`advance_to`."""
+        return self.advance_to(self.time + duration)
+
+    def advance_to(self, end: float) -> bool:
+        """Advance to time ``end`` with the inputs as they are; False once the run has ended.
 
         One call is one communication step: the solver takes steps of at most ``solver.step_size``
         (smaller where contact events need it) and keeps its state for the next call.
         """
         if self.status != OK:
             return False
-        end = self.time + duration
         self.tail.publish()
         self.solver.it.endTime = end
         t_wall = time.perf_counter()

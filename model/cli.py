@@ -1,0 +1,114 @@
+"""``tailwalker simulate``: one open-loop run with constant or scheduled f, K, b and theta0."""
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+from pathlib import Path
+
+from .config import load_model
+from .figures import gait_figure
+from .gait import steps_table
+from .parameters import VARIANTS
+from .recording import finite_or_none, save_series
+from .run import run
+from .simulation import GaitCommand
+from .slope import SlopeProfile
+
+
+def float_list(text: str) -> list[float]:
+    """Comma-separated numbers, e.g. ``0,2,4,6,8``."""
+    try:
+        values = [float(x) for x in text.split(",") if x.strip() != ""]
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r}: expected comma-separated numbers") from None
+    if not values or not all(math.isfinite(v) for v in values):
+        raise argparse.ArgumentTypeError(f"{text!r}: expected finite comma-separated numbers")
+    return values
+
+
+def positive(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r}: expected a number") from None
+    if not (math.isfinite(value) and value > 0):
+        raise argparse.ArgumentTypeError(f"{text!r}: expected a positive number")
+    return value
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser("simulate", help="one run of the biped with constant or scheduled gait parameters",
+                       description=__doc__)
+    p.add_argument("--config", type=Path, help="TOML file with [robot], [contact], [actuator], [solver], [fall] tables")
+    p.add_argument("--f", type=float_list, default=[0.6], help="tail frequency [Hz]; a list gives one value per slope period")
+    p.add_argument("--K", type=float_list, default=[9.5], help="ankle stiffness [N m/rad]; list as for --f")
+    p.add_argument("--b", type=float_list, default=[0.5], help="ankle damping [N m s/rad]; list as for --f")
+    p.add_argument("--theta0", type=float_list, default=[0.06], help="ankle rest angle [rad]; list as for --f")
+    p.add_argument("--slopes", type=float_list, default=[0.0], help="slope [deg] per period, e.g. 0,2,4,6,8")
+    p.add_argument("--slope-period", type=positive, default=5.0, help="seconds per slope value [s]")
+    p.add_argument("--slope-interpolation", choices=("constant", "linear"), default="constant")
+    p.add_argument("--duration", type=positive, default=25.0, help="simulated time [s]")
+    p.add_argument("--variant", choices=VARIANTS, help="joint formulation (default: the config's, else redundant)")
+    p.add_argument("--step", type=positive, help="largest solver step [s]")
+    p.add_argument("--tail-direction", type=int, choices=(-1, 1), default=1, help="side the tail swings to first")
+    p.add_argument("--format", choices=("csv", "npz"), default="csv", help="time-series file format")
+    p.add_argument("--out", "-o", type=Path, required=True, help="output folder")
+    p.set_defaults(func=main)
+
+
+def schedule(args: argparse.Namespace):
+    """The gait command as a function of time: list values change every slope period."""
+    lists = {"frequency": args.f, "stiffness": args.K, "theta0": args.theta0, "damping": args.b}
+    period = args.slope_period
+
+    def at(t: float) -> GaitCommand:
+        i = int(t // period)
+        return GaitCommand(**{k: v[min(i, len(v) - 1)] for k, v in lists.items()})
+
+    at(0.0)  # validates the first values before any simulation
+    for k, v in lists.items():
+        for x in v:
+            GaitCommand(**{**{kk: vv[0] for kk, vv in lists.items()}, k: x})
+    return at
+
+
+def main(args: argparse.Namespace) -> int:
+    solver = {}
+    if args.variant:
+        solver["variant"] = args.variant
+    if args.step:
+        solver["step_size"] = args.step
+    params = load_model(args.config, overrides={"solver": solver} if solver else None)
+    plan = schedule(args)
+    slope = SlopeProfile(tuple(i * args.slope_period for i in range(len(args.slopes))),
+                         tuple(math.radians(d) for d in args.slopes), args.slope_interpolation)
+    args.out.mkdir(parents=True, exist_ok=True)
+    last = [-1]
+
+    def progress(t: float) -> None:
+        if int(t) != last[0]:
+            last[0] = int(t)
+            print(f"\rsimulate: {t:5.1f} / {args.duration:.1f} s", end="", file=sys.stderr, flush=True)
+
+    result = run(params, plan, slope, args.duration, tail_direction=args.tail_direction, progress=progress)
+    print(file=sys.stderr)
+    summary = {k: finite_or_none(v) if isinstance(v, float) else v for k, v in result.summary.items()}
+    summary["inputs"] = {"f_Hz": args.f, "K_Nm_per_rad": args.K, "b_Nms_per_rad": args.b, "theta0_rad": args.theta0,
+                         "slopes_deg": args.slopes, "slope_period_s": args.slope_period,
+                         "slope_interpolation": args.slope_interpolation, "duration_s": args.duration,
+                         "tail_direction": args.tail_direction}
+    (args.out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
+    save_series(result.series, args.out / f"series.{args.format}")
+    with open(args.out / "steps.csv", "w") as fh:
+        rows = steps_table(result.series)
+        fh.write("foot,lift_off_s,touch_down_s,length_m,clearance_m,slip_m\n")
+        for r in rows:
+            fh.write(f"{r['foot']},{r['lift_off']:.4f},{r['touch_down']:.4f},{r['length']:.5f},{r['clearance']:.5f},{r['slip']:.6f}\n")
+    gait_figure(result.series, args.out / "gait.png",
+                title=f"{params.solver.variant}: {summary['status']}, {result.summary['distance_m']:.2f} m")
+    print(f"{summary['status']}: distance {result.summary['distance_m']:.3f} m, steady speed "
+          f"{result.summary['steady_speed_mps']:.3f} m/s, step {result.summary['step_length_m']:.3f} m, "
+          f"real-time factor {result.summary['realtime_factor']:.2f}; wrote {args.out}")
+    return 0

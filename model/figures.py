@@ -1,0 +1,94 @@
+"""Figures of a run: the gait figure of ``tailwalker simulate`` and drawings of the robot.
+
+Matplotlib with the non-interactive Agg backend, so figures are written on machines without a screen.
+"""
+from __future__ import annotations
+
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+from .geometry import SIDES, SIDE_NAMES, Pose, pose  # noqa: E402
+from .parameters import RobotParameters  # noqa: E402
+
+
+def gait_figure(series: dict[str, np.ndarray], path: Path, title: str = "") -> None:
+    """Ankle angles, foot heights and torso position over time (and the slope)."""
+    t = series["t"]
+    fig, axes = plt.subplots(4, 1, figsize=(9, 9), sharex=True)
+    for side in SIDES:
+        name = SIDE_NAMES[side]
+        axes[0].plot(t, series[f"ankle_{name}_q"], label=f"ankle q, {name}")
+        axes[1].plot(t, 1000 * series[f"foot_{name}_height"], label=f"{name} foot")
+    axes[0].plot(t, series["theta0"], "k--", lw=0.8, label="theta0")
+    axes[0].set_ylabel("ankle angle [rad]")
+    axes[1].set_ylabel("lowest sole corner [mm]")
+    axes[2].plot(t, series["torso_x"], label="torso x")
+    axes[2].set_ylabel("torso x [m]")
+    ax = axes[2].twinx()
+    ax.plot(t, series["torso_z"], color="tab:gray", lw=0.8, label="torso z")
+    ax.set_ylabel("torso z [m]")
+    axes[3].plot(t, series["tail_q"], label="tail q")
+    axes[3].plot(t, series["tail_q_ref"], "--", lw=0.8, label="tail q_ref")
+    axes[3].plot(t, series["roll"], label="torso roll")
+    axes[3].plot(t, np.degrees(series["slope"]) / 10, "k:", label="slope [10 deg]")
+    axes[3].set_ylabel("[rad]")
+    axes[3].set_xlabel("time [s]")
+    for a in axes:
+        a.grid(alpha=0.3)
+        a.legend(loc="upper right", fontsize=7)
+    if title:
+        fig.suptitle(title)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def _links(robot: RobotParameters, p: Pose) -> list[tuple[np.ndarray, np.ndarray, str]]:
+    """Line segments (start, end, colour) of the robot's links."""
+    segs: list[tuple[np.ndarray, np.ndarray, str]] = []
+    for side in SIDES:
+        leg = p.legs[side]
+        half = np.array([robot.foot_length / 2, 0, 0])
+        segs += [(leg.foot_center - half, leg.foot_center + half, "tab:brown"),
+                 (leg.rear_ankle, leg.rear_hip, "tab:blue"), (leg.front_ankle, leg.front_hip, "tab:blue"),
+                 (leg.rear_hip, leg.front_hip, "tab:cyan"), (leg.top_center, leg.paral_joint, "tab:cyan")]
+    segs += [(p.legs[-1].top_center, p.legs[1].top_center, "k"),
+             (p.legs[-1].paral_joint, p.legs[1].paral_joint, "tab:green"),
+             (p.torso_center, p.tail_pivot, "k"),
+             (p.tail_pivot, p.tail_pivot + (p.tail_com - p.tail_pivot) * robot.l_tail /
+              max(np.linalg.norm(p.tail_com - p.tail_pivot), 1e-9), "tab:red")]
+    return segs
+
+
+def robot_drawing(robot: RobotParameters, path: Path, lean: float = 0.08, tail_angle: float = 0.6) -> None:
+    """Sagittal (x-y) and frontal (z-y) drawing of the robot, made from the model's own geometry."""
+    p = pose(robot, lean, tail_angle)
+    fig, (a1, a2) = plt.subplots(1, 2, figsize=(10, 5.5))
+    for a0, a1_, ax, label in ((0, 1, a1, "sagittal view (x forward, y up)"), (2, 1, a2, "frontal view (z right, y up)")):
+        for s, e, c in _links(robot, p):
+            ax.plot([s[a0], e[a0]], [s[a1_], e[a1_]], color=c, lw=3, solid_capstyle="round")
+        for side in SIDES:
+            leg = p.legs[side]
+            if a0 == 2:
+                w = robot.foot_width / 2
+                zc = leg.foot_center[2]
+                ax.plot([zc - w, zc + w], [leg.foot_center[1]] * 2, color="tab:brown", lw=5)
+            for j in (leg.rear_ankle, leg.front_ankle, leg.rear_hip, leg.front_hip):
+                ax.plot(j[a0], j[a1_], "o", color="k", ms=4)
+        ax.plot(p.tail_com[a0], p.tail_com[a1_], "o", color="tab:red", ms=8, label="tail centre of mass")
+        ax.axhline(0, color="gray", lw=1)
+        ax.set_aspect("equal")
+        ax.set_title(label)
+        ax.grid(alpha=0.3)
+        ax.set_xlabel("x [m]" if a0 == 0 else "z [m]")
+        ax.set_ylabel("y [m]")
+    a1.legend(loc="center", fontsize=8)
+    fig.suptitle(f"Zappa as modelled (ankle lean {lean:.2f} rad, tail at {tail_angle:.2f} rad)")
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)

@@ -1,0 +1,41 @@
+import math
+
+import pytest
+
+from tailwalker.model.parameters import ModelParameters, from_dict, parameter_table, to_dict
+
+
+def test_masses_add_up_to_table_1():
+    robot = ModelParameters().robot
+    assert robot.m_leg == pytest.approx(0.450)
+    assert robot.m_total == pytest.approx(1.955)
+
+
+def test_round_trip_and_overrides():
+    p = ModelParameters()
+    assert from_dict(to_dict(p)) == p
+    q = p.replace(solver={"variant": "minimal"}, contact={"friction": 0.5})
+    assert q.solver.variant == "minimal" and q.contact.friction == 0.5 and q.robot == p.robot
+
+
+@pytest.mark.parametrize("data, words", [
+    ({"robot": {"m_tail": -1.0}}, ["robot.m_tail", "-1.0"]),
+    ({"robot": {"foot_width": math.nan}}, ["robot.foot_width", "finite"]),
+    ({"robot": {"nonsense": 1.0}}, ["nonsense", "unknown"]),
+    ({"solver": {"variant": "exotic"}}, ["exotic", "redundant"]),
+    ({"contact": {"friction": "high"}}, ["contact.friction", "float"]),
+    ({"gravity": {}}, ["gravity", "unknown"]),
+])
+def test_bad_values_name_the_key(data, words):
+    with pytest.raises(ValueError) as err:
+        from_dict(data)
+    for w in words:
+        assert w in str(err.value)
+
+
+def test_table_lists_every_parameter_with_unit_and_source():
+    table = parameter_table()
+    for group, values in to_dict(ModelParameters()).items():
+        for name in values:
+            assert f"`{group}.{name}`" in table
+    assert "Table 1" in table and "assumed" in table
