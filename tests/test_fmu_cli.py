@@ -1,0 +1,40 @@
+"""``tailwalker fmu export`` (tailwalker.fmu.cli)."""
+import json
+
+import pytest
+from fmpy import read_model_description
+
+from tailwalker.studies.cli import main
+
+
+def test_export_with_genome(tmp_path, capsys):
+    genome = tmp_path / "g.json"
+    genome.write_text(json.dumps({"genes": [0.25] * 24, "fitness": 1.0}))
+    out = tmp_path / "c.fmu"
+    assert main(["fmu", "export", "--fmi-version", "3", "--genome", str(genome), "--integrator", "euler",
+                 "-o", str(out)]) == 0
+    assert "wrote" in capsys.readouterr().out
+    md = read_model_description(str(out))
+    starts = {v.name: v.start for v in md.modelVariables}
+    assert md.fmiVersion == "3.0" and float(starts["gene[24]"]) == 0.25 and int(starts["integrator"]) == 0
+
+
+@pytest.mark.parametrize("args, message", [
+    (["--genome", "{tmp}/missing.json"], "does not exist"),
+    (["--genome", "{tmp}/bad.json"], "gene 1"),
+    (["-o", "{tmp}/x.zip"], "must end in .fmu"),
+])
+def test_user_errors_exit_2_with_one_line(tmp_path, capsys, args, message):
+    (tmp_path / "bad.json").write_text(json.dumps({"genes": [2] + [0.5] * 23}))
+    argv = ["fmu", "export", "-o", str(tmp_path / "c.fmu")] + [a.format(tmp=tmp_path) for a in args]
+    assert main(argv) == 2
+    err = capsys.readouterr().err
+    assert message in err and err.count("\n") == 1
+
+
+def test_bad_option_values_exit_2():
+    for argv in (["fmu", "export", "--fmi-version", "4", "-o", "x.fmu"],
+                 ["fmu", "export", "--internal-step", "-1", "-o", "x.fmu"]):
+        with pytest.raises(SystemExit) as info:
+            main(argv)
+        assert info.value.code == 2
