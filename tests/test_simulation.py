@@ -1,0 +1,135 @@
+"""Walking physics: the two formulations agree, the step size is converged, the gait is a real gait
+and mirror-symmetric, joints stay closed, and falls or solver failures are results, not crashes.
+
+The gait is chaotic at the 2-3 % level over 25 s (DESIGN.md §2), so trajectories are compared over
+the first 2 s and gaits by their statistics. The default runs are short (a few seconds of CPU
+each); ``-m slow`` runs the full 25 s versions.
+"""
+import math
+
+import exudyn as exu
+import numpy as np
+import pytest
+
+from tailwalker.model.parameters import ModelParameters
+from tailwalker.model.run import run
+from tailwalker.model.simulation import BipedSimulation, GaitCommand
+from tailwalker.model.slope import SlopeProfile
+
+from conftest import WALK, walk
+
+
+def torso_gap(a, b) -> float:
+    """Largest distance between two runs' torso trajectories, sampled at the same times."""
+    n = min(a.series["t"].size, b.series["t"].size)
+    diff = np.stack([a.series[f"torso_{k}"][:n] - b.series[f"torso_{k}"][:n] for k in "xyz"])
+    return float(np.max(np.linalg.norm(diff, axis=0)))
+
+
+def test_variants_agree_on_a_short_horizon():
+    """Redundant revolute joints (dense full-pivot LU) and minimal closing joints (sparse LU) are two
+    formulations of one mechanism: torso trajectories within 0.1 mm over the first 2 s of walking."""
+    assert torso_gap(walk("redundant", 2.0), walk("minimal", 2.0)) < 1e-4
+
+
+def test_halving_the_step_changes_little():
+    assert torso_gap(walk("minimal", 2.0, step=1e-3), walk("minimal", 2.0, step=5e-4)) < 1e-4
+
+
+def max_joint_error(sim: BipedSimulation) -> float:
+    """Largest constrained relative displacement of any joint [m]."""
+    worst = 0.0
+    for j in sim.handles.joints:
+        d = np.asarray(sim.mbs.GetObjectOutput(j, exu.OutputVariableType.DisplacementLocal))
+        obj = sim.mbs.GetObject(j)
+        mask = np.asarray(obj.get("constrainedAxes", [1, 1, 1, 1, 1, 1])[:3], dtype=bool)
+        worst = max(worst, float(np.max(np.abs(d[mask]))) if mask.any() else 0.0)
+    return worst
+
+
+def walking_summary(variant: str, duration: float, **kw):
+    return walk(variant, duration, **kw).summary
+
+
+@pytest.mark.parametrize("variant", ["redundant", "minimal"])
+def test_joints_stay_closed(variant):
+    params = ModelParameters().replace(solver={"variant": variant})
+    sim = BipedSimulation(params, WALK)
+    worst = 0.0
+    for k in range(1, 41):
+        assert sim.advance_to(0.1 * k)
+        worst = max(worst, max_joint_error(sim))
+    assert worst < 1e-6
+
+
+def real_gait(summary) -> None:
+    assert summary["status"] == "ok"
+    assert summary["step_count"] >= 4
+    assert summary["min_foot_clearance_m"] > 5e-3          # the swing foot clears the ground
+    assert summary["max_stance_slip_m"] < 1e-2             # the stance foot does not skate
+    assert 0.05 < summary["step_length_m"] < 0.2
+    assert summary["steady_speed_mps"] > 0.05
+
+
+def test_a_real_gait_not_a_shuffle():
+    real_gait(walking_summary("minimal", 10.0))
+
+
+def test_mirror_symmetry():
+    """Starting the tail to the other side mirrors the gait: same forward speed, opposite drift."""
+    a, b = walk("minimal", 10.0, direction=1.0), walk("minimal", 10.0, direction=-1.0)
+    assert b.summary["steady_speed_mps"] == pytest.approx(a.summary["steady_speed_mps"], rel=0.05)
+    assert b.summary["step_length_m"] == pytest.approx(a.summary["step_length_m"], rel=0.05)
+    n = min(a.series["t"].size, b.series["t"].size, 300)   # first 3 s: mirrored sideways motion
+    np.testing.assert_allclose(b.series["torso_z"][:n], -a.series["torso_z"][:n], atol=2e-4)
+    np.testing.assert_allclose(b.series["torso_x"][:n], a.series["torso_x"][:n], atol=2e-4)
+
+
+def test_a_fall_is_a_result():
+    """Without the roll stop the frontal chain flips over within about 2 s (DESIGN.md §2): the run
+    stops with status 'fell' and the distance so far, it does not raise."""
+    params = ModelParameters().replace(solver={"variant": "minimal"}, robot={"roll_stop": False})
+    result = run(params, WALK, SlopeProfile.constant(0.0), 6.0)
+    assert result.status == "fell"
+    assert result.series["t"][-1] < 6.0
+    assert math.isfinite(result.summary["distance_m"])
+
+
+def test_a_solver_failure_is_a_result(monkeypatch):
+    params = ModelParameters().replace(solver={"variant": "minimal"})
+    sim = BipedSimulation(params, WALK)
+
+    def explode(*args):
+        raise RuntimeError("Newton: maximum number of iterations reached\nmore detail")
+
+    monkeypatch.setattr(sim, "solver", type("S", (), {"it": sim.solver.it, "SolveSteps": staticmethod(explode)})())
+    assert sim.advance(0.01) is False
+    assert sim.status == "solver-failed" and "Newton" in sim.message
+
+
+# ---- the full 25 s checks ---------------------------------------------------------------------
+@pytest.mark.slow
+def test_variants_agree_on_gait_statistics_25s():
+    a, b = walking_summary("redundant", 25.0), walking_summary("minimal", 25.0)
+    for s in (a, b):
+        real_gait(s)
+    for key in ("steady_speed_mps", "step_length_m"):
+        assert b[key] == pytest.approx(a[key], rel=0.05)
+
+
+@pytest.mark.slow
+def test_step_halving_on_gait_statistics_25s():
+    a, b = walking_summary("minimal", 25.0), walking_summary("minimal", 25.0, step=5e-4)
+    for key in ("steady_speed_mps", "step_length_m"):
+        assert b[key] == pytest.approx(a[key], rel=0.05)
+
+
+@pytest.mark.slow
+def test_walks_the_paper_staircase():
+    """0-8 degrees in steps of 2 every 5 s, steeper posture on the steep steps: no fall."""
+    thetas = [0.06, 0.06, 0.07, 0.12, 0.12]
+    plan = lambda t: GaitCommand(0.6, 9.5, thetas[min(int(t // 5), 4)], 0.5)  # noqa: E731
+    params = ModelParameters().replace(solver={"variant": "minimal"})
+    result = run(params, plan, SlopeProfile.staircase([0, 2, 4, 6, 8], 5.0), 25.0)
+    assert result.status == "ok"
+    assert result.summary["distance_m"] > 1.0
