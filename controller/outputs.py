@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, fields
+from functools import cached_property
 from typing import NamedTuple, Sequence
 
 
@@ -58,6 +59,11 @@ class OutputRanges:
 
     def pairs(self) -> tuple[tuple[float, float], ...]:
         """The (low, high) pairs in output order f, K, theta0, b."""
+        return self._pairs
+
+    @cached_property
+    def _pairs(self) -> tuple[tuple[float, float], ...]:
+        # computed once: scale() runs every communication step
         return tuple((float(getattr(self, f.name)[0]), float(getattr(self, f.name)[1])) for f in fields(self))
 
     def flat(self) -> tuple[float, ...]:

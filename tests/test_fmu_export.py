@@ -53,3 +53,33 @@ def test_binary_path_follows_fmpy_platform_names():
 
     assert binary_path(2) == f"binaries/{fmpy.platform}/tailwalker_ctrnn{fmpy.sharedLibraryExtension}"
     assert binary_path(3) == f"binaries/{fmpy.platform_tuple}/tailwalker_ctrnn{fmpy.sharedLibraryExtension}"
+
+
+@pytest.mark.skipif(__import__("shutil").which("cmake") is None, reason="fmpy rebuilds with CMake")
+@pytest.mark.parametrize("version", VERSIONS)
+def test_fmpy_rebuilds_the_binary_from_the_sources(tmp_path, version):
+    """What another platform does: drop the binary, let fmpy build it from sources/, run it."""
+    import shutil
+
+    import fmpy
+    from fmpy.build import build_platform_binary
+
+    from tailwalker.fmu.cache import cached_fmu
+    from tailwalker.fmu.slave import FmuController
+
+    unzipped = tmp_path / "fmu"
+    fmpy.extract(str(cached_fmu(version)), str(unzipped))
+    shutil.rmtree(unzipped / "binaries")
+    (tmp_path / "build").mkdir()
+    build_platform_binary(str(unzipped), build_dir=str(tmp_path / "build"))
+    assert (unzipped / binary_path(version)).is_file()
+    rebuilt = tmp_path / "rebuilt.fmu"
+    shutil.make_archive(str(rebuilt.with_suffix("")), "zip", unzipped)
+    rebuilt.with_suffix(".zip").rename(rebuilt)
+    genes = random_genome(np.random.default_rng(12))
+    ref = ReferenceController()
+    with FmuController(rebuilt) as ctrl:
+        assert ctrl.reset(genes) == ref.reset(genes)
+        for _ in range(100):
+            a, b = ctrl.step(0.05, 0.01), ref.step(0.05, 0.01)
+        assert np.abs(np.subtract(a, b)).max() <= 1e-12

@@ -218,18 +218,20 @@ NO_VARIABLES(fmi3SetShiftDecimal, "Clock", const fmi3Float64 shifts[])
 NO_VARIABLES(fmi3SetShiftFraction, "Clock", const fmi3UInt64 counters[], const fmi3UInt64 resolutions[])
 
 /* Functions of capabilities the modelDescription.xml does not declare. */
-#define UNSUPPORTED(name, ...)                                  \
-    fmi3Status name(fmi3Instance instance, ##__VA_ARGS__) {     \
-        INSTANCE(instance);                                     \
-        return (fmi3Status)tw_unsupported(inst, #name);         \
+#define UNSUPPORTED_BODY(name)                          \
+    {                                                   \
+        INSTANCE(instance);                             \
+        return (fmi3Status)tw_unsupported(inst, #name); \
     }
+#define UNSUPPORTED(name, ...) fmi3Status name(fmi3Instance instance, __VA_ARGS__) UNSUPPORTED_BODY(name)
+#define UNSUPPORTED_NO_ARGS(name) fmi3Status name(fmi3Instance instance) UNSUPPORTED_BODY(name)
 
-UNSUPPORTED(fmi3EnterEventMode)
-UNSUPPORTED(fmi3EnterStepMode)
-UNSUPPORTED(fmi3EnterConfigurationMode)
-UNSUPPORTED(fmi3ExitConfigurationMode)
-UNSUPPORTED(fmi3EvaluateDiscreteStates)
-UNSUPPORTED(fmi3EnterContinuousTimeMode)
+UNSUPPORTED_NO_ARGS(fmi3EnterEventMode)
+UNSUPPORTED_NO_ARGS(fmi3EnterStepMode)
+UNSUPPORTED_NO_ARGS(fmi3EnterConfigurationMode)
+UNSUPPORTED_NO_ARGS(fmi3ExitConfigurationMode)
+UNSUPPORTED_NO_ARGS(fmi3EvaluateDiscreteStates)
+UNSUPPORTED_NO_ARGS(fmi3EnterContinuousTimeMode)
 UNSUPPORTED(fmi3GetNumberOfVariableDependencies, fmi3ValueReference valueReference, size_t *nDependencies)
 UNSUPPORTED(fmi3GetVariableDependencies, fmi3ValueReference dependent, size_t elementIndicesOfDependent[],
             fmi3ValueReference independents[], size_t elementIndicesOfIndependents[],
