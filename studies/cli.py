@@ -18,6 +18,7 @@ from typing import Sequence
 SUBCOMMAND_MODULES: tuple[str, ...] = (
     "tailwalker.model.cli",
     "tailwalker.fmu.cli",
+    "tailwalker.evolve.cli",
 )
 
 

@@ -1,0 +1,83 @@
+"""A trial: (genome, scenario, settings) -> fitness, status and every signal the figures need.
+
+A pure function of its inputs (:func:`run_trial`), so the GA and every study can hand trials to any
+``concurrent.futures`` executor. Each worker process keeps one controller instance (one loaded FMU)
+and resets it per trial: :func:`worker_controller` caches it per process and settings.
+"""
+from __future__ import annotations
+
+import functools
+import math
+from dataclasses import asdict, dataclass, field
+from typing import Literal, Sequence
+
+from tailwalker.controller.genome import check_genome
+from tailwalker.controller.interface import Controller, ControllerSettings
+from tailwalker.controller.reference import ReferenceController
+from tailwalker.fmu.master import cosimulate
+from tailwalker.model.gait import summarize
+from tailwalker.model.parameters import ModelParameters
+
+from .scenarios import Scenario
+
+ControllerKind = Literal["fmu", "reference"]
+
+
+@dataclass(frozen=True)
+class TrialSettings:
+    """How trials are simulated: the robot, the controller implementation, the communication step."""
+
+    model: ModelParameters = field(default_factory=ModelParameters)
+    controller: ControllerKind = "fmu"
+    fmi_version: int = 2
+    controller_settings: ControllerSettings = field(default_factory=ControllerSettings)
+    communication_step: float = 0.01  #: s
+
+    def __post_init__(self) -> None:
+        if self.controller not in ("fmu", "reference"):
+            raise ValueError(f"controller {self.controller!r}: expected 'fmu' or 'reference'")
+        if self.fmi_version not in (2, 3):
+            raise ValueError(f"fmi_version {self.fmi_version!r}: expected 2 or 3")
+        if not (math.isfinite(self.communication_step) and 0 < self.communication_step <= 0.1):
+            raise ValueError(f"communication_step {self.communication_step!r}: expected a number in (0, 0.1] s")
+
+
+@dataclass
+class TrialResult:
+    """Fitness (paper eq. 15, m), how the trial ended, gait statistics and time series."""
+
+    fitness: float
+    status: str
+    message: str
+    summary: dict
+    series: dict
+
+
+@functools.lru_cache(maxsize=4)
+def worker_controller(kind: ControllerKind, fmi_version: int, settings: ControllerSettings) -> Controller:
+    """This process's controller instance for these settings (one FMU load per worker)."""
+    if kind == "reference":
+        return ReferenceController(settings)
+    from tailwalker.fmu.slave import FmuController
+
+    return FmuController(fmi_version=fmi_version, settings=settings)
+
+
+def run_trial(genes: Sequence[float], scenario: Scenario, settings: TrialSettings | None = None,
+              keep_series: bool = True) -> TrialResult:
+    """Simulate one genome on one scenario. Bad genes raise GenomeError before any simulation;
+    a fall or a solver failure is a result (status), scored with the distance reached."""
+    settings = settings or TrialSettings()
+    genes = check_genome(genes)
+    controller = worker_controller(settings.controller, settings.fmi_version, settings.controller_settings)
+    co = cosimulate(controller, genes, settings.model, scenario.slope, scenario.duration,
+                    dt=settings.communication_step)
+    gait = summarize(co.series)
+    summary = {**gait, "fitness_m": gait["distance_m"], "status": co.status, "message": co.message,
+               "simulated_time_s": co.simulated_time, "wall_time_s": co.wall_time,
+               "realtime_factor": co.realtime_factor, "controller_share": co.controller_time / co.wall_time,
+               "overhead_share": co.overhead_share, "solver": co.solver, "scenario": scenario.describe(),
+               "genes": list(genes), "controller": settings.controller, "variant": settings.model.solver.variant,
+               "communication_step_s": settings.communication_step}
+    return TrialResult(fitness=float(gait["distance_m"]), status=co.status, message=co.message, summary=summary,
+                       series=co.series if keep_series else {})

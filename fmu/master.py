@@ -1,0 +1,89 @@
+"""The co-simulation master: the CTRNN controller and the Exudyn biped in lock-step (paper Fig. 9).
+
+Each communication step n (``dt``, default 10 ms) over [t_n, t_n+1]:
+
+1. the outputs the controller returned last (computed from its state at t_n) set the ankle springs
+   (K, theta0, b) and the tail frequency f of the plant;
+2. the ground slope at t_n goes to the controller, which advances to t_n+1 (zero-order hold);
+3. Exudyn advances the biped to t_n+1 with the slope and command of step 1, keeping its solver state.
+
+The controller has no direct feed-through, so there is no algebraic loop; the price is the usual
+one-step delay: the plant sees outputs one communication step old. The controller may be the FMU
+(:class:`~tailwalker.fmu.slave.FmuController`) or the Python reference; both satisfy
+:class:`~tailwalker.controller.interface.Controller`.
+"""
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+from typing import Sequence
+
+from tailwalker.controller.interface import Controller
+from tailwalker.controller.outputs import ControllerOutputs
+from tailwalker.model.parameters import ModelParameters
+from tailwalker.model.recording import Recorder
+from tailwalker.model.simulation import BipedSimulation, GaitCommand
+from tailwalker.model.slope import SlopeProfile
+
+
+def command(out: ControllerOutputs) -> GaitCommand:
+    """The plant's inputs from the controller's outputs."""
+    return GaitCommand(frequency=out.f, stiffness=out.K, theta0=out.theta0, damping=out.b)
+
+
+@dataclass
+class CosimulationResult:
+    series: dict
+    status: str
+    message: str
+    simulated_time: float
+    wall_time: float
+    controller_time: float   #: wall seconds inside the controller's step
+    plant_time: float        #: wall seconds inside Exudyn
+    realtime_factor: float
+    solver: dict
+
+    @property
+    def overhead_share(self) -> float:
+        """Share of wall time spent outside Exudyn: the controller and the master loop."""
+        return 1.0 - self.plant_time / self.wall_time if self.wall_time > 0 else float("nan")
+
+
+def cosimulate(controller: Controller, genes: Sequence[float], params: ModelParameters,
+               slope: SlopeProfile, duration: float, dt: float = 0.01,
+               record_every: int = 1) -> CosimulationResult:
+    """Run one closed-loop trial; a fall or a solver failure ends it early, never raises."""
+    if not dt > 0:
+        raise ValueError(f"communication step {dt!r}: expected a positive number of seconds")
+    wall0 = time.perf_counter()
+    out = controller.reset(genes)
+    sim = BipedSimulation(params, command(out), slope=slope(0.0))
+    rec = Recorder()
+
+    def network() -> dict[str, float]:
+        y, d, o = controller.y, controller.delta, controller.out
+        return {"y1": y[0], "y2": y[1], "delta1": d[0], "delta2": d[1],
+                "out1": o[0], "out2": o[1], "out3": o[2], "out4": o[3]}
+
+    rec.sample(sim, network())
+    n = int(round(duration / dt))
+    t_controller = 0.0
+    plant0 = sim.wall_time
+    for k in range(n):
+        t_n = k * dt
+        gamma = slope(t_n)
+        sim.apply(command(out))
+        sim.set_slope(gamma)
+        t0 = time.perf_counter()
+        out = controller.step(gamma, dt)
+        t_controller += time.perf_counter() - t0
+        alive = sim.advance_to((k + 1) * dt)
+        if sim.status != "solver-failed" and ((k + 1) % record_every == 0 or not alive):
+            rec.sample(sim, network())
+        if not alive:
+            break
+    wall = time.perf_counter() - wall0
+    return CosimulationResult(series=rec.arrays(), status=sim.status, message=sim.message,
+                              simulated_time=sim.time, wall_time=wall, controller_time=t_controller,
+                              plant_time=sim.wall_time - plant0, realtime_factor=sim.time / wall if wall else float("nan"),
+                              solver=sim.solver_statistics())
