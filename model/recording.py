@@ -30,21 +30,25 @@ class Recorder:
         self._energy = 0.0
         self._last_power: float | None = None
         self._last_time: float | None = None
+        self._body_names: list[str] | None = None
 
     def sample(self, sim: BipedSimulation, extra: dict[str, float] | None = None) -> None:
         """Append one row read from ``sim`` at its current time."""
-        row: dict[str, float] = {"t": sim.time, "slope": sim.slope}
-        torso, vtorso = sim.body_position("torso"), sim.body_velocity("torso")
-        com, vcom = sim.center_of_mass()
-        for prefix, vec in (("torso", torso), ("torso_v", vtorso), ("com", com), ("com_v", vcom)):
-            for axis, value in zip("xyz", vec):
-                row[f"{prefix}{'' if prefix.endswith('_v') else '_'}{axis}"] = float(value)
-        row["roll"] = sim.roll()
+        names = self._names(sim)
+        pos = np.array([sim.body_position(n) for n in names])
+        vel = np.array([sim.body_velocity(n) for n in names])
+        m = self._masses
+        com, vcom = m @ pos, m @ vel
+        torso, vtorso = pos[self._torso], vel[self._torso]
+        row: dict[str, float] = {"t": sim.time, "slope": sim.slope,
+                                 "torso_x": torso[0], "torso_y": torso[1], "torso_z": torso[2],
+                                 "torso_vx": vtorso[0], "torso_vy": vtorso[1], "torso_vz": vtorso[2],
+                                 "com_x": com[0], "com_y": com[1], "com_z": com[2],
+                                 "com_vx": vcom[0], "com_vy": vcom[1], "com_vz": vcom[2], "roll": sim.roll()}
         for side in SIDES:
             name = SIDE_NAMES[side]
-            pos = sim.body_position(f"foot_{name}")
-            for axis, value in zip("xyz", pos):
-                row[f"foot_{name}_{axis}"] = float(value)
+            foot = pos[self._feet[side]]
+            row[f"foot_{name}_x"], row[f"foot_{name}_y"], row[f"foot_{name}_z"] = foot
             height = float(sim.foot_corner_heights(side).min())
             row[f"foot_{name}_height"] = height
             row[f"foot_{name}_contact"] = float(height < CONTACT_HEIGHT)
@@ -60,8 +64,19 @@ class Recorder:
         row.update(f=c.frequency, K=c.stiffness, theta0=c.theta0, b=c.damping)
         if extra:
             row.update(extra)
+        columns = self.columns
         for key, value in row.items():
-            self.columns.setdefault(key, []).append(float(value))
+            columns.setdefault(key, []).append(float(value))
+
+    def _names(self, sim: BipedSimulation) -> list[str]:
+        """Body names in a fixed order, with the mass weights and row indices the sample needs."""
+        if self._body_names is None:
+            masses = sim.handles.masses
+            self._body_names = list(masses)
+            self._masses = np.array([masses[n] for n in self._body_names]) / sum(masses.values())
+            self._torso = self._body_names.index("torso")
+            self._feet = {side: self._body_names.index(f"foot_{SIDE_NAMES[side]}") for side in SIDES}
+        return self._body_names
 
     def arrays(self) -> dict[str, np.ndarray]:
         """The recorded columns as numpy arrays."""

@@ -1,0 +1,65 @@
+"""The command line: outputs written, bad input answered with one line and exit code 2."""
+import json
+
+import numpy as np
+import pytest
+
+from tailwalker.controller.genome import random_genome, save_genome
+from tailwalker.studies.cli import main
+
+
+def test_simulate_writes_its_outputs(tmp_path):
+    out = tmp_path / "walk"
+    assert main(["simulate", "--duration", "1.5", "--variant", "minimal", "--slopes", "0,2",
+                 "--slope-period", "1", "--theta0", "0.06,0.07", "--out", str(out)]) == 0
+    summary = json.loads((out / "summary.json").read_text())
+    for key in ("distance_m", "mean_speed_mps", "steady_speed_mps", "step_length_m", "status", "realtime_factor",
+                "variant", "inputs"):
+        assert key in summary
+    assert summary["variant"] == "minimal" and summary["inputs"]["theta0_rad"] == [0.06, 0.07]
+    for name in ("series.csv", "steps.csv", "gait.png"):
+        assert (out / name).stat().st_size > 0
+    header = (out / "series.csv").read_text().splitlines()[0].split(",")
+    assert {"t", "torso_x", "ankle_left_q", "tail_energy", "theta0"} <= set(header)
+
+
+@pytest.mark.parametrize("argv, word", [
+    (["simulate", "--K", "abc"], "--K"),
+    (["simulate", "--duration", "-1"], "--duration"),
+    (["simulate", "--variant", "floppy"], "--variant"),
+    (["simulate", "--K", "1.0", "--duration", "1"], "cannot hold"),
+    (["simulate", "--config", "missing.toml"], "missing.toml"),
+    (["trial", "--genome", "missing.json"], "missing.json"),
+    (["trial", "--genome", "GENOME", "--scenario", "cliff"], "cliff"),
+    (["nonsense"], "nonsense"),
+])
+def test_bad_input_exits_2_with_one_line(argv, word, tmp_path, capsys):
+    genome = tmp_path / "g.json"
+    save_genome(genome, random_genome(np.random.default_rng(0)))
+    argv = [str(genome) if a == "GENOME" else a for a in argv] + ["--out", str(tmp_path / "o")]
+    with pytest.raises(SystemExit) as exc:
+        code = main(argv)
+        raise SystemExit(code)
+    assert exc.value.code == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert any(word in line for line in err)
+    assert not any("Traceback" in line for line in err)
+
+
+def test_bad_config_value(tmp_path, capsys):
+    cfg = tmp_path / "c.toml"
+    cfg.write_text("[robot]\nm_tail = -2.0\n")
+    assert main(["simulate", "--config", str(cfg), "--out", str(tmp_path / "o")]) == 2
+    assert "robot.m_tail" in capsys.readouterr().err
+
+
+def test_trial_writes_its_outputs(tmp_path):
+    genome = tmp_path / "g.json"
+    save_genome(genome, random_genome(np.random.default_rng(5)))
+    out = tmp_path / "trial"
+    assert main(["trial", "--genome", str(genome), "--scenario", "paper", "--duration", "1",
+                 "--variant", "minimal", "--out", str(out)]) == 0
+    summary = json.loads((out / "summary.json").read_text())
+    assert {"fitness_m", "status", "realtime_factor", "scenario", "genes"} <= set(summary)
+    for name in ("series.csv", "outputs.png", "hidden.png", "ankles.png"):
+        assert (out / name).stat().st_size > 0

@@ -1,0 +1,41 @@
+"""The co-simulation loop: FMU and Python reference give the same trial; the one-step delay."""
+import numpy as np
+import pytest
+
+from tailwalker.controller.genome import random_genome
+from tailwalker.controller.reference import ReferenceController
+from tailwalker.evolve.scenarios import get_scenario
+from tailwalker.evolve.trial import TrialSettings, run_trial
+from tailwalker.fmu.master import cosimulate
+from tailwalker.model.parameters import ModelParameters
+
+MODEL = ModelParameters().replace(solver={"variant": "minimal"})
+
+
+def test_fmu_and_reference_give_the_same_fitness():
+    genes = random_genome(np.random.default_rng(7))
+    scenario = get_scenario("paper").with_duration(3.0)
+    a = run_trial(genes, scenario, TrialSettings(model=MODEL, controller="fmu"))
+    b = run_trial(genes, scenario, TrialSettings(model=MODEL, controller="reference"))
+    assert a.status == b.status == "ok"
+    assert a.fitness == pytest.approx(b.fitness, abs=1e-6)
+    np.testing.assert_allclose(a.series["f"], b.series["f"], atol=1e-12)
+
+
+def test_plant_sees_outputs_one_step_late():
+    """The command applied over step n is the controller's output from its state at t_n."""
+    genes = random_genome(np.random.default_rng(3))
+    scenario = get_scenario("paper").with_duration(0.2)
+    co = cosimulate(ReferenceController(), genes, MODEL, scenario.slope, scenario.duration, dt=0.01)
+    ref = ReferenceController()
+    expected = [ref.reset(genes).f]
+    for _ in range(20):
+        expected.append(ref.step(0.0, 0.01).f)
+    # row k+1 is recorded at t_(k+1): the plant ran over step k with expected[k]
+    np.testing.assert_allclose(co.series["f"][1:], expected[:20], atol=0)
+
+
+def test_bad_communication_step():
+    with pytest.raises(ValueError, match="communication step"):
+        cosimulate(ReferenceController(), random_genome(np.random.default_rng(1)), MODEL,
+                   get_scenario("paper").slope, 1.0, dt=0.0)

@@ -1,0 +1,45 @@
+import math
+
+import pytest
+
+from tailwalker.evolve.scenarios import get_scenario
+
+
+def test_paper_scenario():
+    s = get_scenario("paper")
+    assert s.duration == 25.0
+    assert [math.degrees(s.slope(t)) for t in (0, 5, 10, 15, 20, 24.9)] == pytest.approx([0, 2, 4, 6, 8, 8])
+
+
+def test_post_evaluation_scenarios():
+    a, b = get_scenario("scenario-a"), get_scenario("scenario-b")
+    assert a.duration == 35.0 and math.degrees(a.start_slope) == pytest.approx(10)
+    assert math.degrees(a.slope(34.9)) == pytest.approx(-2)
+    assert b.duration == 40.0 and math.degrees(b.start_slope) == pytest.approx(-2)
+    assert math.degrees(b.slope(39.9)) == pytest.approx(12)
+    assert math.degrees(get_scenario("constant:-3.5").slope(7)) == pytest.approx(-3.5)
+
+
+def test_user_profiles(tmp_path):
+    toml = tmp_path / "ramp.toml"
+    toml.write_text('duration = 12\ntimes = [0, 10]\nslopes_deg = [0, 5]\ninterpolation = "linear"\n')
+    s = get_scenario(str(toml))
+    assert s.duration == 12 and math.degrees(s.slope(5)) == pytest.approx(2.5)
+    csv = tmp_path / "steps.csv"
+    csv.write_text("time_s,slope_deg\n0,1\n4,3\n")
+    c = get_scenario(str(csv))
+    assert c.duration == 9 and math.degrees(c.slope(5)) == pytest.approx(3)
+
+
+@pytest.mark.parametrize("spec, word", [("nope", "unknown scenario"), ("constant:x", "constant:<degrees>"),
+                                        ("missing.toml", "does not exist")])
+def test_bad_scenarios(spec, word):
+    with pytest.raises((ValueError, FileNotFoundError), match=word):
+        get_scenario(spec)
+
+
+def test_bad_profile_file(tmp_path):
+    bad = tmp_path / "bad.toml"
+    bad.write_text("duration = 10\ntimes = [0, 0]\nslopes_deg = [0, 1]\n")
+    with pytest.raises(ValueError, match="increasing"):
+        get_scenario(str(bad))
