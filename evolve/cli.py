@@ -1,4 +1,5 @@
-"""``tailwalker trial``: one genome on one scenario, closed loop through the FMU controller."""
+"""``tailwalker trial`` (one genome on one scenario, closed loop through the FMU controller) and
+``tailwalker evolve`` (the paper's GA: parallel, seeded, checkpointed, resumable)."""
 from __future__ import annotations
 
 import argparse
@@ -30,6 +31,52 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--format", choices=("csv", "npz"), default="csv")
     p.add_argument("--out", "-o", type=Path, required=True)
     p.set_defaults(func=main)
+
+    e = sub.add_parser("evolve", help="the paper's genetic algorithm (resumable, parallel)",
+                       description="Evolve the CTRNN's 24 genes with the paper's GA. With no config the paper's "
+                                   "settings: population 20, 5 elites, 70 generations, 25 s on 0-8 degrees.")
+    e.add_argument("--config", type=Path, help="TOML with [evolution], [trial], [ranges], [model.*] tables")
+    e.add_argument("--out", "-o", type=Path, help="run folder to create")
+    e.add_argument("--resume", type=Path, metavar="RUN", help="continue the run in this folder")
+    e.add_argument("--force", action="store_true", help="resume despite a changed config, or overwrite a run")
+    e.add_argument("--generations", type=int)
+    e.add_argument("--population", type=int)
+    e.add_argument("--seed", type=int)
+    e.add_argument("--duration", type=positive, help="trial duration [s] (quick runs)")
+    e.add_argument("--workers", type=int, default=None, help="local worker processes (default: all cores)")
+    e.add_argument("--dask", metavar="ADDRESS", help="run trials on this Dask scheduler")
+    e.add_argument("--dask-local", type=int, metavar="N", help="run trials on a local Dask cluster of N workers")
+    e.add_argument("--no-fmu-export", action="store_true", help="do not export best.fmu at the end")
+    e.set_defaults(func=evolve_main)
+
+
+def evolve_main(args: argparse.Namespace) -> int:
+    import os
+
+    from .config import load_config, with_overrides
+    from .evaluate import make_evaluator
+    from .evolution import config_of_run, evolve
+
+    if (args.out is None) == (args.resume is None):
+        raise ValueError("give either --out RUN (a new run) or --resume RUN (continue one)")
+    if args.resume is not None and args.config is None:
+        cfg = config_of_run(args.resume)
+    else:
+        cfg = load_config(args.config)
+    cfg = with_overrides(cfg, generations=args.generations, population=args.population, seed=args.seed,
+                         duration=args.duration)
+    workers = args.workers if args.workers is not None else (os.cpu_count() or 1)
+    if workers < 1:
+        raise ValueError(f"--workers {workers}: expected at least 1")
+    evaluator = make_evaluator(workers, args.dask, args.dask_local)
+    try:
+        result = evolve(cfg, args.resume or args.out, evaluator, resume=args.resume is not None, force=args.force,
+                        progress=lambda line: print(line, file=sys.stderr, flush=True),
+                        export_best=not args.no_fmu_export)
+    finally:
+        evaluator.close()
+    print(f"best fitness {result.best_fitness:.3f} m; wrote {result.run}")
+    return 0
 
 
 def json_ready(value):

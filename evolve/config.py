@@ -1,0 +1,161 @@
+"""The evolution's configuration: every number of the paper's GA, the trial and the robot, in TOML.
+
+The defaults reproduce the paper (section 4.3): population 20, 5 elites, roulette-wheel selection,
+one-point recombination with probability 0.5 else mutation, 70 generations, fitness eq. 15 on the
+``paper`` scenario (25 s, 0-8 degrees). The paper leaves the mutation operator open; ours adds a
+Gaussian step N(0, ``mutation_sigma``) to ``mutation_genes`` distinct genes chosen at random
+(default one gene, sigma 0.1) and clamps to [0, 1] (see docs/evolution.md).
+
+A config file has the tables ``[evolution]``, ``[trial]``, ``[ranges]`` (output ranges, Table 2) and
+``[model.robot]``, ``[model.contact]``, ... (see docs/model.md); every key is optional.
+"""
+from __future__ import annotations
+
+import dataclasses
+import hashlib
+import json
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from tailwalker.controller.interface import ControllerSettings
+from tailwalker.controller.outputs import OutputRanges
+from tailwalker.model.config import read_toml
+from tailwalker.model.parameters import ModelParameters, from_dict, to_dict
+
+from .scenarios import get_scenario
+from .trial import TrialSettings
+
+
+@dataclass(frozen=True)
+class GAParameters:
+    """The generational GA of paper section 4.3."""
+
+    population: int = 20
+    elites: int = 5
+    generations: int = 70
+    crossover_probability: float = 0.5
+    mutation_genes: int = 1
+    mutation_sigma: float = 0.1
+    seed: int = 1
+
+    def __post_init__(self) -> None:
+        ints = {"population": (2, 10_000), "elites": (0, self.population - 1), "generations": (1, 100_000),
+                "mutation_genes": (1, 24), "seed": (0, 2**63 - 1)}
+        for name, (lo, hi) in ints.items():
+            v = getattr(self, name)
+            if isinstance(v, bool) or not isinstance(v, int) or not lo <= v <= hi:
+                raise ValueError(f"evolution.{name} = {v!r}: expected a whole number in [{lo}, {hi}]")
+        if not 0.0 <= self.crossover_probability <= 1.0:
+            raise ValueError(f"evolution.crossover_probability = {self.crossover_probability!r}: expected a number in [0, 1]")
+        if not (math.isfinite(self.mutation_sigma) and self.mutation_sigma > 0):
+            raise ValueError(f"evolution.mutation_sigma = {self.mutation_sigma!r}: expected a positive number")
+
+
+@dataclass(frozen=True)
+class TrialConfig:
+    """Which trial every genome is scored on."""
+
+    scenario: str = "paper"
+    duration: float | None = None      #: override the scenario's duration [s]
+    controller: str = "fmu"
+    fmi_version: int = 2
+    communication_step: float = 0.01
+    internal_step: float = 1e-3
+    integrator: str = "rk4"
+
+
+def evolution_model() -> ModelParameters:
+    """The robot for evolution: the ``minimal`` joint variant, which tests/test_simulation.py shows
+    to move like the redundant reference (0.1 mm over 2 s, gait statistics within 5 %) at about
+    2.5 times its speed. ``[model.solver] variant = "redundant"`` selects the reference."""
+    return ModelParameters().replace(solver={"variant": "minimal"})
+
+
+@dataclass(frozen=True)
+class EvolutionConfig:
+    ga: GAParameters = field(default_factory=GAParameters)
+    trial: TrialConfig = field(default_factory=TrialConfig)
+    ranges: OutputRanges = field(default_factory=OutputRanges)
+    model: ModelParameters = field(default_factory=evolution_model)
+
+    def scenario(self):
+        s = get_scenario(self.trial.scenario)
+        return s.with_duration(self.trial.duration) if self.trial.duration else s
+
+    def trial_settings(self) -> TrialSettings:
+        from tailwalker.controller.network import Integrator
+
+        integrators = {i.name.lower(): i for i in Integrator}
+        if self.trial.integrator not in integrators:
+            raise ValueError(f"trial.integrator = {self.trial.integrator!r}: expected one of {', '.join(integrators)}")
+        cs = ControllerSettings(integrator=integrators[self.trial.integrator], internal_step=self.trial.internal_step,
+                                ranges=self.ranges)
+        return TrialSettings(model=self.model, controller=self.trial.controller, fmi_version=self.trial.fmi_version,
+                             controller_settings=cs, communication_step=self.trial.communication_step)
+
+    def to_dict(self) -> dict[str, Any]:
+        return {"evolution": dataclasses.asdict(self.ga), "trial": dataclasses.asdict(self.trial),
+                "ranges": {k: list(v) for k, v in dataclasses.asdict(self.ranges).items()},
+                "model": to_dict(self.model)}
+
+    def digest(self) -> str:
+        """Hash of everything that changes results (all of the config)."""
+        return hashlib.sha256(json.dumps(self.to_dict(), sort_keys=True).encode()).hexdigest()[:16]
+
+    def validate(self) -> "EvolutionConfig":
+        """Build the scenario and trial settings once, so a bad value fails before any trial."""
+        self.scenario()
+        self.trial_settings()
+        return self
+
+
+def _table(cls, data: dict[str, Any], section: str):
+    if not isinstance(data, dict):
+        raise ValueError(f"[{section}]: expected a table, got {data!r}")
+    known = {f.name: f for f in dataclasses.fields(cls)}
+    unknown = sorted(set(data) - set(known))
+    if unknown:
+        raise ValueError(f"[{section}] has unknown key(s) {', '.join(unknown)}; expected some of {', '.join(known)}")
+    values = {}
+    for k, v in data.items():
+        default = getattr(cls(), k) if section != "ranges" else None
+        if isinstance(default, float) and isinstance(v, int) and not isinstance(v, bool):
+            v = float(v)
+        if section == "ranges":
+            if not (isinstance(v, list) and len(v) == 2 and all(isinstance(x, (int, float)) for x in v)):
+                raise ValueError(f"ranges.{k} = {v!r}: expected [low, high]")
+            v = (float(v[0]), float(v[1]))
+        elif default is not None and not isinstance(v, type(default)):
+            raise ValueError(f"{section}.{k} = {v!r}: expected a {type(default).__name__}")
+        values[k] = v
+    return cls(**values)
+
+
+def from_mapping(data: dict[str, Any]) -> EvolutionConfig:
+    """Validated config from a nested dict (a parsed TOML file or a checkpoint's copy)."""
+    data = dict(data)
+    unknown = sorted(set(data) - {"evolution", "trial", "ranges", "model"})
+    if unknown:
+        raise ValueError(f"unknown config table(s) {', '.join(unknown)}; expected evolution, trial, ranges, model")
+    cfg = EvolutionConfig(ga=_table(GAParameters, data.get("evolution", {}), "evolution"),
+                          trial=_table(TrialConfig, data.get("trial", {}), "trial"),
+                          ranges=_table(OutputRanges, data.get("ranges", {}), "ranges"),
+                          model=from_dict(to_dict(evolution_model()), overrides=data.get("model", {})))
+    return cfg.validate()
+
+
+def load_config(path: Path | None) -> EvolutionConfig:
+    """The paper's defaults, or a TOML file on top of them."""
+    return from_mapping(read_toml(path) if path is not None else {})
+
+
+def with_overrides(cfg: EvolutionConfig, **kw: Any) -> EvolutionConfig:
+    """Command-line overrides: generations, population, seed (GA) and duration (trial)."""
+    ga = {k: v for k, v in kw.items() if k in ("generations", "population", "seed") and v is not None}
+    trial = {k: v for k, v in kw.items() if k in ("duration",) and v is not None}
+    if ga.get("population") is not None and cfg.ga.elites >= ga["population"]:
+        ga["elites"] = max(ga["population"] // 4, 1) if ga["population"] > 1 else 0
+    new = dataclasses.replace(cfg, ga=dataclasses.replace(cfg.ga, **ga), trial=dataclasses.replace(cfg.trial, **trial))
+    return new.validate()

@@ -1,0 +1,130 @@
+"""Scoring genomes in parallel: any ``concurrent.futures``-style executor, or Dask.
+
+:func:`score` is the unit of work sent to workers: a pure function of (genes, scenario, settings)
+that never raises; a trial that fails for any reason scores 0 with status ``error`` and its message.
+:class:`PoolEvaluator` runs a list of genomes on a local process pool (spawned workers, each keeping
+one FMU instance) and, should a worker die, starts a new pool and runs the lost trials again.
+:class:`DaskEvaluator` does the same on a Dask cluster (``dask.distributed``, the ``dask`` extra),
+with Dask's retries for lost workers. Results come back in input order, so the GA's outcome does not
+depend on which worker ran what.
+"""
+from __future__ import annotations
+
+import concurrent.futures as cf
+import multiprocessing
+import traceback
+from dataclasses import dataclass
+from typing import Protocol, Sequence
+
+from .scenarios import Scenario
+from .trial import TrialSettings, run_trial
+
+
+@dataclass(frozen=True)
+class Score:
+    fitness: float
+    status: str        #: ok, fell, solver-failed, or error (the trial itself raised)
+    message: str = ""
+
+
+def score(genes: Sequence[float], scenario: Scenario, settings: TrialSettings) -> Score:
+    """One trial's fitness; never raises."""
+    try:
+        r = run_trial(genes, scenario, settings, keep_series=False)
+        return Score(r.fitness, r.status, r.message)
+    except Exception as exc:  # a failed trial is scored 0 and logged, the run goes on
+        last = traceback.format_exception_only(type(exc), exc)[-1].strip()
+        return Score(0.0, "error", last)
+
+
+class Evaluator(Protocol):
+    def evaluate(self, genomes: Sequence[Sequence[float]], scenario: Scenario,
+                 settings: TrialSettings) -> list[Score]: ...
+
+    def close(self) -> None: ...
+
+
+class SerialEvaluator:
+    """In this process, one trial after another (1 worker)."""
+
+    def evaluate(self, genomes, scenario, settings) -> list[Score]:
+        return [score(g, scenario, settings) for g in genomes]
+
+    def close(self) -> None:
+        pass
+
+
+class PoolEvaluator:
+    """A local process pool with ``workers`` spawned processes."""
+
+    def __init__(self, workers: int, max_restarts: int = 3, function=None) -> None:
+        if workers < 1:
+            raise ValueError(f"workers = {workers}: expected at least 1")
+        self.workers = workers
+        self.function = function or score  #: the unit of work (tests put a dying one here)
+        self.max_restarts = max_restarts
+        self._pool: cf.ProcessPoolExecutor | None = None
+
+    def _executor(self) -> cf.ProcessPoolExecutor:
+        if self._pool is None:
+            self._pool = cf.ProcessPoolExecutor(self.workers, mp_context=multiprocessing.get_context("spawn"))
+        return self._pool
+
+    def evaluate(self, genomes, scenario, settings) -> list[Score]:
+        results: dict[int, Score] = {}
+        for attempt in range(self.max_restarts + 1):
+            pending = [i for i in range(len(genomes)) if i not in results]
+            if not pending:
+                break
+            pool = self._executor()
+            futures = {pool.submit(self.function, list(genomes[i]), scenario, settings): i for i in pending}
+            try:
+                for fut in cf.as_completed(futures):
+                    results[futures[fut]] = fut.result()
+            except cf.process.BrokenProcessPool:
+                # a worker died (killed, out of memory): new pool, rerun what was lost
+                self._pool.shutdown(wait=False, cancel_futures=True)
+                self._pool = None
+        for i in range(len(genomes)):
+            results.setdefault(i, Score(0.0, "error", "worker died repeatedly while running this trial"))
+        return [results[i] for i in range(len(genomes))]
+
+    def close(self) -> None:
+        if self._pool is not None:
+            self._pool.shutdown()
+            self._pool = None
+
+
+class DaskEvaluator:
+    """Trials on a Dask cluster: ``address`` of a running scheduler, or a local cluster of ``local`` workers."""
+
+    def __init__(self, address: str | None = None, local: int | None = None, retries: int = 3) -> None:
+        try:
+            from dask.distributed import Client, LocalCluster
+        except ImportError:
+            raise ValueError("Dask is not installed: pip install 'tailwalker[dask]'") from None
+        self._cluster = None
+        if address:
+            self.client = Client(address)
+        else:
+            self._cluster = LocalCluster(n_workers=local or 1, threads_per_worker=1, processes=True,
+                                         dashboard_address=None)
+            self.client = Client(self._cluster)
+        self.retries = retries
+
+    def evaluate(self, genomes, scenario, settings) -> list[Score]:
+        futures = self.client.map(score, [list(g) for g in genomes], scenario=scenario, settings=settings,
+                                  pure=False, retries=self.retries)
+        return list(self.client.gather(futures))
+
+    def close(self) -> None:
+        self.client.close()
+        if self._cluster is not None:
+            self._cluster.close()
+
+
+def make_evaluator(workers: int = 1, dask: str | None = None, dask_local: int | None = None) -> Evaluator:
+    """Serial for 1 worker, a process pool for more, Dask when asked."""
+    if dask or dask_local:
+        return DaskEvaluator(address=dask, local=dask_local)
+    return SerialEvaluator() if workers == 1 else PoolEvaluator(workers)

@@ -1,0 +1,146 @@
+"""An evolution run: the GA loop with evaluation, checkpoints, progress and the run folder's files.
+
+Run folder contents (README: output files): ``checkpoint.json`` (after every generation),
+``generations.csv`` (best, mean and worst fitness and the best genome per generation),
+``fitness.png`` (paper Fig. 10), ``failures.jsonl`` (trials that did not end ``ok``, with genome),
+``config.json``; at the end ``best.json`` (genome, decoded network, fitness) and ``best.fmu``
+(the controller exported for the best genome).
+
+Generation 0 is the random initial population; ``generations`` counts every evaluated population,
+so the paper's 70 generations are 0..69. Elites are not re-evaluated: a trial is a pure function of
+its genome, so their fitness is already known.
+"""
+from __future__ import annotations
+
+import csv
+import dataclasses
+import json
+import time
+from pathlib import Path
+from typing import Callable
+
+import numpy as np
+
+from tailwalker.controller.genome import GENES, decode
+
+from . import checkpoint as ckpt
+from .config import EvolutionConfig, from_mapping
+from .evaluate import Evaluator, Score
+from .figures import fitness_figure
+from .ga import initial_population, next_generation, ranking
+
+
+@dataclasses.dataclass(frozen=True)
+class EvolutionResult:
+    best_genes: list[float]
+    best_fitness: float
+    history: list[dict]
+    run: Path
+
+
+def _stats(generation: int, population: np.ndarray, fitness: np.ndarray, status: list[str], trials: int) -> dict:
+    order = ranking(fitness)
+    b = int(order[0])
+    return {"generation": generation, "best": float(fitness[b]), "mean": float(np.mean(fitness)),
+            "worst": float(np.min(fitness)), "ok": sum(s == "ok" for s in status), "trials": trials,
+            "best_genes": [float(x) for x in population[b]]}
+
+
+def _write_tables(run: Path, history: list[dict]) -> None:
+    with open(run / "generations.csv", "w", newline="") as fh:
+        w = csv.writer(fh)
+        w.writerow(["generation", "best_m", "mean_m", "worst_m", "ok_trials", "evaluated_trials"]
+                   + [f"best_{g.name}" for g in GENES])
+        for h in history:
+            w.writerow([h["generation"], f"{h['best']:.6f}", f"{h['mean']:.6f}", f"{h['worst']:.6f}", h["ok"],
+                        h["trials"]] + [f"{x:.9f}" for x in h["best_genes"]])
+    fitness_figure([h["generation"] for h in history], [h["best"] for h in history],
+                   [h["mean"] for h in history], run / "fitness.png")
+
+
+def _log_failures(run: Path, generation: int, genomes: np.ndarray, scores: list[Score]) -> None:
+    bad = [(g, s) for g, s in zip(genomes, scores) if s.status != "ok"]
+    if bad:
+        with open(run / "failures.jsonl", "a") as fh:
+            for g, s in bad:
+                fh.write(json.dumps({"generation": generation, "status": s.status, "message": s.message,
+                                     "fitness": s.fitness, "genes": [float(x) for x in g]}) + "\n")
+
+
+def evolve(cfg: EvolutionConfig, run: Path, evaluator: Evaluator, resume: bool = False, force: bool = False,
+           progress: Callable[[str], None] = print, export_best: bool = True) -> EvolutionResult:
+    """Run (or continue) an evolution in folder ``run``."""
+    run = Path(run)
+    scenario, settings = cfg.scenario(), cfg.trial_settings()
+    if resume:
+        cp = ckpt.load(run)
+        if cp.config_digest != cfg.digest():
+            changed = ckpt.differences(cp.config, cfg.to_dict())
+            if not force:
+                raise ValueError(f"{run} was started with another config ({'; '.join(changed[:6])}); "
+                                 f"use --force to continue anyway")
+            progress(f"resuming with a changed config: {'; '.join(changed)}")
+        rng = np.random.default_rng()
+        rng.bit_generator.state = cp.rng_state
+        population, fitness, status = np.array(cp.population), np.array(cp.fitness), list(cp.status)
+        generation, history = cp.generation, cp.history
+        progress(f"resuming {run} after generation {generation}")
+    else:
+        run.mkdir(parents=True, exist_ok=True)
+        if (run / ckpt.CHECKPOINT).exists() and not force:
+            raise ValueError(f"{run} already holds a run: use --resume {run}, or another --out")
+        (run / "failures.jsonl").unlink(missing_ok=True)
+        rng = np.random.default_rng(cfg.ga.seed)
+        population = initial_population(cfg.ga, rng)
+        generation, history = -1, []
+    (run / "config.json").write_text(json.dumps(cfg.to_dict(), indent=1) + "\n")
+    version = ckpt.code_version()
+    total = cfg.ga.generations
+    session_trials, t_start = 0, time.perf_counter()
+
+    while generation + 1 < total:
+        generation += 1
+        if generation == 0:
+            todo, origin = population, np.full(len(population), -1)
+            fitness, status = np.zeros(len(population)), [""] * len(population)
+        else:
+            population, origin = next_generation(population, fitness, cfg.ga, rng)
+            fitness = np.array([fitness[o] if o >= 0 else 0.0 for o in origin])
+            status = [status[o] if o >= 0 else "" for o in origin]
+        new = np.flatnonzero(origin < 0)
+        scores = evaluator.evaluate([population[i] for i in new], scenario, settings)
+        for i, s in zip(new, scores):
+            fitness[i], status[i] = s.fitness, s.status
+        _log_failures(run, generation, population[new], scores)
+        session_trials += len(new)
+        history.append(_stats(generation, population, fitness, status, len(new)))
+        ckpt.save(run, ckpt.Checkpoint(generation=generation, population=population.tolist(),
+                                       fitness=fitness.tolist(), status=status, rng_state=rng.bit_generator.state,
+                                       config=cfg.to_dict(), config_digest=cfg.digest(), history=history,
+                                       code_version=version))
+        _write_tables(run, history)
+        elapsed = time.perf_counter() - t_start
+        rate = session_trials / elapsed * 60 if elapsed > 0 else float("nan")
+        left = (total - generation - 1) * (cfg.ga.population - cfg.ga.elites) / rate if rate > 0 else float("nan")
+        h = history[-1]
+        progress(f"generation {generation + 1}/{total}: best {h['best']:.3f} m, mean {h['mean']:.3f} m, "
+                 f"{h['ok']}/{len(population)} ok, {rate:.1f} trials/min, about {left:.1f} min left")
+
+    best = int(ranking(fitness)[0])
+    genes = [float(x) for x in population[best]]
+    net = decode(genes)
+    network = {f.name: np.asarray(getattr(net, f.name)).tolist() for f in dataclasses.fields(net)}
+    (run / "best.json").write_text(json.dumps({"genes": genes, "fitness_m": float(fitness[best]),
+                                               "status": status[best], "generation": generation,
+                                               "network": network, "scenario": scenario.describe(),
+                                               "seed": cfg.ga.seed, "code_version": version}, indent=1) + "\n")
+    if export_best:
+        from tailwalker.fmu.export import export_fmu
+
+        export_fmu(run / "best.fmu", cfg.trial.fmi_version, genes, settings.controller_settings)
+    return EvolutionResult(genes, float(fitness[best]), history, run)
+
+
+def config_of_run(run: Path) -> EvolutionConfig:
+    """The config a run was started with (from its checkpoint)."""
+    return from_mapping(ckpt.load(Path(run)).config)

@@ -1,0 +1,68 @@
+"""The generational genetic algorithm of paper section 4.3, as pure functions of a seeded generator.
+
+One generation: the ``elites`` best genomes pass unchanged; each of the others is produced from a
+roulette-wheel (fitness-proportional) parent: with probability ``crossover_probability`` it is
+recombined with a second roulette-wheel parent at one random cut point, otherwise it is mutated.
+Genes are clamped to [0, 1]. Draws happen in a fixed order, so one seed gives one evolution.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from tailwalker.controller.genome import GENE_COUNT
+
+from .config import GAParameters
+
+Population = np.ndarray  #: shape (population, 24), values in [0, 1]
+
+
+def initial_population(ga: GAParameters, rng: np.random.Generator) -> Population:
+    """Uniform random genomes in [0, 1] (paper: continuous uniform distribution)."""
+    return rng.uniform(0.0, 1.0, size=(ga.population, GENE_COUNT))
+
+
+def ranking(fitness: np.ndarray) -> np.ndarray:
+    """Indices from best to worst; ties keep the earlier genome first (stable)."""
+    return np.argsort(-np.asarray(fitness, dtype=float), kind="stable")
+
+
+def roulette(fitness: np.ndarray, rng: np.random.Generator) -> int:
+    """Index drawn with probability proportional to fitness (negative counts as 0; all zero: uniform)."""
+    w = np.clip(np.nan_to_num(np.asarray(fitness, dtype=float), nan=0.0), 0.0, None)
+    total = w.sum()
+    if total <= 0:
+        return int(rng.integers(len(w)))
+    return int(min(np.searchsorted(np.cumsum(w) / total, rng.uniform(0.0, 1.0), side="right"), len(w) - 1))
+
+
+def crossover(a: np.ndarray, b: np.ndarray, rng: np.random.Generator) -> np.ndarray:
+    """One-point recombination: genes before a random cut (1..23) from ``a``, the rest from ``b``."""
+    cut = int(rng.integers(1, len(a)))
+    return np.concatenate([a[:cut], b[cut:]])
+
+
+def mutate(a: np.ndarray, ga: GAParameters, rng: np.random.Generator) -> np.ndarray:
+    """Gaussian step on ``mutation_genes`` distinct random genes, clamped to [0, 1]."""
+    child = a.copy()
+    idx = rng.choice(len(a), size=ga.mutation_genes, replace=False)
+    child[idx] = np.clip(child[idx] + rng.normal(0.0, ga.mutation_sigma, size=len(idx)), 0.0, 1.0)
+    return child
+
+
+def next_generation(population: Population, fitness: np.ndarray, ga: GAParameters,
+                    rng: np.random.Generator) -> tuple[Population, np.ndarray]:
+    """The next population and, for each member, the index of the old member it copies (elites)
+    or -1 (new genomes, to be evaluated)."""
+    order = ranking(fitness)
+    elites = order[: ga.elites]
+    children = [population[i].copy() for i in elites]
+    origin = list(elites)
+    while len(children) < ga.population:
+        parent = population[roulette(fitness, rng)]
+        if rng.uniform() < ga.crossover_probability:
+            child = crossover(parent, population[roulette(fitness, rng)], rng)
+        else:
+            child = mutate(parent, ga, rng)
+        children.append(np.clip(child, 0.0, 1.0))
+        origin.append(-1)
+    return np.array(children), np.array(origin)

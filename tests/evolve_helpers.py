@@ -1,0 +1,16 @@
+"""Work functions for the evolution tests that must be importable by spawned worker processes."""
+import os
+from pathlib import Path
+
+from tailwalker.evolve.evaluate import score
+
+MARKER_ENV = "TAILWALKER_TEST_DIE_ONCE"
+
+
+def die_once(genes, scenario, settings):
+    """Kill this worker process the first time it is called (marker file), then score normally."""
+    marker = Path(os.environ[MARKER_ENV])
+    if not marker.exists():
+        marker.write_text("died")
+        os._exit(1)
+    return score(genes, scenario, settings)

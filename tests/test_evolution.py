@@ -1,0 +1,135 @@
+"""Evolution runs: one seed, one result (serial, pool, Dask, resumed, killed and resumed); bad
+trials and dead workers do not stop a run; a changed config is refused on resume."""
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+
+import numpy as np
+import pytest
+
+from tailwalker.evolve import evaluate as ev
+from tailwalker.evolve.config import load_config, with_overrides
+from tailwalker.evolve.evaluate import PoolEvaluator, SerialEvaluator
+from tailwalker.evolve.evolution import evolve
+
+import evolve_helpers
+
+
+def tiny(generations=3, seed=5):
+    """A few short trials: population 4 (1 elite), 0.3 s each."""
+    return with_overrides(load_config(None), generations=generations, population=4, seed=seed, duration=0.3)
+
+
+def outcome(run):
+    cp = json.loads((run / "checkpoint.json").read_text())
+    return cp["population"], cp["fitness"], [h["best"] for h in cp["history"]]
+
+
+@pytest.fixture(scope="module")
+def serial_run(tmp_path_factory):
+    run = tmp_path_factory.mktemp("serial")
+    evolve(tiny(), run, SerialEvaluator(), progress=lambda s: None)
+    return run
+
+
+def test_run_folder_contents(serial_run):
+    for name in ("checkpoint.json", "generations.csv", "fitness.png", "best.json", "best.fmu", "config.json"):
+        assert (serial_run / name).stat().st_size > 0
+    best = json.loads((serial_run / "best.json").read_text())
+    assert len(best["genes"]) == 24 and "network" in best and best["fitness_m"] >= 0
+    rows = (serial_run / "generations.csv").read_text().splitlines()
+    assert len(rows) == 1 + 3 and rows[0].startswith("generation,best_m,mean_m,worst_m")
+    # elites are kept, so the best fitness never drops
+    best_per_gen = [float(r.split(",")[1]) for r in rows[1:]]
+    assert best_per_gen == sorted(best_per_gen)
+
+
+def test_process_pool_equals_serial(serial_run, tmp_path):
+    pool = PoolEvaluator(2)
+    try:
+        evolve(tiny(), tmp_path, pool, progress=lambda s: None, export_best=False)
+    finally:
+        pool.close()
+    assert outcome(tmp_path) == outcome(serial_run)
+
+
+def test_dask_equals_serial(serial_run, tmp_path):
+    pytest.importorskip("dask.distributed")
+    dask = ev.DaskEvaluator(local=2)
+    try:
+        evolve(tiny(), tmp_path, dask, progress=lambda s: None, export_best=False)
+    finally:
+        dask.close()
+    assert outcome(tmp_path) == outcome(serial_run)
+
+
+def test_resumed_equals_uninterrupted(serial_run, tmp_path):
+    evolve(tiny(generations=2), tmp_path, SerialEvaluator(), progress=lambda s: None, export_best=False)
+    # the generation count is not part of the result: resume the same run for one more
+    with pytest.raises(ValueError, match="generations"):
+        evolve(tiny(generations=3), tmp_path, SerialEvaluator(), resume=True, progress=lambda s: None)
+    evolve(tiny(generations=3), tmp_path, SerialEvaluator(), resume=True, force=True, progress=lambda s: None,
+           export_best=False)
+    assert outcome(tmp_path) == outcome(serial_run)
+
+
+def test_changed_config_is_refused(serial_run, tmp_path):
+    with pytest.raises(ValueError, match="seed"):
+        evolve(tiny(seed=6), serial_run, SerialEvaluator(), resume=True, progress=lambda s: None)
+
+
+def test_killed_and_resumed_equals_uninterrupted(tmp_path):
+    """kill -9 in the middle of a run, then --resume: the same result as a run never stopped."""
+    cfg = tmp_path / "c.toml"
+    cfg.write_text('[evolution]\npopulation = 4\nelites = 1\ngenerations = 5\nseed = 8\n'
+                   '[trial]\nduration = 0.3\n')
+    cmd = [sys.executable, "-m", "tailwalker.studies.cli", "evolve", "--config", str(cfg), "--workers", "1",
+           "--no-fmu-export"]
+    whole, cut = tmp_path / "whole", tmp_path / "cut"
+    subprocess.run(cmd + ["--out", str(whole)], check=True, capture_output=True)
+    proc = subprocess.Popen(cmd + ["--out", str(cut)], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    deadline = time.time() + 120
+    while time.time() < deadline:
+        cp = cut / "checkpoint.json"
+        if cp.exists() and json.loads(cp.read_text())["generation"] >= 1:
+            break
+        time.sleep(0.05)
+    proc.send_signal(signal.SIGKILL)
+    proc.wait()
+    done = json.loads((cut / "checkpoint.json").read_text())["generation"]
+    assert done < 4, "the run finished before it could be killed: make it longer"
+    subprocess.run([sys.executable, "-m", "tailwalker.studies.cli", "evolve", "--resume", str(cut), "--workers", "1",
+                    "--no-fmu-export"], check=True, capture_output=True)
+    assert outcome(cut) == outcome(whole)
+
+
+def test_a_failing_trial_scores_zero_and_is_logged(tmp_path, monkeypatch):
+    calls = {"n": 0}
+    real = ev.run_trial
+
+    def flaky(genes, scenario, settings, keep_series=True):
+        calls["n"] += 1
+        if calls["n"] == 2:
+            raise RuntimeError("simulated crash in a trial")
+        return real(genes, scenario, settings, keep_series)
+
+    monkeypatch.setattr(ev, "run_trial", flaky)
+    evolve(tiny(generations=1), tmp_path, SerialEvaluator(), progress=lambda s: None, export_best=False)
+    cp = json.loads((tmp_path / "checkpoint.json").read_text())
+    assert cp["fitness"][1] == 0.0 and cp["status"][1] == "error"
+    failure = json.loads((tmp_path / "failures.jsonl").read_text().splitlines()[0])
+    assert "simulated crash" in failure["message"] and len(failure["genes"]) == 24
+
+
+def test_a_dead_worker_has_its_trials_run_again(tmp_path, monkeypatch, serial_run):
+    monkeypatch.setenv(evolve_helpers.MARKER_ENV, str(tmp_path / "marker"))
+    pool = PoolEvaluator(2, function=evolve_helpers.die_once)
+    try:
+        evolve(tiny(), tmp_path / "run", pool, progress=lambda s: None, export_best=False)
+    finally:
+        pool.close()
+    assert (tmp_path / "marker").exists()
+    assert outcome(tmp_path / "run") == outcome(serial_run)
