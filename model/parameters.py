@@ -207,3 +207,7 @@ def parameter_table(params: ModelParameters | None = None) -> str:
                         if isinstance(value, float) else
                         f"| `{gname}.{name}` | {value} | {f.metadata['unit']} | {f.metadata['source']} |")
     return "\n".join(rows)
+
+
+if __name__ == "__main__":  # pragma: no cover - regenerates the table in docs/model.md
+    print(parameter_table())

@@ -19,6 +19,7 @@ SUBCOMMAND_MODULES: tuple[str, ...] = (
     "tailwalker.model.cli",
     "tailwalker.fmu.cli",
     "tailwalker.evolve.cli",
+    "tailwalker.studies.study_cli",
 )
 
 

@@ -1,0 +1,81 @@
+"""Running a study's many independent simulations: in parallel, with progress, resumable.
+
+A :class:`Job` is a key and a call of a top-level (picklable) function. :func:`run_jobs` runs the
+jobs whose key is not yet in ``DIR/results.jsonl`` on a process pool (or serially for 1 worker),
+appends each result as it arrives, and returns all results in job order. Rerunning a study on an
+existing folder therefore redoes nothing that finished; an interrupted study loses only the jobs
+that were running.
+"""
+from __future__ import annotations
+
+import concurrent.futures as cf
+import json
+import multiprocessing
+import sys
+import time
+import traceback
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Callable
+
+RESULTS = "results.jsonl"
+
+
+@dataclass(frozen=True)
+class Job:
+    key: str
+    function: Callable[..., dict[str, Any]]
+    kwargs: dict[str, Any] = field(default_factory=dict)
+
+
+def _call(job: Job) -> dict[str, Any]:
+    try:
+        return {"key": job.key, **job.function(**job.kwargs)}
+    except Exception as exc:  # one broken job is a recorded result, not a crashed study
+        return {"key": job.key, "status": "error",
+                "message": traceback.format_exception_only(type(exc), exc)[-1].strip()}
+
+
+def load_results(out: Path) -> dict[str, dict[str, Any]]:
+    path = Path(out) / RESULTS
+    done: dict[str, dict[str, Any]] = {}
+    if path.is_file():
+        for line in path.read_text().splitlines():
+            if line.strip():
+                try:
+                    row = json.loads(line)
+                except json.JSONDecodeError:
+                    continue  # a line cut short by an interruption: that job runs again
+                done[row["key"]] = row
+    return done
+
+
+def run_jobs(jobs: list[Job], out: Path, workers: int = 1, label: str = "study",
+             progress: Callable[[str], None] | None = None) -> list[dict[str, Any]]:
+    """Results of ``jobs`` in order, running only those not already in ``out/results.jsonl``."""
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    say = progress or (lambda s: print(s, file=sys.stderr, flush=True))
+    done = load_results(out)
+    todo = [j for j in jobs if j.key not in done]
+    if len(jobs) - len(todo):
+        say(f"{label}: {len(jobs) - len(todo)} of {len(jobs)} results already in {out / RESULTS}")
+    start = time.perf_counter()
+    with open(out / RESULTS, "a") as fh:
+        def record(row: dict[str, Any], n: int) -> None:
+            done[row["key"]] = row
+            fh.write(json.dumps(row) + "\n")
+            fh.flush()
+            rate = n / (time.perf_counter() - start)
+            say(f"{label}: {n}/{len(todo)} done ({row['key']}: {row.get('status', '?')}), "
+                f"about {(len(todo) - n) / rate / 60:.1f} min left")
+
+        if workers <= 1 or len(todo) <= 1:
+            for n, job in enumerate(todo, 1):
+                record(_call(job), n)
+        else:
+            with cf.ProcessPoolExecutor(workers, mp_context=multiprocessing.get_context("spawn")) as pool:
+                futures = [pool.submit(_call, job) for job in todo]
+                for n, fut in enumerate(cf.as_completed(futures), 1):
+                    record(fut.result(), n)
+    return [done[j.key] for j in jobs]
