@@ -64,14 +64,14 @@ def worker_controller(kind: ControllerKind, fmi_version: int, settings: Controll
 
 
 def run_trial(genes: Sequence[float], scenario: Scenario, settings: TrialSettings | None = None,
-              keep_series: bool = True) -> TrialResult:
+              keep_series: bool = True, poses: bool = False) -> TrialResult:
     """Simulate one genome on one scenario. Bad genes raise GenomeError before any simulation;
     a fall or a solver failure is a result (status), scored with the distance reached."""
     settings = settings or TrialSettings()
     genes = check_genome(genes)
     controller = worker_controller(settings.controller, settings.fmi_version, settings.controller_settings)
     co = cosimulate(controller, genes, settings.model, scenario.slope, scenario.duration,
-                    dt=settings.communication_step)
+                    dt=settings.communication_step, poses=poses)
     gait = summarize(co.series)
     summary = {**gait, "fitness_m": gait["distance_m"], "status": co.status, "message": co.message,
                "simulated_time_s": co.simulated_time, "wall_time_s": co.wall_time,

@@ -51,14 +51,14 @@ class CosimulationResult:
 
 def cosimulate(controller: Controller, genes: Sequence[float], params: ModelParameters,
                slope: SlopeProfile, duration: float, dt: float = 0.01,
-               record_every: int = 1) -> CosimulationResult:
+               record_every: int = 1, poses: bool = False) -> CosimulationResult:
     """Run one closed-loop trial; a fall or a solver failure ends it early, never raises."""
     if not dt > 0:
         raise ValueError(f"communication step {dt!r}: expected a positive number of seconds")
     wall0 = time.perf_counter()
     out = controller.reset(genes)
     sim = BipedSimulation(params, command(out), slope=slope(0.0))
-    rec = Recorder()
+    rec = Recorder(poses=poses)
 
     def network() -> dict[str, float]:
         y, d, o = controller.y, controller.delta, controller.out

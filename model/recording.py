@@ -25,8 +25,9 @@ CONTACT_HEIGHT = 5e-4
 class Recorder:
     """Collects samples of a :class:`~.simulation.BipedSimulation` into columns."""
 
-    def __init__(self) -> None:
+    def __init__(self, poses: bool = False) -> None:
         self.columns: dict[str, list[float]] = {}
+        self.poses = poses  #: also record every body's position and rotation matrix (animations)
         self._energy = 0.0
         self._last_power: float | None = None
         self._last_time: float | None = None
@@ -64,6 +65,13 @@ class Recorder:
         row.update(f=c.frequency, K=c.stiffness, theta0=c.theta0, b=c.damping)
         if extra:
             row.update(extra)
+        if self.poses:
+            for k, n in enumerate(names):
+                R = sim.body_rotation(n).ravel()
+                for j in range(3):
+                    row[f"pose_{n}_p{j}"] = pos[k, j]
+                for j in range(9):
+                    row[f"pose_{n}_R{j}"] = R[j]
         columns = self.columns
         for key, value in row.items():
             columns.setdefault(key, []).append(float(value))

@@ -1,0 +1,55 @@
+"""Where a study's controller and trial settings come from: an evolution run folder or a genome file.
+
+``--run RUN`` takes the run's best genome (``best.json``, else the best of its last checkpoint) and
+the exact trial settings the run was evolved with; ``--genome FILE`` takes a genome file and the
+default evolution settings (optionally a ``--config``). Both are checked before any simulation.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+from dataclasses import dataclass
+from pathlib import Path
+
+from tailwalker.controller.genome import check_genome, load_genome
+from tailwalker.evolve.config import EvolutionConfig, load_config
+from tailwalker.evolve.evolution import config_of_run
+from tailwalker.evolve.trial import TrialSettings
+
+
+@dataclass(frozen=True)
+class ControllerSource:
+    genes: tuple[float, ...]
+    config: EvolutionConfig
+    origin: str
+
+    @property
+    def settings(self) -> TrialSettings:
+        return self.config.trial_settings()
+
+
+def add_arguments(p: argparse.ArgumentParser) -> None:
+    g = p.add_mutually_exclusive_group(required=True)
+    g.add_argument("--run", type=Path, help="evolution run folder: its best genome and its settings")
+    g.add_argument("--genome", type=Path, help='genome file {"genes": [24 numbers in [0, 1]]}')
+    p.add_argument("--config", type=Path, help="with --genome: evolution config (TOML) for the trial settings")
+
+
+def best_of_run(run: Path) -> tuple[float, ...]:
+    best = run / "best.json"
+    if best.is_file():
+        return load_genome(best)
+    cp = run / "checkpoint.json"
+    if not cp.is_file():
+        raise FileNotFoundError(f"{run} holds neither best.json nor checkpoint.json: is it an evolution run?")
+    data = json.loads(cp.read_text())
+    i = max(range(len(data["fitness"])), key=lambda k: data["fitness"][k])
+    return check_genome(data["population"][i])
+
+
+def from_args(args: argparse.Namespace) -> ControllerSource:
+    if args.run is not None:
+        if not args.run.is_dir():
+            raise FileNotFoundError(f"run folder {args.run} does not exist")
+        return ControllerSource(best_of_run(args.run), config_of_run(args.run), str(args.run))
+    return ControllerSource(load_genome(args.genome), load_config(args.config), str(args.genome))

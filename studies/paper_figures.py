@@ -1,0 +1,129 @@
+"""The paper's result figures that need more than one signal: Fig. 14 (body velocity and step
+length), 15 (distance, velocity and acceleration per slope), 16 (tail power and energy), 17 (ankle
+limit cycles per slope) and 18 (trials on changing slopes). Figs. 10-13 are in evolve/figures.py."""
+from __future__ import annotations
+
+import math
+from pathlib import Path
+from typing import Any
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+from tailwalker.model.gait import steps  # noqa: E402
+
+
+def _save(fig, path: Path, title: str) -> None:
+    fig.suptitle(title, fontsize=10)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def smoothed(t: np.ndarray, v: np.ndarray, window: float) -> np.ndarray:
+    """Moving average over ``window`` seconds (one stride removes the gait's oscillation)."""
+    if t.size < 2:
+        return v
+    n = max(1, int(round(window / (t[1] - t[0]))))
+    kernel = np.ones(n) / n
+    return np.convolve(v, kernel, mode="same")
+
+
+def segments(series: dict[str, np.ndarray]) -> list[dict[str, Any]]:
+    """Per constant-slope segment: distance, mean velocity and mean acceleration of the centre of
+    mass along x (paper Fig. 15), and the steps taken in it."""
+    t, s = series["t"], series["slope"]
+    edges = [0] + [i + 1 for i in np.flatnonzero(np.diff(s) != 0)] + [t.size]
+    found = steps(series)
+    rows = []
+    for a, b in zip(edges[:-1], edges[1:]):
+        b = min(b, t.size - 1) if b == t.size else b
+        if b - a < 2:
+            continue
+        t0, t1 = t[a], t[b - 1]
+        x, v = series["com_x"], smoothed(t, series["com_vx"], 1.0)
+        inside = [st for st in found if t0 <= st.touch_down <= t1]
+        rows.append({"slope_deg": math.degrees(s[a]), "t_start_s": float(t0), "t_end_s": float(t1),
+                     "distance_m": float(x[b - 1] - x[a]), "mean_velocity_mps": float((x[b - 1] - x[a]) / (t1 - t0)),
+                     "mean_acceleration_mps2": float((v[b - 1] - v[a]) / (t1 - t0)), "steps": len(inside),
+                     "step_length_m": float(np.mean([st.length for st in inside])) if inside else float("nan")})
+    return rows
+
+
+def velocity_steps_figure(series: dict[str, np.ndarray], path: Path, title: str) -> None:
+    """Fig. 14: (a) body velocity, (b) distance between the feet at each touch-down."""
+    t = series["t"]
+    fig, (a1, a2) = plt.subplots(2, 1, figsize=(8, 6), sharex=True)
+    a1.plot(t, series["torso_vx"], lw=0.5, color="tab:gray", label="torso vx")
+    a1.plot(t, smoothed(t, series["torso_vx"], 1.7), lw=1.5, label="averaged over a stride")
+    a1.set_ylabel("body velocity [m/s]")
+    a1.legend(fontsize=8)
+    found = steps(series)
+    a2.plot([s.touch_down for s in found], [s.length for s in found], "o-")
+    a2.set_ylabel("distance between feet at touch-down [m]")
+    a2.set_xlabel("time [s]")
+    for a in (a1, a2):
+        a.grid(alpha=0.3)
+        for i in np.flatnonzero(np.diff(series["slope"]) != 0):
+            a.axvline(t[i + 1], color="gray", lw=0.6, ls=":")
+    _save(fig, path, title + " (paper Fig. 14)")
+
+
+def segments_figure(rows: list[dict[str, Any]], path: Path, title: str) -> None:
+    """Fig. 15: distance, mean velocity and mean acceleration per slope."""
+    s = [r["slope_deg"] for r in rows]
+    fig, axes = plt.subplots(1, 3, figsize=(11, 3.6))
+    for ax, key, label in zip(axes, ("distance_m", "mean_velocity_mps", "mean_acceleration_mps2"),
+                              ("distance [m]", "average velocity [m/s]", "average acceleration [m/s^2]")):
+        ax.bar([f"{x:g}" for x in s], [r[key] for r in rows])
+        ax.set_xlabel("slope [deg]")
+        ax.set_ylabel(label)
+        ax.grid(alpha=0.3)
+    _save(fig, path, title + " (paper Fig. 15)")
+
+
+def power_figure(series: dict[str, np.ndarray], path: Path, title: str) -> None:
+    """Fig. 16: tail power tau qdot (eq. 15) and energy integral |tau qdot| dt (eq. 16)."""
+    fig, (a1, a2) = plt.subplots(2, 1, figsize=(8, 5), sharex=True)
+    a1.plot(series["t"], series["tail_power"], lw=0.8)
+    a1.set_ylabel("tail power [W]")
+    a2.plot(series["t"], series["tail_energy"])
+    a2.set_ylabel("energy [J]")
+    a2.set_xlabel("time [s]")
+    for a in (a1, a2):
+        a.grid(alpha=0.3)
+    _save(fig, path, title + " (paper Fig. 16)")
+
+
+def limit_cycle_figure(series: dict[str, np.ndarray], path: Path, title: str) -> None:
+    """Fig. 17: ankle phase portraits (q, qdot), one colour per slope, the right ankle."""
+    fig, ax = plt.subplots(figsize=(6.5, 5.5))
+    s = series["slope"]
+    for value in np.unique(s):
+        m = s == value
+        ax.plot(series["ankle_right_q"][m], series["ankle_right_qd"][m], lw=0.7, label=f"{math.degrees(value):g} deg")
+    ax.set_xlabel("ankle angle q [rad]")
+    ax.set_ylabel("dq/dt [rad/s]")
+    ax.legend(fontsize=8)
+    ax.grid(alpha=0.3)
+    _save(fig, path, title + " (paper Fig. 17)")
+
+
+def slope_trial_figure(series: dict[str, np.ndarray], path: Path, title: str) -> None:
+    """Fig. 18: torso progress and speed on a changing slope."""
+    t = series["t"]
+    fig, (a1, a2) = plt.subplots(2, 1, figsize=(8, 5.5), sharex=True)
+    a1.plot(t, series["torso_x"], label="torso x")
+    ax = a1.twinx()
+    ax.plot(t, np.degrees(series["slope"]), "k:", label="slope")
+    ax.set_ylabel("slope [deg]")
+    a1.set_ylabel("distance [m]")
+    a2.plot(t, smoothed(t, series["torso_vx"], 1.7))
+    a2.set_ylabel("velocity, stride average [m/s]")
+    a2.set_xlabel("time [s]")
+    for a in (a1, a2):
+        a.grid(alpha=0.3)
+    _save(fig, path, title)

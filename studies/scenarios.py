@@ -1,0 +1,69 @@
+"""``scenarios``: the controller on changing slopes it never saw (paper Fig. 18).
+
+Runs ``scenario-a`` (35 s from 10 degrees down to -2), ``scenario-b`` (40 s from -2 up to 12) and any
+profile given with ``--profile`` (a .toml or .csv file, see evolve/scenarios.py). Per scenario it
+writes ``<name>.csv`` (time series) and ``<name>.png``; ``scenarios.csv`` holds one row each.
+"""
+from __future__ import annotations
+
+import argparse
+import csv
+from pathlib import Path
+from typing import Any
+
+from tailwalker.evolve.scenarios import get_scenario
+from tailwalker.evolve.trial import TrialSettings, run_trial
+from tailwalker.model.recording import load_csv, save_series
+
+from . import controller_source
+from .jobs import Job, run_jobs
+from .paper_figures import slope_trial_figure
+
+
+def scenario_trial(genes: list[float], settings: TrialSettings, spec: str, out: str,
+                   duration: float | None) -> dict[str, Any]:
+    """One scenario; its time series goes to ``out/<name>.csv``."""
+    scenario = get_scenario(spec)
+    if duration:
+        scenario = scenario.with_duration(duration)
+    r = run_trial(genes, scenario, settings)
+    save_series(r.series, Path(out) / f"{scenario.name}.csv")
+    return {"scenario": scenario.name, "status": r.status, "fitness_m": r.fitness, "duration_s": scenario.duration,
+            "time_s": float(r.series["t"][-1]), "steady_speed_mps": r.summary["steady_speed_mps"],
+            "step_length_m": r.summary["step_length_m"]}
+
+
+def add_arguments(p: argparse.ArgumentParser) -> None:
+    controller_source.add_arguments(p)
+    p.add_argument("--profile", action="append", default=[], help="extra slope profile (.toml/.csv); repeatable")
+    p.add_argument("--duration", type=float, help="shorten every scenario to this many seconds (quick runs)")
+
+
+def study(source: controller_source.ControllerSource, out: Path, specs: list[str], workers: int,
+          duration: float | None = None) -> list[dict[str, Any]]:
+    for spec in specs:
+        get_scenario(spec)  # every profile is checked before any trial
+    out.mkdir(parents=True, exist_ok=True)
+    jobs = [Job(spec, scenario_trial, {"genes": list(source.genes), "settings": source.settings, "spec": spec,
+                                       "out": str(out), "duration": duration}) for spec in specs]
+    rows = run_jobs(jobs, out, workers, "scenarios")
+    for row in rows:
+        if row.get("status") == "error":
+            continue
+        series = load_csv(out / f"{row['scenario']}.csv")
+        slope_trial_figure(series, out / f"{row['scenario']}.png",
+                           f"{row['scenario']}: {row['status']}, {row['fitness_m']:.2f} m (paper Fig. 18)")
+    with open(out / "scenarios.csv", "w", newline="") as fh:
+        w = csv.DictWriter(fh, fieldnames=["scenario", "status", "fitness_m", "duration_s", "time_s",
+                                           "steady_speed_mps", "step_length_m"], extrasaction="ignore")
+        w.writeheader()
+        w.writerows(rows)
+    return rows
+
+
+def main(args: argparse.Namespace) -> int:
+    source = controller_source.from_args(args)
+    rows = study(source, args.out, ["scenario-a", "scenario-b", *args.profile], args.workers, args.duration)
+    for r in rows:
+        print(f"{r.get('scenario', r['key'])}: {r['status']}, {r.get('fitness_m', 0):.3f} m")
+    return 0
