@@ -20,6 +20,7 @@ SUBCOMMAND_MODULES: tuple[str, ...] = (
     "tailwalker.fmu.cli",
     "tailwalker.evolve.cli",
     "tailwalker.studies.study_cli",
+    "tailwalker.studies.reproduce",
 )
 
 

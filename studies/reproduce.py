@@ -1,0 +1,124 @@
+"""``tailwalker reproduce --out RUN``: the evolution, every study and the report, in one command;
+and ``tailwalker report RUN``.
+
+Presets: ``paper`` (the default: the paper's GA, 25 s trials, slopes -6 to 14 degrees in 1-degree
+steps), ``quick`` (the same pipeline small enough for about 10 minutes on 2 cores: the README's
+main job) and ``smoke`` (a minute or so: the tests run it). Rerunning on an existing folder
+continues: a finished evolution is not repeated, studies skip their finished trials.
+"""
+from __future__ import annotations
+
+import argparse
+import os
+import sys
+from dataclasses import dataclass
+from pathlib import Path
+
+from tailwalker.evolve.checkpoint import CHECKPOINT
+from tailwalker.evolve.config import load_config, with_overrides
+from tailwalker.evolve.evaluate import make_evaluator
+from tailwalker.evolve.evolution import config_of_run, evolve
+
+from . import animation, paper_trial, parameter_ranges, scenarios, slopes
+from .controller_source import ControllerSource, best_of_run
+from .report import STUDIES, write_report
+
+
+@dataclass(frozen=True)
+class Preset:
+    population: int | None
+    generations: int | None
+    trial_duration: float | None
+    slopes: tuple[float, ...]
+    slope_duration: float
+    settle: float
+    scenario_duration: float | None
+    ranges_grid: dict
+    ranges_slopes: tuple[float, ...]
+    ranges_duration: float
+    animation_duration: float
+    fps: int
+
+
+PRESETS: dict[str, Preset] = {
+    "paper": Preset(None, None, None, tuple(float(s) for s in range(-6, 15)), 25.0, 5.0, None,
+                    {"f": [0.5, 0.6, 0.7], "K": [9.5], "b": [0.5], "theta0": [0.05, 0.07, 0.09, 0.12]},
+                    (0.0, 2.0, 4.0, 6.0, 8.0), 15.0, 10.0, 20),
+    "quick": Preset(6, 4, 6.0, (-2.0, 0.0, 4.0, 8.0, 12.0), 10.0, 3.0, 12.0,
+                    {"f": [0.5, 0.7], "K": [9.5], "b": [0.5], "theta0": [0.06, 0.12]},
+                    (0.0, 8.0), 8.0, 4.0, 12),
+    "smoke": Preset(3, 2, 1.0, (0.0, 4.0), 2.0, 1.0, 2.0,
+                    {"f": [0.6], "K": [9.5], "b": [0.5], "theta0": [0.06]}, (0.0,), 1.5, 1.0, 5),
+}
+
+
+def add_arguments(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--out", "-o", type=Path, required=True, help="run folder (rerun to continue)")
+    g = p.add_mutually_exclusive_group()
+    g.add_argument("--quick", action="store_const", const="quick", dest="preset", help="the small preset (~10 min)")
+    g.add_argument("--preset", choices=tuple(PRESETS), default="paper")
+    p.add_argument("--config", type=Path, help="evolution config (TOML); default: the paper's")
+    p.add_argument("--seed", type=int)
+    p.add_argument("--workers", type=int, default=os.cpu_count() or 1)
+
+
+def reproduce(out: Path, preset: Preset, config: Path | None = None, seed: int | None = None, workers: int = 1,
+              say=lambda s: print(s, file=sys.stderr, flush=True)) -> tuple[Path, Path]:
+    out = Path(out)
+    cfg = with_overrides(load_config(config), population=preset.population, generations=preset.generations,
+                         seed=seed, duration=preset.trial_duration)
+    resume = (out / CHECKPOINT).is_file()
+    if resume:
+        done = config_of_run(out)
+        if done.digest() != cfg.digest():
+            raise ValueError(f"{out} holds a run with another config: use another --out")
+    evaluator = make_evaluator(workers)
+    try:
+        say(f"reproduce: evolution ({cfg.ga.generations} generations of {cfg.ga.population})")
+        evolve(cfg, out, evaluator, resume=resume, progress=say)
+    finally:
+        evaluator.close()
+    source = ControllerSource(best_of_run(out), config_of_run(out), str(out))
+    st = out / STUDIES
+    say("reproduce: paper-trial")
+    paper_trial.study(source, st / "paper-trial")
+    for name in ("slope-range", "initial-conditions"):
+        say(f"reproduce: {name}")
+        slopes.study(name, source, st / name, list(preset.slopes), preset.slope_duration, preset.settle, workers)
+    say("reproduce: scenarios")
+    scenarios.study(source, st / "scenarios", ["scenario-a", "scenario-b"], workers, preset.scenario_duration)
+    say("reproduce: parameter-ranges")
+    parameter_ranges.study(st / "parameter-ranges", preset.ranges_grid, list(preset.ranges_slopes),
+                           preset.ranges_duration, cfg.model.solver.variant, workers)
+    say("reproduce: animation")
+    (st / "animation").mkdir(parents=True, exist_ok=True)
+    if not (st / "animation" / "walk.gif").is_file():
+        from tailwalker.evolve.scenarios import get_scenario
+        from tailwalker.evolve.trial import run_trial
+
+        r = run_trial(source.genes, get_scenario("paper").with_duration(preset.animation_duration), source.settings,
+                      poses=True)
+        animation.animate(r.series, cfg.model.robot, st / "animation" / "walk.gif", preset.fps,
+                          f"best controller, paper scenario: {r.status}, {r.fitness:.2f} m in {preset.animation_duration:g} s")
+    return write_report(out)
+
+
+def main(args: argparse.Namespace) -> int:
+    md, page = reproduce(args.out, PRESETS[args.preset], args.config, args.seed, args.workers)
+    print(f"reproduce: wrote {page} and {md}")
+    return 0
+
+
+def report_main(args: argparse.Namespace) -> int:
+    md, page = write_report(args.run)
+    print(f"report: wrote {page} and {md}")
+    return 0
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser("reproduce", help="evolution, every study and the report", description=__doc__)
+    add_arguments(p)
+    p.set_defaults(func=main)
+    r = sub.add_parser("report", help="write RUN/report.html and RUN/report.md from a run's results")
+    r.add_argument("run", type=Path, help="run folder")
+    r.set_defaults(func=report_main)

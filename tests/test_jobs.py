@@ -1,0 +1,36 @@
+import json
+
+from tailwalker.studies.jobs import Job, load_results, run_jobs
+
+CALLS = []
+
+
+def square(x):
+    CALLS.append(x)
+    if x < 0:
+        raise ValueError(f"negative {x}")
+    return {"status": "ok", "y": x * x}
+
+
+def test_results_in_order_and_rerun_redoes_nothing(tmp_path):
+    jobs = [Job(f"x{i}", square, {"x": i}) for i in (3, 1, 2)]
+    assert [r["y"] for r in run_jobs(jobs, tmp_path, progress=lambda s: None)] == [9, 1, 4]
+    CALLS.clear()
+    assert [r["y"] for r in run_jobs(jobs, tmp_path, progress=lambda s: None)] == [9, 1, 4]
+    assert CALLS == []
+
+
+def test_a_broken_job_is_a_result_and_a_cut_line_reruns(tmp_path):
+    rows = run_jobs([Job("bad", square, {"x": -1})], tmp_path, progress=lambda s: None)
+    assert rows[0]["status"] == "error" and "negative" in rows[0]["message"]
+    with open(tmp_path / "results.jsonl", "a") as fh:
+        fh.write('{"key": "half')  # an interrupted write
+    assert set(load_results(tmp_path)) == {"bad"}
+
+
+def test_parallel_equals_serial(tmp_path):
+    jobs = [Job(f"x{i}", square, {"x": i}) for i in range(4)]
+    a = run_jobs(jobs, tmp_path / "a", workers=1, progress=lambda s: None)
+    b = run_jobs(jobs, tmp_path / "b", workers=2, progress=lambda s: None)
+    assert a == b
+    assert json.loads((tmp_path / "b" / "results.jsonl").read_text().splitlines()[0])["key"].startswith("x")

@@ -1,0 +1,41 @@
+"""The whole pipeline end to end on the smallest preset: evolution, every study, the report."""
+import json
+
+import pytest
+
+from tailwalker.studies.cli import main
+
+
+@pytest.fixture(scope="module")
+def smoke_run(tmp_path_factory):
+    out = tmp_path_factory.mktemp("reproduce") / "run"
+    assert main(["reproduce", "--preset", "smoke", "--out", str(out), "--workers", "2", "--seed", "3"]) == 0
+    return out
+
+
+def test_everything_is_written(smoke_run):
+    for name in ("checkpoint.json", "generations.csv", "best.json", "best.fmu", "fitness.png", "report.md",
+                 "report.html"):
+        assert (smoke_run / name).is_file(), name
+    st = smoke_run / "studies"
+    for name in ("paper-trial/outputs.png", "paper-trial/segments.csv", "paper-trial/limit_cycles.png",
+                 "slope-range/slope-range.csv", "slope-range/slope-range.png",
+                 "initial-conditions/initial-conditions.csv", "scenarios/scenarios.csv", "scenarios/scenario-a.png",
+                 "parameter-ranges/walking_ranges.csv", "parameter-ranges/heatmap.png", "animation/walk.gif"):
+        assert (st / name).stat().st_size > 0, name
+    report = (smoke_run / "report.md").read_text()
+    assert "| best fitness" in report and "## Provenance" in report and "exudyn" in report
+    html = (smoke_run / "report.html").read_text()
+    assert html.count("data:image/png;base64,") >= 10
+
+
+def test_rerun_continues_without_redoing(smoke_run, capsys):
+    before = json.loads((smoke_run / "checkpoint.json").read_text())
+    assert main(["reproduce", "--preset", "smoke", "--out", str(smoke_run), "--workers", "1", "--seed", "3"]) == 0
+    assert json.loads((smoke_run / "checkpoint.json").read_text()) == before
+    assert "already in" in capsys.readouterr().err
+
+
+def test_another_config_in_the_same_folder_is_refused(smoke_run, capsys):
+    assert main(["reproduce", "--preset", "smoke", "--out", str(smoke_run), "--seed", "4"]) == 2
+    assert "another config" in capsys.readouterr().err
