@@ -70,8 +70,9 @@ def run_trial(genes: Sequence[float], scenario: Scenario, settings: TrialSetting
     settings = settings or TrialSettings()
     genes = check_genome(genes)
     controller = worker_controller(settings.controller, settings.fmi_version, settings.controller_settings)
+    # scoring needs only the distance: sample every 10th step (gait statistics then come from 10 Hz data)
     co = cosimulate(controller, genes, settings.model, scenario.slope, scenario.duration,
-                    dt=settings.communication_step, poses=poses)
+                    dt=settings.communication_step, poses=poses, record_every=1 if keep_series else 10)
     gait = summarize(co.series)
     summary = {**gait, "fitness_m": gait["distance_m"], "status": co.status, "message": co.message,
                "simulated_time_s": co.simulated_time, "wall_time_s": co.wall_time,

@@ -52,7 +52,10 @@ class CosimulationResult:
 def cosimulate(controller: Controller, genes: Sequence[float], params: ModelParameters,
                slope: SlopeProfile, duration: float, dt: float = 0.01,
                record_every: int = 1, poses: bool = False) -> CosimulationResult:
-    """Run one closed-loop trial; a fall or a solver failure ends it early, never raises."""
+    """Run one closed-loop trial; a fall or a solver failure ends it early, never raises.
+
+    ``record_every`` samples the time series every that many communication steps (the first and the
+    last state are always recorded, so the distance is exact at any rate)."""
     if not dt > 0:
         raise ValueError(f"communication step {dt!r}: expected a positive number of seconds")
     wall0 = time.perf_counter()
@@ -78,7 +81,7 @@ def cosimulate(controller: Controller, genes: Sequence[float], params: ModelPara
         out = controller.step(gamma, dt)
         t_controller += time.perf_counter() - t0
         alive = sim.advance_to((k + 1) * dt)
-        if sim.status != "solver-failed" and ((k + 1) % record_every == 0 or not alive):
+        if sim.status != "solver-failed" and ((k + 1) % record_every == 0 or not alive or k == n - 1):
             rec.sample(sim, network())
         if not alive:
             break

@@ -39,3 +39,13 @@ def test_bad_communication_step():
     with pytest.raises(ValueError, match="communication step"):
         cosimulate(ReferenceController(), random_genome(np.random.default_rng(1)), MODEL,
                    get_scenario("paper").slope, 1.0, dt=0.0)
+
+
+def test_sparse_recording_keeps_the_exact_distance():
+    genes = random_genome(np.random.default_rng(9))
+    scenario = get_scenario("paper").with_duration(1.05)
+    a = cosimulate(ReferenceController(), genes, MODEL, scenario.slope, scenario.duration, record_every=1)
+    b = cosimulate(ReferenceController(), genes, MODEL, scenario.slope, scenario.duration, record_every=10)
+    assert b.series["t"][-1] == pytest.approx(a.series["t"][-1])
+    assert b.series["torso_x"][-1] == a.series["torso_x"][-1]
+    assert b.series["t"].size == 12  # t = 0, 0.1, ..., 1.0, and the end 1.05
