@@ -158,7 +158,11 @@ def build(mbs: exu.MainSystem, params: ModelParameters, lean: float, theta0: flo
             joints.append(mbs.CreateRevoluteJoint(itemNumbers=[b0, b1], position=list(position), axis=axis,
                                                   useGlobalFrame=True, show=False))
 
-    quad = [[GROUND_X[0], 0, GROUND_Z], [GROUND_X[1], 0, GROUND_Z], [GROUND_X[1], 0, -GROUND_Z], [GROUND_X[0], 0, -GROUND_Z]]
+    # one ground triangle that covers the whole strip x in GROUND_X, |z| <= GROUND_Z (normal +y), so
+    # each sole corner needs one sphere-triangle contact (a quad needs two, and its diagonal crosses
+    # the walking strip); its edges lie far outside the strip, so edge contact is switched off
+    x0, x1 = GROUND_X
+    ground_triangle = exu.Vector3DList([[x0, 0.0, 2.0 * GROUND_Z], [2.0 * x1 - x0, 0.0, 0.0], [x0, 0.0, -2.0 * GROUND_Z]])
     r = contact.sphere_radius
     legs: dict[int, LegHandles] = {}
     contacts: dict[int, list[int]] = {}
@@ -181,11 +185,14 @@ def build(mbs: exu.MainSystem, params: ModelParameters, lean: float, theta0: flo
         for cx in (-1, 1):
             for cz in (-1, 1):
                 local = [cx * (robot.foot_length / 2 - r), -robot.h_foot / 2 + r, cz * (robot.foot_width / 2 - r)]
-                info = mbs.CreateSphereQuadContact(
-                    itemNumbers=[foot, ground], localPosition0=local, sphereRadius=r, quadPoints=quad,
+                # the data node starts in contact at the static penetration, so the first step
+                # does not have to discover the contact by a discontinuous iteration
+                contacts[side].append(mbs.CreateSphereTriangleContact(
+                    itemNumbers=[foot, ground], localPosition0=local, sphereRadius=r,
+                    trianglePoints=ground_triangle, includeEdges=0,
                     contactStiffness=contact.stiffness, contactDamping=contact.damping,
-                    dynamicFriction=contact.friction, frictionProportionalZone=contact.friction_zone)
-                contacts[side] += [info["oContact0"], info["oContact1"]]
+                    dynamicFriction=contact.friction, frictionProportionalZone=contact.friction_zone,
+                    dataInitialCoordinates=[sole, 0.0, 0.0, 0.0]))
 
     torso = add("torso", inertias["torso"], ref.torso_center, start.torso_center)
     paral = add("paral", inertias["paral"], ref.paral_center, start.paral_center)

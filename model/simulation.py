@@ -62,6 +62,7 @@ def solver_settings(params: ModelParameters) -> exu.SimulationSettings:
     s.timeIntegration.newton.absoluteTolerance = sp.newton_absolute_tolerance
     s.timeIntegration.generalizedAlpha.spectralRadius = sp.spectral_radius
     s.timeIntegration.newton.useModifiedNewton = True
+    s.timeIntegration.newton.maxIterations = sp.newton_max_iterations
     if sp.variant == "redundant":
         s.linearSolver.solverType = exu.LinearSolverType.EigenDense
         s.linearSolver.ignoreSingularJacobian = True
@@ -114,6 +115,8 @@ class BipedSimulation:
         self._kff = self.handles.tail_inertia if params.actuator.tail_feedforward else 0.0
         self.time = 0.0
         self.wall_time = 0.0
+        self._steps = 0    # accepted solver steps over all calls (Exudyn counts per SolveSteps call)
+        self._nominal = 0  # steps the calls would take without any step cut
         with _quiet():
             ok = self.solver.InitializeSolver(self.mbs, self.settings)
         if not ok:
@@ -167,6 +170,8 @@ class BipedSimulation:
             self.message = (str(exc).strip().splitlines() or [type(exc).__name__])[0]
         finally:
             self.wall_time += time.perf_counter() - t_wall
+        self._steps += max(int(self.solver.it.currentStepIndex) - 1, 0)
+        self._nominal += max(int(math.ceil((end - self.time) / self.params.solver.step_size - 1e-9)), 0)
         if not ok:
             self._fail(self.message or "the Newton iteration did not converge, even at the smallest step")
             return False
@@ -250,7 +255,14 @@ class BipedSimulation:
         return self.time / self.wall_time if self.wall_time > 0 else float("nan")
 
     def solver_statistics(self) -> dict[str, int]:
+        """Counts since the start: accepted steps, Newton iterations, Jacobians (each one a
+        factorization), steps beyond the nominal ``time / step_size`` (the step cuts after a failed
+        Newton or at a contact's recommended step size), discontinuous iterations, switches to full
+        Newton; ``rejected_steps`` is Exudyn's error-controlled step counter (0 for this solver)."""
         it = self.solver.it
-        return {"steps": int(it.currentStepIndex), "newton_iterations": int(it.newtonStepsCount),
+        return {"steps": self._steps, "newton_iterations": int(it.newtonStepsCount),
                 "jacobians": int(it.newtonJacobiCount),
-                "rejected_steps": int(it.rejectedAutomaticStepSizeSteps)}
+                "rejected_steps": int(it.rejectedAutomaticStepSizeSteps),
+                "cut_steps": max(self._steps - self._nominal, 0),
+                "discontinuous_iterations": int(it.discontinuousIterationsCount),
+                "full_newton_switches": int(it.rejectedModifiedNewtonSteps)}

@@ -1,0 +1,144 @@
+"""Real-time factor of the Exudyn biped: a 25 s flat walking run for both variants.
+
+Run: python benchmarks/bench_model.py [--duration 25] [--repeats 3] [--compare [--compare-duration 10]]
+
+Prints, per variant, the median of ``--repeats`` runs of the real-time factor (simulated seconds per
+wall-clock second spent in the solver, one core; "with I/O" also counts recording and the fall
+checks) with the solver's counts and the gait statistics, so that a faster setting that changes the
+physics shows up. ``--compare`` adds a table that changes one setting at a time from the defaults
+(minimal variant). Not a test: numbers depend on the machine and on what else runs on it;
+docs/performance.md records a run.
+"""
+from __future__ import annotations
+
+import argparse
+import os
+import platform
+import statistics
+import time
+from typing import Any, Callable
+
+import exudyn as exu
+
+import tailwalker.model.simulation as simulation
+from tailwalker.model.parameters import ModelParameters
+from tailwalker.model.run import run
+from tailwalker.model.simulation import GaitCommand
+from tailwalker.model.slope import SlopeProfile
+
+#: the physics tests' gait (tests/conftest.py WALK), inside the paper's Table 2 ranges
+WALK = GaitCommand(frequency=0.6, stiffness=9.5, theta0=0.06, damping=0.5)
+
+Patch = Callable[[exu.SimulationSettings], None]
+
+
+def measure(params: ModelParameters, duration: float, repeats: int, patch: Patch | None = None) -> dict[str, Any]:
+    """Median real-time factors of ``repeats`` runs; counts and gait of the last (they are deterministic)."""
+    original = simulation.solver_settings
+    if patch is not None:
+        def patched(p: ModelParameters) -> exu.SimulationSettings:
+            s = original(p)
+            patch(s)
+            return s
+        simulation.solver_settings = patched
+    try:
+        rtf, total = [], []
+        for _ in range(repeats):
+            start = time.perf_counter()
+            result = run(params, WALK, SlopeProfile.constant(0.0), duration)
+            total.append(result.summary["simulated_time_s"] / (time.perf_counter() - start))
+            rtf.append(result.summary["realtime_factor"])
+    finally:
+        simulation.solver_settings = original
+    s = result.summary
+    return {"rtf": statistics.median(rtf), "rtf_all": rtf, "rtf_total": statistics.median(total),
+            "status": s["status"], "solver": s["solver"], "speed": s["steady_speed_mps"],
+            "step_length": s["step_length_m"], "distance": s["distance_m"],
+            "clearance": s["min_foot_clearance_m"], "slip": s["max_stance_slip_m"]}
+
+
+def row(name: str, m: dict[str, Any], duration: float) -> str:
+    c = m["solver"]
+    steps, cut = (c["steps"], c["cut_steps"]) if "cut_steps" in c else ("?", "?")  # older solver_statistics
+    per_step = f"{c['newton_iterations'] / steps:.2f}" if steps != "?" else "?"
+    return (f"| {name} | {m['rtf']:.2f} | {m['rtf_total']:.2f} | {' '.join(f'{x:.2f}' for x in m['rtf_all'])} "
+            f"| {steps} | {cut} | {c['newton_iterations']} | {c['jacobians']} "
+            f"| {per_step} | {c['jacobians'] / duration:.0f} "
+            f"| {m['status']} | {m['speed']:.4f} | {m['step_length']:.4f} | {m['distance']:.4f} |")
+
+
+HEADER = ("| run | RTF (solver) | RTF (with I/O) | all runs | steps | cut steps | Newton it. | Jacobians "
+          "| it./step | Jac./s | status | steady speed [m/s] | step length [m] | distance [m] |\n"
+          "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
+
+
+def setting(path: str, value: Any) -> Patch:
+    """A patch that sets one Exudyn setting, e.g. ``timeIntegration.newton.maxIterations``."""
+    def apply(s: exu.SimulationSettings) -> None:
+        obj = s
+        *parents, leaf = path.split(".")
+        for p in parents:
+            obj = getattr(obj, p)
+        setattr(obj, leaf, value)
+    return apply
+
+
+def comparisons() -> list[tuple[str, dict[str, dict[str, Any]], Patch | None]]:
+    """One change at a time from the defaults (minimal variant): (label, parameter overrides, settings patch)."""
+    return [
+        ("defaults", {}, None),
+        ("step 1 ms", {"solver": {"step_size": 1e-3}}, None),
+        ("step 2.5 ms", {"solver": {"step_size": 2.5e-3}}, None),
+        ("step 5 ms", {"solver": {"step_size": 5e-3}}, None),
+        ("friction zone 1e-3 m/s (old)", {"contact": {"friction_zone": 1e-3}}, None),
+        ("friction zone 1e-2 m/s", {"contact": {"friction_zone": 1e-2}}, None),
+        ("spectral radius 0.8 (old)", {"solver": {"spectral_radius": 0.8}}, None),
+        ("spectral radius 0.95", {"solver": {"spectral_radius": 0.95}}, None),
+        ("Newton maxIterations 25 (old)", {"solver": {"newton_max_iterations": 25}}, None),
+        ("Newton rel. tol. 3e-3", {"solver": {"newton_relative_tolerance": 3e-3}}, None),
+        ("Newton rel. tol. 3e-4", {"solver": {"newton_relative_tolerance": 3e-4}}, None),
+        ("contact k 1e4, d 58", {"contact": {"stiffness": 1e4, "damping": 58.0}}, None),
+        ("no recommended step size", {}, setting("timeIntegration.discontinuous.useRecommendedStepSize", False)),
+        ("discontinuous maxIterations 2", {}, setting("timeIntegration.discontinuous.maxIterations", 2)),
+        ("modified Newton contractivity 0.8", {}, setting("timeIntegration.newton.modifiedNewtonContractivity", 0.8)),
+        ("maxModifiedNewtonIterations 20", {}, setting("timeIntegration.newton.maxModifiedNewtonIterations", 20)),
+        ("jacobianConnectorDerivative off", {}, setting("timeIntegration.newton.numericalDifferentiation.jacobianConnectorDerivative", False)),
+        ("EigenDense (partial pivot LU)", {}, setting("linearSolver.solverType", exu.LinearSolverType.EigenDense)),
+        ("reuseAnalyzedPattern off", {}, setting("linearSolver.reuseAnalyzedPattern", False)),
+    ]
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--duration", type=float, default=25.0, help="simulated seconds per run (default 25)")
+    ap.add_argument("--repeats", type=int, default=3, help="runs per measurement; the median is printed")
+    ap.add_argument("--variants", nargs="+", default=["redundant", "minimal"])
+    ap.add_argument("--compare", action="store_true", help="also change one setting at a time (minimal)")
+    ap.add_argument("--compare-duration", type=float, default=10.0)
+    args = ap.parse_args()
+
+    d = ModelParameters()
+    print(f"# {platform.machine()}, Python {platform.python_version()}, Exudyn {exu.__version__}, "
+          f"{os.cpu_count()} cores, load average {os.getloadavg()[0]:.2f} at start")
+    print(f"# {args.duration:g} s flat walk (f {WALK.frequency}, K {WALK.stiffness}, theta0 {WALK.theta0}, "
+          f"b {WALK.damping}); defaults: step {d.solver.step_size * 1e3:g} ms, Newton rel. tol. "
+          f"{d.solver.newton_relative_tolerance:g}, max. it. {getattr(d.solver, 'newton_max_iterations', 25)}, spectral radius "
+          f"{d.solver.spectral_radius:g}, contact k {d.contact.stiffness:g} d {d.contact.damping:g}, "
+          f"friction zone {d.contact.friction_zone:g} m/s; median of {args.repeats}")
+    print(HEADER)
+    for variant in args.variants:
+        params = ModelParameters().replace(solver={"variant": variant})
+        print(row(variant, measure(params, args.duration, args.repeats), args.duration), flush=True)
+    if args.compare:
+        print(f"\n# one change at a time, minimal variant, {args.compare_duration:g} s, median of {args.repeats}")
+        print(HEADER)
+        for label, overrides, patch in comparisons():
+            overrides = {k: dict(v) for k, v in overrides.items()}
+            overrides.setdefault("solver", {})["variant"] = "minimal"
+            params = ModelParameters().replace(**overrides)
+            print(row(label, measure(params, args.compare_duration, args.repeats, patch), args.compare_duration),
+                  flush=True)
+
+
+if __name__ == "__main__":
+    main()
