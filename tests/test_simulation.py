@@ -133,3 +133,14 @@ def test_walks_the_paper_staircase():
     result = run(params, plan, SlopeProfile.staircase([0, 2, 4, 6, 8], 5.0), 25.0)
     assert result.status == "ok"
     assert result.summary["distance_m"] > 1.0
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("variant", ["redundant", "minimal"])
+def test_joints_stay_closed_25s(variant):
+    sim = BipedSimulation(ModelParameters().replace(solver={"variant": variant}), WALK)
+    worst = 0.0
+    for k in range(1, 101):
+        assert sim.advance_to(0.25 * k)
+        worst = max(worst, max_joint_error(sim))
+    assert worst < 1e-6
