@@ -32,6 +32,12 @@ def smoothed(t: np.ndarray, v: np.ndarray, window: float) -> np.ndarray:
     return np.convolve(v, kernel, mode="same")
 
 
+def stride_period(series: dict[str, np.ndarray]) -> float:
+    """One tail cycle, two steps: 1 / mean tail frequency [s]."""
+    f = float(np.mean(series["f"])) if series["f"].size else 0.0
+    return 1.0 / f if f > 0 else 1.0
+
+
 def segments(series: dict[str, np.ndarray]) -> list[dict[str, Any]]:
     """Per constant-slope segment: distance, mean velocity and mean acceleration of the centre of
     mass along x (paper Fig. 15), and the steps taken in it."""
@@ -44,7 +50,7 @@ def segments(series: dict[str, np.ndarray]) -> list[dict[str, Any]]:
         if b - a < 2:
             continue
         t0, t1 = t[a], t[b - 1]
-        x, v = series["com_x"], smoothed(t, series["com_vx"], 1.0)
+        x, v = series["com_x"], smoothed(t, series["com_vx"], stride_period(series))
         inside = [st for st in found if t0 <= st.touch_down <= t1]
         rows.append({"slope_deg": math.degrees(s[a]), "t_start_s": float(t0), "t_end_s": float(t1),
                      "distance_m": float(x[b - 1] - x[a]), "mean_velocity_mps": float((x[b - 1] - x[a]) / (t1 - t0)),
@@ -58,7 +64,7 @@ def velocity_steps_figure(series: dict[str, np.ndarray], path: Path, title: str)
     t = series["t"]
     fig, (a1, a2) = plt.subplots(2, 1, figsize=(8, 6), sharex=True)
     a1.plot(t, series["torso_vx"], lw=0.5, color="tab:gray", label="torso vx")
-    a1.plot(t, smoothed(t, series["torso_vx"], 1.7), lw=1.5, label="averaged over a stride")
+    a1.plot(t, smoothed(t, series["torso_vx"], stride_period(series)), lw=1.5, label="averaged over a stride")
     a1.set_ylabel("body velocity [m/s]")
     a1.legend(fontsize=8)
     found = steps(series)
@@ -121,7 +127,7 @@ def slope_trial_figure(series: dict[str, np.ndarray], path: Path, title: str) ->
     ax.plot(t, np.degrees(series["slope"]), "k:", label="slope")
     ax.set_ylabel("slope [deg]")
     a1.set_ylabel("distance [m]")
-    a2.plot(t, smoothed(t, series["torso_vx"], 1.7))
+    a2.plot(t, smoothed(t, series["torso_vx"], stride_period(series)))
     a2.set_ylabel("velocity, stride average [m/s]")
     a2.set_xlabel("time [s]")
     for a in (a1, a2):
