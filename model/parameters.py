@@ -87,7 +87,7 @@ class ContactParameters:
     stiffness: float = _p(3.0e4, "N/m", "assumed: gives about 1 mm static penetration per corner (DESIGN.md §3)", minimum=1.0)
     damping: float = _p(100.0, "N s/m", "assumed: well damped, no bouncing at touch-down (DESIGN.md §3)", minimum=0.0)
     friction: float = _p(0.8, "1", "assumed: rubber-like sole on a board; 0.5 vs 0.8 changed speed by 2 % (DESIGN.md §2)", minimum=0.0)
-    friction_zone: float = _p(5.0e-3, "m/s", "assumed: regularisation speed of Coulomb friction; 1e-3 made Newton cycle at touch-downs (slip state frozen while the foot stops: 3x the Jacobians at 2 ms steps), 5e-3 keeps stance slip at 0.1 mm per step and moves the 10 s distance by 1 % (docs/performance.md)", minimum=1e-6)
+    friction_zone: float = _p(5.0e-3, "m/s", "assumed: regularisation speed of Coulomb friction; 1e-3 made Newton cycle at touch-downs (the slip state is frozen while the foot stops): 1.6x the Jacobians of 5e-3 at 2 ms steps; 5e-3 keeps stance slip under 0.1 mm per step and moves the 10 s distance by -0.8 % (docs/performance.md)", minimum=1e-6)
     sphere_radius: float = _p(0.004, "m", "assumed: radius of the contact sphere at each sole corner", minimum=1e-4)
 
 
@@ -113,7 +113,7 @@ class SolverParameters:
     newton_relative_tolerance: float = _p(1.0e-3, "1", "assumed: measured as the main lever on speed (DESIGN.md §3)", minimum=1e-12, maximum=1.0)
     newton_absolute_tolerance: float = _p(1.0e-5, "1", "assumed: with the relative tolerance above", minimum=1e-14, maximum=1.0)
     spectral_radius: float = _p(0.6, "1", "assumed: generalized-alpha numerical damping; 0.6 damps the contact modes, 12 % fewer Newton iterations than 0.8, 0.95 needs 70 % more (docs/performance.md)", minimum=0.0, maximum=1.0)
-    newton_max_iterations: int = field(default=10, metadata={"unit": "-", "source": "assumed: Newton iterations before the step is halved; a step that has not converged in 10 does not converge in 25 (cycling at contact switches), so 10 wastes fewer Jacobians (docs/performance.md)", "min": 2, "max": 100})
+    newton_max_iterations: int = field(default=10, metadata={"unit": "-", "source": "assumed: Newton iterations before the step is halved; solves still open after 10 were cycling at contact switches and failed at 25 as well, so halving after 10 saves 23 % of the Jacobians (docs/performance.md)", "min": 2, "max": 100})
 
     def __post_init__(self) -> None:
         if self.variant not in VARIANTS:
