@@ -29,6 +29,8 @@ from .tail import TailReference, symbolic_servo_torque
 #: Ground quad for the foot contact, large enough for any trial: x from -20 m to 200 m.
 GROUND_X = (-20.0, 200.0)
 GROUND_Z = 5.0
+#: Penetration [rad] over which the roll stop's damping rises from 0 to its full value.
+ROLL_STOP_RAMP = 0.02
 
 
 @dataclass
@@ -100,15 +102,18 @@ def body_inertias(robot: RobotParameters) -> dict[str, eu.RigidBodyInertia]:
 def _roll_stop_torque(robot: RobotParameters):
     """Symbolic spring-torque user function of the roll stop (evaluated in C++ by Exudyn).
 
-    Returns k * (penetration beyond +-angle) + d_stop * omega while engaged + d_roll * omega, with
-    the connector's sign convention (a positive value resists a positive rotation).
+    Returns k * p + d_stop * min(|p| / ramp, 1) * omega + d_roll * omega, p the penetration beyond
+    +-angle, with the connector's sign convention (a positive value resists a positive rotation).
+    The stop's damping grows with the penetration over the first ``ROLL_STOP_RAMP`` rad instead of
+    switching on at contact, so the torque stays continuous (no jump at the moment of impact, which
+    the integrator would otherwise have to resolve with tiny steps).
     """
     lim, k, d, c = robot.roll_stop_angle, robot.roll_stop_stiffness, robot.roll_stop_damping, robot.roll_damping
     sym = exu.symbolic
 
     def springTorqueUserFunction(mbs, t, itemNumber, rotation, angularVelocity, stiffness, damping, offset):
         over = sym.max(rotation - lim, 0.) + sym.min(rotation + lim, 0.)
-        engaged = sym.IfThenElse(sym.abs(rotation) > lim, sym.Real(1.), sym.Real(0.))
+        engaged = sym.min(sym.abs(over) * (1.0 / ROLL_STOP_RAMP), 1.)
         return k * over + (d * engaged + c) * angularVelocity
 
     return springTorqueUserFunction

@@ -6,9 +6,9 @@ contact data) carries across steps: an outer loop (a fixed schedule, or the co-s
 driving the FMU controller) can change the ankle springs, the tail frequency and the slope between
 any two steps without restarting anything.
 
-Within each control step (``solver.control_step``) the tail servo's reference, rate and inertial
-feed-forward are set from :class:`~.tail.TailReference`; the solver may take smaller steps inside.
-A fall or a solver failure never raises: it sets :attr:`status` and the run stops.
+The tail servo's reference follows :class:`~.tail.TailReference` continuously inside the solver (a
+symbolic user function), so no Python runs within a communication step. A fall or a solver failure
+never raises: it sets :attr:`status` and the run stops.
 """
 from __future__ import annotations
 
