@@ -22,7 +22,7 @@ from typing import Any
 from tailwalker.controller.interface import ControllerSettings
 from tailwalker.controller.outputs import OutputRanges
 from tailwalker.model.config import read_toml
-from tailwalker.model.parameters import ModelParameters, from_dict, to_dict
+from tailwalker.model.parameters import ModelParameters, dataclass_from_table, from_dict, to_dict
 
 from .scenarios import get_scenario
 from .trial import TrialSettings
@@ -64,6 +64,13 @@ class TrialConfig:
     communication_step: float = 0.01
     internal_step: float = 1e-3
     integrator: str = "rk4"
+
+    def __post_init__(self) -> None:
+        d = self.duration
+        if d is not None and (isinstance(d, bool) or not isinstance(d, (int, float)) or not math.isfinite(d) or d <= 0):
+            raise ValueError(f"trial.duration = {d!r}: expected a positive number of seconds")
+        if not isinstance(self.scenario, str):
+            raise ValueError(f"trial.scenario = {self.scenario!r}: expected a scenario name or file")
 
 
 def evolution_model() -> ModelParameters:
@@ -111,37 +118,15 @@ class EvolutionConfig:
         return self
 
 
-def _table(cls, data: dict[str, Any], section: str):
-    if not isinstance(data, dict):
-        raise ValueError(f"[{section}]: expected a table, got {data!r}")
-    known = {f.name: f for f in dataclasses.fields(cls)}
-    unknown = sorted(set(data) - set(known))
-    if unknown:
-        raise ValueError(f"[{section}] has unknown key(s) {', '.join(unknown)}; expected some of {', '.join(known)}")
-    values = {}
-    for k, v in data.items():
-        default = getattr(cls(), k) if section != "ranges" else None
-        if isinstance(default, float) and isinstance(v, int) and not isinstance(v, bool):
-            v = float(v)
-        if section == "ranges":
-            if not (isinstance(v, list) and len(v) == 2 and all(isinstance(x, (int, float)) for x in v)):
-                raise ValueError(f"ranges.{k} = {v!r}: expected [low, high]")
-            v = (float(v[0]), float(v[1]))
-        elif default is not None and not isinstance(v, type(default)):
-            raise ValueError(f"{section}.{k} = {v!r}: expected a {type(default).__name__}")
-        values[k] = v
-    return cls(**values)
-
-
 def from_mapping(data: dict[str, Any]) -> EvolutionConfig:
     """Validated config from a nested dict (a parsed TOML file or a checkpoint's copy)."""
     data = dict(data)
     unknown = sorted(set(data) - {"evolution", "trial", "ranges", "model"})
     if unknown:
         raise ValueError(f"unknown config table(s) {', '.join(unknown)}; expected evolution, trial, ranges, model")
-    cfg = EvolutionConfig(ga=_table(GAParameters, data.get("evolution", {}), "evolution"),
-                          trial=_table(TrialConfig, data.get("trial", {}), "trial"),
-                          ranges=_table(OutputRanges, data.get("ranges", {}), "ranges"),
+    cfg = EvolutionConfig(ga=dataclass_from_table(GAParameters, data.get("evolution", {}), "evolution"),
+                          trial=dataclass_from_table(TrialConfig, data.get("trial", {}), "trial"),
+                          ranges=dataclass_from_table(OutputRanges, data.get("ranges", {}), "ranges"),
                           model=from_dict(to_dict(evolution_model()), overrides=data.get("model", {})))
     return cfg.validate()
 

@@ -155,11 +155,11 @@ def validate(obj: Any, group: str) -> None:
         if isinstance(value, bool) or not isinstance(value, (int, float)):
             continue
         if not math.isfinite(value):
-            raise ValueError(f"{group}.{name} = {value!r}: expected a finite number ({f.metadata['unit']})")
+            raise ValueError(f"{group}.{name} = {value!r}: expected a finite number {f.metadata.get('unit', '')}")
         lo, hi = f.metadata.get("min"), f.metadata.get("max")
         if lo is not None and value < lo or hi is not None and value > hi:
             raise ValueError(f"{group}.{name} = {value!r}: expected a value in "
-                             f"[{lo if lo is not None else '-inf'}, {hi if hi is not None else 'inf'}] {f.metadata['unit']}")
+                             f"[{lo if lo is not None else '-inf'}, {hi if hi is not None else 'inf'}] {f.metadata.get('unit', '')}")
 
 
 def to_dict(params: ModelParameters) -> dict[str, dict[str, Any]]:
@@ -167,34 +167,45 @@ def to_dict(params: ModelParameters) -> dict[str, dict[str, Any]]:
     return {name: dataclasses.asdict(value) for name, _, value in iter_fields(params)}
 
 
+def dataclass_from_table(cls: type, data: Any, section: str) -> Any:
+    """A validated dataclass ``cls`` from one TOML table: unknown keys, wrong types and values out of
+    range are errors naming ``section.key``; integers are accepted for floats, lists for tuples."""
+    if not isinstance(data, dict):
+        raise ValueError(f"[{section}]: expected a table of parameters, got {data!r}")
+    default = cls()
+    known = [f.name for f in dataclasses.fields(cls)]
+    unknown = sorted(set(data) - set(known))
+    if unknown:
+        raise ValueError(f"[{section}] has unknown key(s) {', '.join(unknown)}; expected some of {', '.join(known)}")
+    values: dict[str, Any] = {}
+    for key, value in data.items():
+        expected = getattr(default, key)
+        if isinstance(expected, float) and isinstance(value, int) and not isinstance(value, bool):
+            value = float(value)
+        elif isinstance(expected, tuple) and isinstance(value, list):
+            value = tuple(float(v) if isinstance(v, int) and not isinstance(v, bool) else v for v in value)
+        elif expected is not None and not isinstance(value, type(expected)):
+            raise ValueError(f"{section}.{key} = {value!r}: expected a {type(expected).__name__}")
+        values[key] = value
+    try:
+        obj = cls(**values)
+    except (TypeError, ValueError) as exc:
+        raise ValueError(f"[{section}] {exc}") from None
+    validate(obj, section)
+    return obj
+
+
 def from_dict(data: dict[str, Any], overrides: dict[str, dict[str, Any]] | None = None) -> ModelParameters:
     """Build validated :class:`ModelParameters` from a nested dict; unknown keys are errors."""
-    merged: dict[str, dict[str, Any]] = {k: dict(v) for k, v in data.items()}
+    merged: dict[str, dict[str, Any]] = {k: dict(v) if isinstance(v, dict) else v for k, v in data.items()}
     for group, values in (overrides or {}).items():
         merged.setdefault(group, {}).update(values)
-    kwargs: dict[str, Any] = {}
-    defaults = ModelParameters()
-    for name, f, default in iter_fields(defaults):
-        values = merged.pop(name, {})
-        if not isinstance(values, dict):
-            raise ValueError(f"[{name}]: expected a table of parameters, got {values!r}")
-        known = {g.name: g for g in dataclasses.fields(default)}
-        unknown = sorted(set(values) - set(known))
-        if unknown:
-            raise ValueError(f"[{name}] has unknown parameter(s) {', '.join(unknown)}; expected some of {', '.join(known)}")
-        for key, value in values.items():
-            expected = type(getattr(default, key))
-            if expected is float and isinstance(value, int) and not isinstance(value, bool):
-                values[key] = float(value)
-            elif not isinstance(values[key], expected):
-                raise ValueError(f"{name}.{key} = {value!r}: expected a {expected.__name__}")
-        group = type(default)(**values)
-        validate(group, name)
-        kwargs[name] = group
-    if merged:
-        raise ValueError(f"unknown parameter group(s) {', '.join(sorted(merged))}; "
-                         f"expected some of {', '.join(n for n, _, _ in iter_fields(defaults))}")
-    return ModelParameters(**kwargs)
+    groups = {name: type(default) for name, _, default in iter_fields(ModelParameters())}
+    unknown = sorted(set(merged) - set(groups))
+    if unknown:
+        raise ValueError(f"unknown parameter group(s) {', '.join(unknown)}; expected some of {', '.join(groups)}")
+    return ModelParameters(**{name: dataclass_from_table(cls, merged.get(name, {}), name)
+                              for name, cls in groups.items()})
 
 
 def parameter_table(params: ModelParameters | None = None) -> str:
