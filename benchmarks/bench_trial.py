@@ -1,7 +1,8 @@
 """Benchmark: a closed-loop ``paper`` trial (FMU controller + Exudyn biped), and where its time goes.
 
-Prints the real-time factor (median of --repeat runs), the share of wall time spent inside the
-FMU's step, inside Exudyn, and in the rest of the master loop (applying outputs, slope, recording),
+Prints the real-time factor (median of --repeat runs), the one-off setup time, and the share of the
+stepping loop's wall time spent inside the FMU's step, inside Exudyn, and in the rest of the master
+loop (applying outputs and slope, fall checks, recording),
 for the scoring mode the GA uses (10 Hz recording) and the full recording mode of ``tailwalker
 trial``; and what re-initialising Exudyn's solver at every communication step would cost instead of
 carrying its state over. Not a test: run it on an otherwise idle machine and record the output in
@@ -39,15 +40,18 @@ def main() -> None:
     scenario = get_scenario("paper").with_duration(args.duration)
     print(f"# {platform.machine()}, Python {platform.python_version()}; variant {args.variant}; "
           f"paper scenario {args.duration:g} s; communication step 10 ms; median of {args.repeat}")
-    print("| recording | real-time factor | FMU step share | Exudyn share | rest of the loop share |")
-    print("| --- | --- | --- | --- | --- |")
+    print("| recording | real-time factor | setup (reset, build, init) | FMU step share | Exudyn share | "
+          "rest of the loop share |")
+    print("| --- | --- | --- | --- | --- | --- |")
     for label, every in (("every 100 ms (GA scoring)", 10), ("every 10 ms (full series)", 1)):
         rows = []
         for _ in range(args.repeat):
             co = cosimulate(controller, genes, model, scenario.slope, scenario.duration, record_every=every)
-            rows.append((co.realtime_factor, co.controller_time / co.wall_time, co.plant_time / co.wall_time))
-        rtf, fmu, plant = (statistics.median(x) for x in zip(*rows))
-        print(f"| {label} | {rtf:.2f} | {100 * fmu:.2f} % | {100 * plant:.1f} % | {100 * (1 - fmu - plant):.2f} % |")
+            loop = co.wall_time - co.setup_time
+            rows.append((co.realtime_factor, co.setup_time, co.controller_time / loop, co.plant_time / loop))
+        rtf, setup, fmu, plant = (statistics.median(x) for x in zip(*rows))
+        print(f"| {label} | {rtf:.2f} | {setup:.3f} s | {100 * fmu:.2f} % | {100 * plant:.1f} % | "
+              f"{100 * (1 - fmu - plant):.2f} % |")
     sim = BipedSimulation(model, GaitCommand(0.6, 9.5, 0.06, 0.5))
     sim.advance_to(1.0)
     t0 = time.perf_counter()

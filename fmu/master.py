@@ -40,13 +40,16 @@ class CosimulationResult:
     wall_time: float
     controller_time: float   #: wall seconds inside the controller's step
     plant_time: float        #: wall seconds inside Exudyn
+    setup_time: float        #: wall seconds to reset the controller and build and initialise the biped
     realtime_factor: float
     solver: dict
 
     @property
     def overhead_share(self) -> float:
-        """Share of wall time spent outside Exudyn: the controller and the master loop."""
-        return 1.0 - self.plant_time / self.wall_time if self.wall_time > 0 else float("nan")
+        """Share of the stepping loop's wall time spent outside Exudyn: the controller and the master
+        loop (applying outputs and slope, fall checks, recording); the one-off setup is not counted."""
+        loop = self.wall_time - self.setup_time
+        return 1.0 - self.plant_time / loop if loop > 0 else float("nan")
 
 
 def cosimulate(controller: Controller, genes: Sequence[float], params: ModelParameters,
@@ -69,6 +72,7 @@ def cosimulate(controller: Controller, genes: Sequence[float], params: ModelPara
                 "out1": o[0], "out2": o[1], "out3": o[2], "out4": o[3]}
 
     rec.sample(sim, network())
+    setup = time.perf_counter() - wall0
     n = int(round(duration / dt))
     t_controller = 0.0
     plant0 = sim.wall_time
@@ -88,5 +92,5 @@ def cosimulate(controller: Controller, genes: Sequence[float], params: ModelPara
     wall = time.perf_counter() - wall0
     return CosimulationResult(series=rec.arrays(), status=sim.status, message=sim.message,
                               simulated_time=sim.time, wall_time=wall, controller_time=t_controller,
-                              plant_time=sim.wall_time - plant0, realtime_factor=sim.time / wall if wall else float("nan"),
+                              plant_time=sim.wall_time - plant0, setup_time=setup, realtime_factor=sim.time / wall if wall else float("nan"),
                               solver=sim.solver_statistics())

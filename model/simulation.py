@@ -127,7 +127,6 @@ class BipedSimulation:
         """Set new ankle spring parameters and tail frequency from now on."""
         if command.frequency != self.command.frequency:
             self.tail.set_frequency(command.frequency, self.time)
-            self.tail.publish()
         if (command.stiffness, command.theta0, command.damping) != (
                 self.command.stiffness, self.command.theta0, self.command.damping):
             for side in SIDES:
@@ -159,7 +158,6 @@ class BipedSimulation:
         """
         if self.status != OK:
             return False
-        self.tail.publish()
         self.solver.it.endTime = end
         t_wall = time.perf_counter()
         try:
@@ -185,14 +183,13 @@ class BipedSimulation:
         """False when the robot has fallen: hips too low, torso rolled too far, legs leaning too far."""
         fall = self.params.fall
         torso = self._nodes["torso"]
-        pos = self.mbs.GetNodeOutput(torso, _OUT.Position)
-        if not np.all(np.isfinite(pos)):
+        x, y, z = self.mbs.GetNodeOutput(torso, _OUT.Position).tolist()
+        if not (math.isfinite(x) and math.isfinite(y) and math.isfinite(z)):
             return False
-        if pos[1] < fall.min_hip_height:  # the torso sits on the hip axes
+        if y < fall.min_hip_height:  # the torso sits on the hip axes
             return False
-        R = self.mbs.GetNodeOutput(torso, _OUT.RotationMatrix).reshape(3, 3)
-        up = R[:, 1]
-        if abs(math.atan2(up[2], up[1])) > fall.max_roll:
+        R = self.mbs.GetNodeOutput(torso, _OUT.RotationMatrix).tolist()  # row-major 3x3
+        if abs(math.atan2(R[7], R[4])) > fall.max_roll:  # the torso's up axis (column 1): (R[1], R[4], R[7])
             return False
         for side in SIDES:
             q = self.mbs.GetObjectOutput(self.handles.legs[side].ankle_spring, _OUT.Rotation)

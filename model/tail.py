@@ -36,10 +36,11 @@ class TailReference:
     prefix: str = field(default_factory=lambda: f"tail{next(_instances)}_")
 
     def set_frequency(self, frequency: float, t: float) -> None:
-        """From time ``t`` on, run at ``frequency`` [Hz], continuing the phase."""
+        """From time ``t`` on, run at ``frequency`` [Hz], continuing the phase (and tell Exudyn)."""
         self.phase0 = self.phase(t)
         self.t0 = t
         self.frequency = frequency
+        self.publish()
 
     def phase(self, t: float) -> float:
         return self.phase0 + 2 * math.pi * self.frequency * (t - self.t0)
@@ -72,10 +73,7 @@ class TailReference:
         """Copy phase0, t0 and 2 pi f into the symbolic variables the servo torque reads."""
         variables = exu.symbolic.variables
         for name, value in zip(self._names(), (self.phase0, self.t0, 2 * math.pi * self.frequency)):
-            if variables.Exists(name):
-                variables.Set(name, value)
-            else:
-                variables.Add(name, value)
+            variables.Set(name, value) if variables.Exists(name) else variables.Add(name, value)
 
 
 def symbolic_servo_torque(reference: TailReference, kp: float, kd: float, inertia: float):
