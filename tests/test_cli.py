@@ -32,6 +32,12 @@ def test_simulate_writes_its_outputs(tmp_path):
     (["trial", "--genome", "missing.json"], "missing.json"),
     (["trial", "--genome", "GENOME", "--scenario", "cliff"], "cliff"),
     (["nonsense"], "nonsense"),
+    (["study", "nonsense"], "nonsense"),
+    (["study", "scenarios", "--genome", "GENOME", "--profile", "missing.toml"], "missing.toml"),
+    (["study", "slope-range", "--genome", "GENOME", "--from", "5", "--to", "1"], "--from"),
+    (["study", "paper-trial", "--run", "no-such-run"], "no-such-run"),
+    (["evolve", "--generations", "0"], "generations"),
+
 ])
 def test_bad_input_exits_2_with_one_line(argv, word, tmp_path, capsys):
     genome = tmp_path / "g.json"
@@ -44,6 +50,14 @@ def test_bad_input_exits_2_with_one_line(argv, word, tmp_path, capsys):
     err = capsys.readouterr().err.strip().splitlines()
     assert any(word in line for line in err)
     assert not any("Traceback" in line for line in err)
+
+
+@pytest.mark.parametrize("argv", [["evolve", "--resume", "no-such-run"], ["report", "no-such-run"],
+                                  ["evolve", "--out", "a", "--resume", "b"]])
+def test_bad_run_folders(argv, capsys):
+    assert main(argv) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and ("no-such-run" in err[0] or "either" in err[0])
 
 
 def test_bad_config_value(tmp_path, capsys):
