@@ -2,8 +2,8 @@
 and ``tailwalker report RUN``.
 
 Presets: ``paper`` (the default: the paper's GA, 25 s trials, slopes -6 to 14 degrees in 1-degree
-steps), ``quick`` (the same pipeline small enough for about 10 minutes on 2 cores: the README's
-main job) and ``smoke`` (a minute or so: the tests run it). Rerunning on an existing folder
+steps), ``quick`` (the same pipeline, small: population 10, 5 generations of 10 s trials, 5 slopes;
+a few minutes on 2 cores, the README's main job) and ``smoke`` (about a minute: the tests run it). Rerunning on an existing folder
 continues: a finished evolution is not repeated, studies skip their finished trials.
 """
 from __future__ import annotations
@@ -44,7 +44,7 @@ PRESETS: dict[str, Preset] = {
     "paper": Preset(None, None, None, tuple(float(s) for s in range(-6, 15)), 25.0, 5.0, None,
                     {"f": [0.5, 0.6, 0.7], "K": [9.5], "b": [0.5], "theta0": [0.05, 0.07, 0.09, 0.12]},
                     (0.0, 2.0, 4.0, 6.0, 8.0), 15.0, 10.0, 20),
-    "quick": Preset(6, 4, 6.0, (-2.0, 0.0, 4.0, 8.0, 12.0), 10.0, 3.0, 12.0,
+    "quick": Preset(10, 5, 10.0, (-2.0, 0.0, 4.0, 8.0, 12.0), 10.0, 3.0, 12.0,
                     {"f": [0.5, 0.7], "K": [9.5], "b": [0.5], "theta0": [0.06, 0.12]},
                     (0.0, 8.0), 8.0, 4.0, 12),
     "smoke": Preset(3, 2, 1.0, (0.0, 4.0), 2.0, 1.0, 2.0,
