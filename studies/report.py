@@ -64,13 +64,27 @@ def limits(rows: list[dict[str, str]]) -> tuple[float | None, float | None]:
     return up, down
 
 
+def walked_ranges(rows: list[dict[str, str]]) -> str:
+    """The walked slopes as contiguous ranges, e.g. "2 to 3 deg, 5 deg", or "none"."""
+    ok = sorted(float(r["slope_deg"]) for r in rows if r["walks"] == "True")
+    tested = sorted(float(r["slope_deg"]) for r in rows)
+    runs: list[list[float]] = []
+    for s in ok:
+        if runs and tested.index(s) == tested.index(runs[-1][-1]) + 1:
+            runs[-1].append(s)
+        else:
+            runs.append([s])
+    return ", ".join(f"{r[0]:g} to {r[-1]:g} deg" if len(r) > 1 else f"{r[0]:g} deg" for r in runs) or "none"
+
+
 def claims(run: Path) -> list[Claim]:
     st = run / STUDIES
     out: list[Claim] = []
     best = _json(run / "best.json")
     gens = _csv(run / "generations.csv")
     if best and gens:
-        reached = next((int(g["generation"]) for g in gens if float(g["best_m"]) >= float(best["fitness_m"]) - 1e-12), None)
+        # generations.csv holds 6 decimals
+        reached = next((int(g["generation"]) for g in gens if float(g["best_m"]) >= float(best["fitness_m"]) - 1e-6), None)
         n = len(gens)
         out.append(Claim("best fitness (distance in 25 s on 0-8 deg)", "about 3.0 m, plateau after generation 59 of 70",
                          f"{best['fitness_m']:.3f} m, reached in generation {reached} of {n}",
@@ -97,7 +111,8 @@ def claims(run: Path) -> list[Claim]:
                 verdict = f"not measured (slopes {min(tested):g} to {max(tested):g} deg tested)"
             else:
                 verdict = "no"
-            out.append(Claim(what, paper, f"up to {_fmt(up, 0)} deg, down to {_fmt(down, 0)} deg", verdict))
+            out.append(Claim(what, paper, f"walks on {walked_ranges(rows)} (of {min(tested):g} to {max(tested):g} tested)",
+                             verdict))
     for row in _csv(st / "scenarios" / "scenarios.csv"):
         if row["scenario"] in ("scenario-a", "scenario-b"):
             desc = {"scenario-a": "35 s from 10 deg down to -2 (Fig. 18a)",

@@ -1,6 +1,6 @@
 import json
 
-from tailwalker.studies.report import claims, limits, write_report
+from tailwalker.studies.report import claims, limits, walked_ranges, write_report
 
 
 def slope_csv(path, walks: dict[float, bool]):
@@ -14,6 +14,7 @@ def test_limits_count_outward_from_zero_without_gaps(tmp_path):
     rows = [{"slope_deg": str(s), "walks": str(w)} for s, w in
             [(-4, False), (-2, True), (0, True), (2, True), (4, False), (6, True)]]
     assert limits(rows) == (2.0, -2.0)
+    assert walked_ranges(rows) == "-2 to 2 deg, 6 deg"
 
 
 def test_claims_against_the_paper(tmp_path):
