@@ -23,12 +23,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     studies = p.add_subparsers(dest="study", metavar="NAME", parser_class=type(p))
     studies.required = True
     for name, (module, entry) in STUDIES.items():
-        try:
-            mod = importlib.import_module(module)
-        except ModuleNotFoundError as exc:  # a study not written yet
-            if exc.name != module:
-                raise
-            continue
+        mod = importlib.import_module(module)
         doc = mod.__doc__ or ""
         s = studies.add_parser(name, help=doc.splitlines()[0] if doc else name, description=doc)
         s.add_argument("--out", "-o", type=Path, required=True, help="study folder (rerun to continue)")
