@@ -33,7 +33,7 @@ class _Parser(argparse.ArgumentParser):
 
 def build_parser() -> argparse.ArgumentParser:
     """Assemble the parser from every module in :data:`SUBCOMMAND_MODULES`."""
-    parser = _Parser(prog="tailwalker", description=__doc__.splitlines()[0])
+    parser = _Parser(prog="tailwalker", description="tailwalker: evolve CTRNN controllers for the biped with a tail (Zappa).")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
     sub.required = True
     for name in SUBCOMMAND_MODULES:
