@@ -86,7 +86,9 @@ def claims(run: Path) -> list[Claim]:
         # generations.csv holds 6 decimals
         reached = next((int(g["generation"]) for g in gens if float(g["best_m"]) >= float(best["fitness_m"]) - 1e-6), None)
         n = len(gens)
-        out.append(Claim("best fitness (distance in 25 s on 0-8 deg)", "about 3.0 m, plateau after generation 59 of 70",
+        trial = (_json(run / "config.json") or {}).get("trial", {})
+        what = f"best fitness (distance in {trial.get('duration') or 25:g} s, scenario {trial.get('scenario', 'paper')})"
+        out.append(Claim(what, "about 3.0 m in 25 s on 0-8 deg, plateau after generation 59 of 70",
                          f"{best['fitness_m']:.3f} m, reached in generation {reached} of {n}",
                          ("yes" if best["fitness_m"] >= 3.0 else "no") if n >= 70 else "not measured (short run)"))
     pt = _json(st / "paper-trial" / "summary.json")
