@@ -3,8 +3,8 @@
 Prints the real-time factor (median of --repeat runs), the one-off setup time, and the share of the
 stepping loop's wall time spent inside the FMU's step, inside Exudyn, and in the rest of the master
 loop (applying outputs and slope, fall checks, recording),
-for the scoring mode the GA uses (10 Hz recording) and the full recording mode of ``tailwalker
-trial``; and what re-initialising Exudyn's solver at every communication step would cost instead of
+for the scoring mode the GA uses (only the first and last state are recorded), 10 Hz recording and
+the full recording mode of ``tailwalker trial``; and what re-initialising Exudyn's solver at every communication step would cost instead of
 carrying its state over. Not a test: run it on an otherwise idle machine and record the output in
 docs/performance.md.
 
@@ -43,7 +43,8 @@ def main() -> None:
     print("| recording | real-time factor | setup (reset, build, init) | FMU step share | Exudyn share | "
           "rest of the loop share |")
     print("| --- | --- | --- | --- | --- | --- |")
-    for label, every in (("every 100 ms (GA scoring)", 10), ("every 10 ms (full series)", 1)):
+    modes = (("first and last state (GA scoring)", 0), ("every 100 ms", 10), ("every 10 ms (full series)", 1))
+    for label, every in modes:
         rows = []
         for _ in range(args.repeat):
             co = cosimulate(controller, genes, model, scenario.slope, scenario.duration, record_every=every)

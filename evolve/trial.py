@@ -70,10 +70,13 @@ def run_trial(genes: Sequence[float], scenario: Scenario, settings: TrialSetting
     settings = settings or TrialSettings()
     genes = check_genome(genes)
     controller = worker_controller(settings.controller, settings.fmi_version, settings.controller_settings)
-    # scoring needs only the distance: sample every 10th step (gait statistics then come from 10 Hz data)
+    # scoring needs only the distance (eq. 15): record the first and last state; the gait statistics of
+    # the summary are then not available (NaN)
     co = cosimulate(controller, genes, settings.model, scenario.slope, scenario.duration,
-                    dt=settings.communication_step, poses=poses, record_every=1 if keep_series else 10)
+                    dt=settings.communication_step, poses=poses, record_every=1 if keep_series else 0)
     gait = summarize(co.series)
+    if not keep_series:  # two samples: the tail energy's trapezoid would be meaningless
+        gait["tail_energy_J"] = float("nan")
     summary = {**gait, "fitness_m": gait["distance_m"], "status": co.status, "message": co.message,
                "simulated_time_s": co.simulated_time, "wall_time_s": co.wall_time,
                "realtime_factor": co.realtime_factor, "controller_share": co.controller_time / co.wall_time,

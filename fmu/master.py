@@ -22,7 +22,7 @@ from tailwalker.controller.interface import Controller
 from tailwalker.controller.outputs import ControllerOutputs
 from tailwalker.model.parameters import ModelParameters
 from tailwalker.model.recording import Recorder
-from tailwalker.model.simulation import BipedSimulation, GaitCommand
+from tailwalker.model.simulation import BipedSimulation, GaitCommand, quiet
 from tailwalker.model.slope import SlopeProfile
 
 
@@ -57,10 +57,14 @@ def cosimulate(controller: Controller, genes: Sequence[float], params: ModelPara
                record_every: int = 1, poses: bool = False) -> CosimulationResult:
     """Run one closed-loop trial; a fall or a solver failure ends it early, never raises.
 
-    ``record_every`` samples the time series every that many communication steps (the first and the
-    last state are always recorded, so the distance is exact at any rate)."""
+    ``record_every`` samples the time series every that many communication steps; 0 records only the
+    first and the last state (the GA's scoring: the distance of eq. 15 needs nothing else). The first
+    and the last state are always recorded, so the distance is exact at any rate, and reading the
+    state does not change it, so the trajectory is the same at every rate."""
     if not dt > 0:
         raise ValueError(f"communication step {dt!r}: expected a positive number of seconds")
+    if not (isinstance(record_every, int) and record_every >= 0):
+        raise ValueError(f"record_every {record_every!r}: expected a whole number >= 0 (0: first and last state only)")
     wall0 = time.perf_counter()
     out = controller.reset(genes)
     sim = BipedSimulation(params, command(out), slope=slope(0.0))
@@ -74,21 +78,23 @@ def cosimulate(controller: Controller, genes: Sequence[float], params: ModelPara
     rec.sample(sim, network())
     setup = time.perf_counter() - wall0
     n = int(round(duration / dt))
+    every = record_every or n + 1  # 0: never inside the run, only at its end
     t_controller = 0.0
     plant0 = sim.wall_time
-    for k in range(n):
-        t_n = k * dt
-        gamma = slope(t_n)
-        sim.apply(command(out))
-        sim.set_slope(gamma)
-        t0 = time.perf_counter()
-        out = controller.step(gamma, dt)
-        t_controller += time.perf_counter() - t0
-        alive = sim.advance_to((k + 1) * dt)
-        if sim.status != "solver-failed" and ((k + 1) % record_every == 0 or not alive or k == n - 1):
-            rec.sample(sim, network())
-        if not alive:
-            break
+    slopes = [slope(k * dt) for k in range(n)]  # the profile is a function of time only
+    with quiet():
+        for k in range(n):
+            gamma = slopes[k]
+            sim.set_inputs(*out)  # ControllerOutputs is (f, K, theta0, b)
+            sim.set_slope(gamma)
+            t0 = time.perf_counter()
+            out = controller.step(gamma, dt)
+            t_controller += time.perf_counter() - t0
+            alive = sim.advance_to((k + 1) * dt)
+            if sim.status != "solver-failed" and ((k + 1) % every == 0 or not alive or k == n - 1):
+                rec.sample(sim, network())
+            if not alive:
+                break
     wall = time.perf_counter() - wall0
     return CosimulationResult(series=rec.arrays(), status=sim.status, message=sim.message,
                               simulated_time=sim.time, wall_time=wall, controller_time=t_controller,

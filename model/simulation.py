@@ -73,8 +73,11 @@ def solver_settings(params: ModelParameters) -> exu.SimulationSettings:
 
 
 @contextlib.contextmanager
-def _quiet():
-    """Keep Exudyn's console messages (Newton warnings, step reductions) out of the user's terminal."""
+def quiet():
+    """Keep Exudyn's console messages (Newton warnings, step reductions) out of the user's terminal.
+
+    :meth:`BipedSimulation.advance_to` silences Exudyn by itself; a loop of many short steps can
+    wrap itself in this once, which saves the switching at every step."""
     before = exu.config.printToConsole
     exu.config.printToConsole = False
     try:
@@ -95,7 +98,7 @@ class BipedSimulation:
     def __init__(self, params: ModelParameters, command: GaitCommand, slope: float = 0.0,
                  tail_direction: float = 1.0, tail_phase: float = 0.0) -> None:
         self.params = params
-        self.command = command
+        self._inputs = (command.frequency, command.stiffness, command.theta0, command.damping)
         self.slope = slope
         self.status = OK
         self.message = ""
@@ -112,29 +115,52 @@ class BipedSimulation:
         self.solver = exu.MainSolverImplicitSecondOrder()
         self._nodes = {name: self.mbs.GetObject(obj)["nodeNumber"] for name, obj in self.handles.bodies.items()}
         self._servo = self.handles.tail_servo
+        self._torso_node = self._nodes["torso"]
+        node = self.mbs.GetNode(self._torso_node)
+        if node["nodeType"] != "RigidBodyEP":
+            raise TypeError(f"torso node type {node['nodeType']!r}: the fall check expects Euler parameters (RigidBodyEP)")
+        self._torso_reference = [float(v) for v in node["referenceCoordinates"]]
+        self._springs = tuple(self.handles.legs[side].ankle_spring for side in SIDES)
         self._kff = self.handles.tail_inertia if params.actuator.tail_feedforward else 0.0
         self.time = 0.0
         self.wall_time = 0.0
         self._steps = 0    # accepted solver steps over all calls (Exudyn counts per SolveSteps call)
         self._nominal = 0  # steps the calls would take without any step cut
-        with _quiet():
+        with quiet():
             ok = self.solver.InitializeSolver(self.mbs, self.settings)
+        self._it = self.solver.it  # a view of the solver's own counters (no copy): kept for the step loop
+        self._step_size = params.solver.step_size
         if not ok:
             self._fail("the solver could not be initialised")
 
     # ---- inputs -------------------------------------------------------------------------------
     def apply(self, command: GaitCommand) -> None:
         """Set new ankle spring parameters and tail frequency from now on."""
-        if command.frequency != self.command.frequency:
-            self.tail.set_frequency(command.frequency, self.time)
-        if (command.stiffness, command.theta0, command.damping) != (
-                self.command.stiffness, self.command.theta0, self.command.damping):
-            for side in SIDES:
-                spring = self.handles.legs[side].ankle_spring
-                self.mbs.SetObjectParameter(spring, "stiffness", command.stiffness)
-                self.mbs.SetObjectParameter(spring, "damping", command.damping)
-                self.mbs.SetObjectParameter(spring, "offset", command.theta0)
-        self.command = command
+        self.set_inputs(command.frequency, command.stiffness, command.theta0, command.damping)
+
+    def set_inputs(self, frequency: float, stiffness: float, theta0: float, damping: float) -> None:
+        """:meth:`apply` without building a :class:`GaitCommand`: the co-simulation master calls this
+        at every communication step. Only what changed is passed on to Exudyn; a value that is not
+        finite, or a negative f, K or b, raises as :class:`GaitCommand` would."""
+        if not (frequency >= 0 and stiffness >= 0 and damping >= 0
+                and math.isfinite(frequency + stiffness + theta0 + damping)):
+            GaitCommand(frequency, stiffness, theta0, damping)  # raises, naming the value
+            raise ValueError(f"gait inputs {(frequency, stiffness, theta0, damping)!r}: expected finite numbers")
+        f, K, t0, b = self._inputs
+        if frequency != f:
+            self.tail.set_frequency(frequency, self.time)
+        if stiffness != K or theta0 != t0 or damping != b:
+            mbs = self.mbs
+            for spring in self._springs:
+                mbs.SetObjectParameter(spring, "stiffness", stiffness)
+                mbs.SetObjectParameter(spring, "damping", damping)
+                mbs.SetObjectParameter(spring, "offset", theta0)
+        self._inputs = (frequency, stiffness, theta0, damping)
+
+    @property
+    def command(self) -> GaitCommand:
+        """The ankle spring parameters and tail frequency in force now."""
+        return GaitCommand(*self._inputs)
 
     def set_slope(self, slope: float) -> None:
         """Change the ground slope [rad] from now on (gravity is rotated)."""
@@ -158,18 +184,24 @@ class BipedSimulation:
         """
         if self.status != OK:
             return False
-        self.solver.it.endTime = end
+        it = self._it
+        it.endTime = end
+        config = exu.config
+        console = config.printToConsole
+        if console:  # as quiet(), unless the caller already is
+            config.printToConsole = False
         t_wall = time.perf_counter()
         try:
-            with _quiet():
-                ok = self.solver.SolveSteps(self.mbs, self.settings)
+            ok = self.solver.SolveSteps(self.mbs, self.settings)
         except Exception as exc:  # Exudyn raises on a diverged Newton or a singular matrix
             ok = False
             self.message = (str(exc).strip().splitlines() or [type(exc).__name__])[0]
         finally:
             self.wall_time += time.perf_counter() - t_wall
-        self._steps += max(int(self.solver.it.currentStepIndex) - 1, 0)
-        self._nominal += max(int(math.ceil((end - self.time) / self.params.solver.step_size - 1e-9)), 0)
+            if console:
+                config.printToConsole = True
+        self._steps += max(int(it.currentStepIndex) - 1, 0)
+        self._nominal += max(int(math.ceil((end - self.time) / self._step_size - 1e-9)), 0)
         if not ok:
             self._fail(self.message or "the Newton iteration did not converge, even at the smallest step")
             return False
@@ -182,20 +214,29 @@ class BipedSimulation:
     def _is_up(self) -> bool:
         """False when the robot has fallen: hips too low, torso rolled too far, legs leaning too far."""
         fall = self.params.fall
-        torso = self._nodes["torso"]
-        x, y, z = self.mbs.GetNodeOutput(torso, _OUT.Position).tolist()
-        if not (math.isfinite(x) and math.isfinite(y) and math.isfinite(z)):
+        height, roll = self.torso_height_and_roll()
+        if not (height >= fall.min_hip_height and abs(roll) <= fall.max_roll):  # NaN fails too
             return False
-        if y < fall.min_hip_height:  # the torso sits on the hip axes
-            return False
-        R = self.mbs.GetNodeOutput(torso, _OUT.RotationMatrix).tolist()  # row-major 3x3
-        if abs(math.atan2(R[7], R[4])) > fall.max_roll:  # the torso's up axis (column 1): (R[1], R[4], R[7])
-            return False
-        for side in SIDES:
-            q = self.mbs.GetObjectOutput(self.handles.legs[side].ankle_spring, _OUT.Rotation)
-            if abs(q) > fall.max_pitch:
+        for spring in self._springs:
+            if not abs(self.mbs.GetObjectOutput(spring, _OUT.Rotation)) <= fall.max_pitch:
                 return False
         return True
+
+    def torso_height_and_roll(self) -> tuple[float, float]:
+        """Height of the torso (on the hip axes) [m] and :meth:`roll` [rad]; NaN if the state is not finite.
+
+        The fall check runs this after every communication step, so it reads the torso's node
+        coordinates in one call (position and Euler parameters, each reference plus displacement)
+        rather than its position and rotation matrix in two."""
+        c = self.mbs.GetNodeOutput(self._torso_node, _OUT.Coordinates).tolist()
+        r = self._torso_reference
+        e0, e1, e2, e3 = r[3] + c[3], r[4] + c[4], r[5] + c[5], r[6] + c[6]
+        y = r[1] + c[1]
+        if not math.isfinite(c[0] + y + c[2] + e0 + e1 + e2 + e3):
+            return math.nan, math.nan
+        # the torso's up axis is column 1 of its rotation matrix: R[2][1] and R[1][1] from the parameters,
+        # in the form Exudyn's RotationMatrix output uses (they differ from others by the norm's error)
+        return y, math.atan2(2 * (e2 * e3 + e0 * e1), 1 - 2 * (e1 * e1 + e3 * e3))
 
     # ---- measurements -------------------------------------------------------------------------
     def body_position(self, name: str) -> np.ndarray:
@@ -229,8 +270,8 @@ class BipedSimulation:
         spring = self.handles.legs[side].ankle_spring
         q = self.mbs.GetObjectOutput(spring, _OUT.Rotation)
         qd = self.mbs.GetObjectOutput(spring, _OUT.AngularVelocityLocal)
-        c = self.command
-        return q, qd, -c.stiffness * (q - c.theta0) - c.damping * qd
+        _, K, theta0, b = self._inputs
+        return q, qd, -K * (q - theta0) - b * qd
 
     def tail_state(self) -> tuple[float, float, float, float]:
         """(q, qdot, q_ref, servo torque on the tail) of the tail joint."""

@@ -14,6 +14,7 @@ iteration, so no Python runs inside the solver's steps. A test checks that the t
 """
 from __future__ import annotations
 
+import functools
 import itertools
 import math
 from dataclasses import dataclass, field
@@ -34,6 +35,7 @@ class TailReference:
     phase0: float = 0.0      #: phase reached at ``t0``
     t0: float = 0.0          #: time of the last frequency change
     prefix: str = field(default_factory=lambda: f"tail{next(_instances)}_")
+    _published: bool = field(default=False, init=False, repr=False, compare=False)
 
     def set_frequency(self, frequency: float, t: float) -> None:
         """From time ``t`` on, run at ``frequency`` [Hz], continuing the phase (and tell Exudyn)."""
@@ -66,14 +68,21 @@ class TailReference:
         return k * a * s, k * (da * s + a * w * c), k * (dda * s + 2 * da * w * c - a * w * w * s)
 
     # ---- the same reference inside Exudyn ------------------------------------------------------
+    @functools.cached_property
     def _names(self) -> tuple[str, str, str]:
         return self.prefix + "phase0", self.prefix + "t0", self.prefix + "omega"
 
     def publish(self) -> None:
         """Copy phase0, t0 and 2 pi f into the symbolic variables the servo torque reads."""
         variables = exu.symbolic.variables
-        for name, value in zip(self._names(), (self.phase0, self.t0, 2 * math.pi * self.frequency)):
+        values = (self.phase0, self.t0, 2 * math.pi * self.frequency)
+        if self._published:  # runs at every communication step: no existence checks then
+            for name, value in zip(self._names, values):
+                variables.Set(name, value)
+            return
+        for name, value in zip(self._names, values):
             variables.Set(name, value) if variables.Exists(name) else variables.Add(name, value)
+        self._published = True
 
 
 def symbolic_servo_torque(reference: TailReference, kp: float, kd: float, inertia: float):
@@ -84,7 +93,7 @@ def symbolic_servo_torque(reference: TailReference, kp: float, kd: float, inerti
     """
     sym = exu.symbolic
     reference.publish()
-    n_phase, n_t0, n_omega = reference._names()
+    n_phase, n_t0, n_omega = reference._names
     A0, T, k = reference.amplitude, reference.ramp_time, reference.direction
 
     def springTorqueUserFunction(mbs, t, itemNumber, rotation, angularVelocity, stiffness, damping, offset):

@@ -95,6 +95,20 @@ def test_a_fall_is_a_result():
     assert math.isfinite(result.summary["distance_m"])
 
 
+def test_fall_check_reads_the_torso_as_the_measurements_do():
+    """The fall check's one-call torso reading (Euler parameters) gives the height and roll that
+    body_position and roll() (Exudyn's rotation matrix) give, while the torso rolls by +-0.4 rad."""
+    sim = BipedSimulation(ModelParameters().replace(solver={"variant": "minimal"}), WALK)
+    rolls = []
+    for k in range(1, 31):
+        assert sim.advance_to(0.1 * k)
+        height, roll = sim.torso_height_and_roll()
+        assert height == float(sim.body_position("torso")[1])
+        assert roll == pytest.approx(sim.roll(), abs=1e-14)
+        rolls.append(roll)
+    assert max(rolls) > 0.3 and min(rolls) < -0.3
+
+
 def test_a_solver_failure_is_a_result(monkeypatch):
     params = ModelParameters().replace(solver={"variant": "minimal"})
     sim = BipedSimulation(params, WALK)
