@@ -19,6 +19,7 @@ from pathlib import Path
 from typing import Any
 
 from tailwalker.evolve.scenarios import get_scenario
+from .slopes import contiguous_limits
 
 STUDIES = "studies"
 PACKAGES = ("tailwalker", "exudyn", "fmpy", "numpy", "scipy", "matplotlib")
@@ -51,17 +52,7 @@ def _fmt(x: Any, digits: int = 3) -> str:
 
 def limits(rows: list[dict[str, str]]) -> tuple[float | None, float | None]:
     """Steepest up and down slope walked without a gap from 0 (from a slope study's CSV)."""
-    walked = {float(r["slope_deg"]): r["walks"] == "True" for r in rows}
-    up = down = None
-    for s in sorted(v for v in walked if v >= 0):
-        if not walked[s]:
-            break
-        up = s
-    for s in sorted((v for v in walked if v <= 0), reverse=True):
-        if not walked[s]:
-            break
-        down = s
-    return up, down
+    return contiguous_limits({float(r["slope_deg"]): r["walks"] == "True" for r in rows})
 
 
 def walked_ranges(rows: list[dict[str, str]]) -> str:

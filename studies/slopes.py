@@ -87,19 +87,19 @@ def study(study_name: str, source: controller_source.ControllerSource, out: Path
 
 def walk_limits(rows: list[dict[str, Any]]) -> tuple[float | None, float | None]:
     """Steepest uphill and downhill slope [deg] walked, counting outward from 0 without a gap."""
-    by = {r["slope_deg"]: walked(r) for r in rows}
-    ups = sorted(s for s in by if s >= 0)
-    downs = sorted((s for s in by if s <= 0), reverse=True)
-    up = down = None
-    for s in ups:
-        if not by[s]:
-            break
-        up = s
-    for s in downs:
-        if not by[s]:
-            break
-        down = s
-    return up, down
+    return contiguous_limits({r["slope_deg"]: walked(r) for r in rows})
+
+
+def contiguous_limits(walks: dict[float, bool]) -> tuple[float | None, float | None]:
+    """From {slope [deg]: walked}, the steepest up and down slope reached from 0 without a gap
+    (None where the first slope outward from 0 was not walked)."""
+    limit: dict[int, float | None] = {1: None, -1: None}
+    for sign in limit:
+        for s in sorted((v for v in walks if sign * v >= 0), key=abs):
+            if not walks[s]:
+                break
+            limit[sign] = s
+    return limit[1], limit[-1]
 
 
 def _figure(study_name: str, rows: list[dict[str, Any]], path: Path, origin: str) -> None:
