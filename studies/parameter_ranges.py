@@ -105,7 +105,7 @@ def _ranges_table(rows, slopes, path: Path) -> None:
 
 def _heatmaps(rows, slopes, grid, path: Path) -> None:
     fs, ts = grid["f"], grid["theta0"]
-    fig, axes = plt.subplots(1, len(slopes), figsize=(3.2 * len(slopes), 3.4), squeeze=False)
+    fig, axes = plt.subplots(1, len(slopes), figsize=(3.2 * len(slopes), 3.4), squeeze=False, layout="constrained")
     for ax, s in zip(axes[0], slopes):
         m = np.full((len(ts), len(fs)), np.nan)
         for r in rows:
