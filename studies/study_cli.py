@@ -15,6 +15,7 @@ STUDIES: dict[str, tuple[str, str]] = {
     "scenarios": ("tailwalker.studies.scenarios", "main"),
     "paper-trial": ("tailwalker.studies.paper_trial", "main"),
     "animation": ("tailwalker.studies.animation", "main"),
+    "seeds": ("tailwalker.studies.seeds", "main"),
 }
 
 

@@ -1,0 +1,83 @@
+"""``seeds``: several evolution runs side by side (the issue's "at least 3 seeds").
+
+Reads each run folder's ``generations.csv``, ``config.json`` and ``best.json`` (nothing is
+simulated) and writes ``seeds.csv`` (per run: seed, best fitness, the first generation that reached
+it, generations, trials, status of the run) and ``seeds.png`` (best and mean fitness per generation
+of every run, the paper's Fig. 10 for all seeds at once, with the paper's plateau dashed).
+"""
+from __future__ import annotations
+
+import argparse
+import csv
+import json
+from pathlib import Path
+from typing import Any
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+from tailwalker.evolve.evolution import config_of_run  # noqa: E402
+
+PAPER_PLATEAU = 3.0  #: m, the paper's Fig. 10
+
+
+def add_arguments(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--runs", type=Path, nargs="+", required=True, help="evolution run folders")
+
+
+def run_row(run: Path) -> dict[str, Any]:
+    """One run's summary; a missing or malformed file is a clear error naming it."""
+    table = run / "generations.csv"
+    if not table.is_file():
+        raise FileNotFoundError(f"{table}: not an evolution run (no generations.csv)")
+    with open(table, newline="") as fh:
+        gens = list(csv.DictReader(fh))
+    if not gens:
+        raise ValueError(f"{table}: no generation finished yet")
+    cfg = config_of_run(run)
+    best = [float(g["best_m"]) for g in gens]
+    top = max(best)
+    finished = (run / "best.json").is_file()
+    return {"run": run.name, "seed": cfg.ga.seed, "best_m": top, "reached_in_generation": best.index(top),
+            "generations": len(gens), "of_generations": cfg.ga.generations,
+            "trials": sum(int(g["evaluated_trials"]) for g in gens), "finished": finished,
+            "best_per_generation": best, "mean_per_generation": [float(g["mean_m"]) for g in gens]}
+
+
+def figure(rows: list[dict[str, Any]], path: Path) -> None:
+    fig, ax = plt.subplots(figsize=(8, 4.5), layout="constrained")
+    for k, r in enumerate(rows):
+        color = f"C{k}"
+        g = range(len(r["best_per_generation"]))
+        ax.plot(g, r["best_per_generation"], "-", color=color, label=f"{r['run']} (seed {r['seed']}): best {r['best_m']:.3f} m")
+        ax.plot(g, r["mean_per_generation"], ":", color=color, lw=0.9)
+    ax.axhline(PAPER_PLATEAU, color="k", ls="--", lw=0.8, label=f"paper plateau ({PAPER_PLATEAU} m)")
+    ax.set_xlabel("generation")
+    ax.set_ylabel("fitness: distance in 25 s [m]")
+    ax.set_title("best (solid) and mean (dotted) fitness per generation, per seed (paper Fig. 10)", fontsize=10)
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8, loc="lower right")
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def study(runs: list[Path], out: Path) -> list[dict[str, Any]]:
+    rows = [run_row(run) for run in runs]  # every run is read before anything is written
+    out.mkdir(parents=True, exist_ok=True)
+    with open(out / "seeds.csv", "w", newline="") as fh:
+        w = csv.DictWriter(fh, fieldnames=["run", "seed", "best_m", "reached_in_generation", "generations",
+                                           "of_generations", "trials", "finished"], extrasaction="ignore")
+        w.writeheader()
+        w.writerows({**r, "best_m": f"{r['best_m']:.6f}"} for r in rows)
+    (out / "seeds.json").write_text(json.dumps(rows, indent=1) + "\n")
+    figure(rows, out / "seeds.png")
+    return rows
+
+
+def main(args: argparse.Namespace) -> int:
+    for r in study(args.runs, args.out):
+        print(f"{r['run']} (seed {r['seed']}): best {r['best_m']:.3f} m in generation {r['reached_in_generation']} "
+              f"of {r['generations']}{'' if r['finished'] else ' (unfinished)'}")
+    return 0
