@@ -49,3 +49,13 @@ def test_sparse_recording_keeps_the_exact_distance():
     assert b.series["t"][-1] == pytest.approx(a.series["t"][-1])
     assert b.series["torso_x"][-1] == a.series["torso_x"][-1]
     assert b.series["t"].size == 12  # t = 0, 0.1, ..., 1.0, and the end 1.05
+    c = cosimulate(ReferenceController(), genes, MODEL, scenario.slope, scenario.duration, record_every=0)
+    assert c.series["t"].tolist() == [0.0, a.series["t"][-1]]  # the GA's scoring: first and last state only
+    assert c.series["torso_x"][-1] == a.series["torso_x"][-1] and c.series["torso_z"][-1] == a.series["torso_z"][-1]
+
+
+@pytest.mark.parametrize("every", [-1, 1.5, "10"])
+def test_a_bad_recording_rate_is_named(every):
+    with pytest.raises(ValueError, match="record_every"):
+        cosimulate(ReferenceController(), random_genome(np.random.default_rng(1)), MODEL,
+                   get_scenario("paper").slope, 0.1, record_every=every)
