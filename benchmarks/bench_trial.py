@@ -2,9 +2,9 @@
 
 Prints the real-time factor (median of --repeat runs), the one-off setup time, and the share of the
 stepping loop's wall time spent inside the FMU's step, inside Exudyn, and in the rest of the master
-loop (applying outputs and slope, fall checks, recording),
-for the scoring mode the GA uses (only the first and last state are recorded), 10 Hz recording and
-the full recording mode of ``tailwalker trial``; and what re-initialising Exudyn's solver at every communication step would cost instead of
+loop (applying outputs and slope, fall checks, recording), for the scoring mode the GA uses (only the
+first and last state are recorded), 10 Hz recording and the full recording mode of ``tailwalker
+trial``; and what re-initialising Exudyn's solver at every communication step would cost instead of
 carrying its state over. Not a test: run it on an otherwise idle machine and record the output in
 docs/performance.md.
 

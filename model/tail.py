@@ -75,14 +75,13 @@ class TailReference:
     def publish(self) -> None:
         """Copy phase0, t0 and 2 pi f into the symbolic variables the servo torque reads."""
         variables = exu.symbolic.variables
-        values = (self.phase0, self.t0, 2 * math.pi * self.frequency)
-        if self._published:  # runs at every communication step: no existence checks then
-            for name, value in zip(self._names, values):
-                variables.Set(name, value)
-            return
-        for name, value in zip(self._names, values):
-            variables.Set(name, value) if variables.Exists(name) else variables.Add(name, value)
-        self._published = True
+        if not self._published:  # existence checks only once: this runs at every communication step
+            for name in self._names:
+                if not variables.Exists(name):
+                    variables.Add(name, 0.0)
+            self._published = True
+        for name, value in zip(self._names, (self.phase0, self.t0, 2 * math.pi * self.frequency)):
+            variables.Set(name, value)
 
 
 def symbolic_servo_torque(reference: TailReference, kp: float, kd: float, inertia: float):

@@ -26,11 +26,11 @@ from tailwalker.model.run import run  # noqa: E402
 from tailwalker.model.simulation import GaitCommand  # noqa: E402
 from tailwalker.model.slope import SlopeProfile  # noqa: E402
 
+from . import walking  # noqa: E402
 from .jobs import Job, run_jobs  # noqa: E402
 
 #: Table 2 of the paper: f, K, b, and theta0 for 0-6 and 6-8 degrees
 TABLE_2 = {"f": (0.5, 0.7), "K": (9.0, 10.0), "b": (0.4, 0.6), "theta0_0_6": (0.05, 0.07), "theta0_6_8": (0.07, 0.12)}
-MIN_SPEED = 0.01
 
 
 def constant_run(f: float, K: float, b: float, theta0: float, slope_deg: float, duration: float,
@@ -63,8 +63,7 @@ def _floats(name: str, text: str) -> list[float]:
 
 
 def walks(row: dict[str, Any]) -> bool:
-    v = row.get("steady_speed_mps")
-    return row.get("status") == "ok" and v is not None and math.isfinite(v) and v >= MIN_SPEED
+    return walking.walks(row.get("status"), row.get("steady_speed_mps"))
 
 
 def study(out: Path, grid: dict[str, list[float]], slopes: list[float], duration: float, variant: str,

@@ -19,7 +19,7 @@ from pathlib import Path
 from typing import Any
 
 from tailwalker.evolve.scenarios import get_scenario
-from .slopes import contiguous_limits
+from .walking import contiguous_limits
 
 STUDIES = "studies"
 PACKAGES = ("tailwalker", "exudyn", "fmpy", "numpy", "scipy", "matplotlib")

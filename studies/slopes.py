@@ -30,8 +30,8 @@ from tailwalker.model.slope import SlopeProfile  # noqa: E402
 
 from . import controller_source  # noqa: E402
 from .jobs import Job, run_jobs  # noqa: E402
+from .walking import MIN_SPEED, contiguous_limits, walks  # noqa: E402
 
-MIN_SPEED = 0.01  #: m/s forward on the test slope to count as walking
 
 
 def scenario_for(study: str, slope_deg: float, duration: float, settle: float) -> Scenario:
@@ -55,8 +55,8 @@ def slope_trial(genes: list[float], settings: TrialSettings, study: str, slope_d
 
 
 def walked(row: dict[str, Any]) -> bool:
-    s = row.get("speed_on_slope_mps")
-    return row.get("status") == "ok" and s is not None and math.isfinite(s) and s >= MIN_SPEED
+    """The trial walked on its test slope (speed measured on that slope only)."""
+    return walks(row.get("status"), row.get("speed_on_slope_mps"))
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
@@ -88,18 +88,6 @@ def study(study_name: str, source: controller_source.ControllerSource, out: Path
 def walk_limits(rows: list[dict[str, Any]]) -> tuple[float | None, float | None]:
     """Steepest uphill and downhill slope [deg] walked, counting outward from 0 without a gap."""
     return contiguous_limits({r["slope_deg"]: walked(r) for r in rows})
-
-
-def contiguous_limits(walks: dict[float, bool]) -> tuple[float | None, float | None]:
-    """From {slope [deg]: walked}, the steepest up and down slope reached from 0 without a gap
-    (None where the first slope outward from 0 was not walked)."""
-    limit: dict[int, float | None] = {1: None, -1: None}
-    for sign in limit:
-        for s in sorted((v for v in walks if sign * v >= 0), key=abs):
-            if not walks[s]:
-                break
-            limit[sign] = s
-    return limit[1], limit[-1]
 
 
 def _figure(study_name: str, rows: list[dict[str, Any]], path: Path, origin: str) -> None:

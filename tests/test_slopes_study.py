@@ -3,7 +3,8 @@ import math
 
 import pytest
 
-from tailwalker.studies.slopes import MIN_SPEED, contiguous_limits, scenario_for, walk_limits, walked
+from tailwalker.studies.slopes import scenario_for, walk_limits, walked
+from tailwalker.studies.walking import MIN_SPEED
 
 
 def test_walked_needs_ok_status_and_forward_speed():
@@ -13,16 +14,6 @@ def test_walked_needs_ok_status_and_forward_speed():
     assert not walked({"status": "fell", "speed_on_slope_mps": 0.1})
     assert not walked({"status": "ok", "speed_on_slope_mps": math.nan})
     assert not walked({"status": "ok"})
-
-
-@pytest.mark.parametrize("walks, expected", [
-    ({-4: False, -2: True, 0: True, 2: True, 4: False, 6: True}, (2, -2)),  # a gap ends the range
-    ({0: False, 2: True}, (None, None)),                                  # nothing from 0
-    ({1: True, 2: True, 3: False}, (2, None)),                            # no downhill tested
-    ({-1: True, 0: True}, (0, -1)),
-])
-def test_limits_count_outward_from_zero_without_gaps(walks, expected):
-    assert contiguous_limits(walks) == expected
 
 
 def test_walk_limits_reads_result_rows():
