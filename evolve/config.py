@@ -2,7 +2,8 @@
 
 The defaults reproduce the paper (section 4.3): population 20, 5 elites, roulette-wheel selection,
 one-point recombination with probability 0.5 else mutation, 70 generations, fitness eq. 15 on the
-``paper`` scenario (25 s, 0-8 degrees). The paper leaves the mutation operator open; ours adds a
+``paper`` scenario (25 s, 0-8 degrees); ``trial.extra_scenarios`` adds scenarios, and the fitness is
+then the mean distance over all of them. The paper leaves the mutation operator open; ours adds a
 Gaussian step N(0, ``mutation_sigma``) to ``mutation_genes`` distinct genes chosen at random
 (default one gene, sigma 0.1) and clamps to [0, 1] (see docs/evolution.md).
 
@@ -24,7 +25,7 @@ from tailwalker.controller.outputs import OutputRanges
 from tailwalker.model.config import read_toml
 from tailwalker.model.parameters import ModelParameters, dataclass_from_table, from_dict, to_dict
 
-from .scenarios import get_scenario
+from .scenarios import Scenario, get_scenario
 from .trial import TrialSettings
 
 
@@ -58,7 +59,9 @@ class TrialConfig:
     """Which trial every genome is scored on."""
 
     scenario: str = "paper"
-    duration: float | None = None      #: override the scenario's duration [s]
+    #: more scenarios every genome is scored on; the fitness is then the mean distance over all
+    extra_scenarios: tuple[str, ...] = ()
+    duration: float | None = None      #: override the scenarios' duration [s]
     controller: str = "fmu"
     fmi_version: int = 2
     communication_step: float = 0.01
@@ -71,6 +74,8 @@ class TrialConfig:
             raise ValueError(f"trial.duration = {d!r}: expected a positive number of seconds")
         if not isinstance(self.scenario, str):
             raise ValueError(f"trial.scenario = {self.scenario!r}: expected a scenario name or file")
+        if not (isinstance(self.extra_scenarios, tuple) and all(isinstance(x, str) for x in self.extra_scenarios)):
+            raise ValueError(f"trial.extra_scenarios = {self.extra_scenarios!r}: expected a list of scenario names or files")
 
 
 def evolution_model() -> ModelParameters:
@@ -87,9 +92,14 @@ class EvolutionConfig:
     ranges: OutputRanges = field(default_factory=OutputRanges)
     model: ModelParameters = field(default_factory=evolution_model)
 
-    def scenario(self):
-        s = get_scenario(self.trial.scenario)
-        return s.with_duration(self.trial.duration) if self.trial.duration else s
+    def scenario(self) -> Scenario:
+        """The (first) scenario genomes are scored on."""
+        return self.scenarios()[0]
+
+    def scenarios(self) -> tuple[Scenario, ...]:
+        """Every scenario genomes are scored on: ``trial.scenario``, then ``trial.extra_scenarios``."""
+        found = [get_scenario(name) for name in (self.trial.scenario, *self.trial.extra_scenarios)]
+        return tuple(s.with_duration(self.trial.duration) if self.trial.duration else s for s in found)
 
     def trial_settings(self) -> TrialSettings:
         from tailwalker.controller.network import Integrator
@@ -103,7 +113,12 @@ class EvolutionConfig:
                              controller_settings=cs, communication_step=self.trial.communication_step)
 
     def to_dict(self) -> dict[str, Any]:
-        return {"evolution": dataclasses.asdict(self.ga), "trial": dataclasses.asdict(self.trial),
+        trial = dataclasses.asdict(self.trial)
+        if not trial["extra_scenarios"]:  # absent when unused, so runs from before it keep their digest
+            del trial["extra_scenarios"]
+        else:
+            trial["extra_scenarios"] = list(trial["extra_scenarios"])
+        return {"evolution": dataclasses.asdict(self.ga), "trial": trial,
                 "ranges": {k: list(v) for k, v in dataclasses.asdict(self.ranges).items()},
                 "model": to_dict(self.model)}
 
@@ -112,8 +127,8 @@ class EvolutionConfig:
         return hashlib.sha256(json.dumps(self.to_dict(), sort_keys=True).encode()).hexdigest()[:16]
 
     def validate(self) -> "EvolutionConfig":
-        """Build the scenario and trial settings once, so a bad value fails before any trial."""
-        self.scenario()
+        """Build the scenarios and trial settings once, so a bad value fails before any trial."""
+        self.scenarios()
         self.trial_settings()
         return self
 

@@ -1,7 +1,7 @@
 """Scoring genomes in parallel: any ``concurrent.futures``-style executor, or Dask.
 
-:func:`score` is the unit of work sent to workers: a pure function of (genes, scenario, settings)
-that never raises; a trial that fails for any reason scores 0 with status ``error`` and its message.
+:func:`score` is the unit of work sent to workers: a pure function of (genes, scenario or
+scenarios, settings) that never raises; a trial that fails for any reason scores 0 with status ``error`` and its message.
 :class:`PoolEvaluator` runs a list of genomes on a local process pool (spawned workers, each keeping
 one FMU instance) and, should a worker die, starts a new pool and runs the lost trials again.
 :class:`DaskEvaluator` does the same on a Dask cluster (``dask.distributed``, the ``dask`` extra),
@@ -27,8 +27,21 @@ class Score:
     message: str = ""
 
 
-def score(genes: Sequence[float], scenario: Scenario, settings: TrialSettings) -> Score:
-    """One trial's fitness; never raises."""
+def score(genes: Sequence[float], scenario: Scenario | Sequence[Scenario], settings: TrialSettings) -> Score:
+    """A genome's fitness on one scenario, or the mean over several; never raises.
+
+    Over several scenarios the status is ``ok`` only if every trial was, else that of the first
+    trial that was not (its message names the scenario)."""
+    scenarios = (scenario,) if isinstance(scenario, Scenario) else tuple(scenario)
+    scores = [_score_one(genes, s, settings) for s in scenarios]
+    if len(scores) == 1:
+        return scores[0]
+    bad = [(s, sc) for s, sc in zip(scenarios, scores) if sc.status != "ok"]
+    status, message = (bad[0][1].status, f"{bad[0][0].name}: {bad[0][1].message}") if bad else ("ok", "")
+    return Score(sum(sc.fitness for sc in scores) / len(scores), status, message)
+
+
+def _score_one(genes: Sequence[float], scenario: Scenario, settings: TrialSettings) -> Score:
     try:
         r = run_trial(genes, scenario, settings, keep_series=False)
         return Score(r.fitness, r.status, r.message)
@@ -38,7 +51,7 @@ def score(genes: Sequence[float], scenario: Scenario, settings: TrialSettings) -
 
 
 class Evaluator(Protocol):
-    def evaluate(self, genomes: Sequence[Sequence[float]], scenario: Scenario,
+    def evaluate(self, genomes: Sequence[Sequence[float]], scenario: Scenario | Sequence[Scenario],
                  settings: TrialSettings) -> list[Score]: ...
 
     def close(self) -> None: ...

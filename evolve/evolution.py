@@ -71,7 +71,8 @@ def evolve(cfg: EvolutionConfig, run: Path, evaluator: Evaluator, resume: bool =
            progress: Callable[[str], None] = print, export_best: bool = True) -> EvolutionResult:
     """Run (or continue) an evolution in folder ``run``."""
     run = Path(run)
-    scenario, settings = cfg.scenario(), cfg.trial_settings()
+    scenarios, settings = cfg.scenarios(), cfg.trial_settings()
+    scenario = scenarios[0] if len(scenarios) == 1 else scenarios  # what each genome is scored on
     if resume:
         cp = ckpt.load(run)
         if cp.config_digest != cfg.digest():
@@ -132,7 +133,9 @@ def evolve(cfg: EvolutionConfig, run: Path, evaluator: Evaluator, resume: bool =
     network = {f.name: np.asarray(getattr(net, f.name)).tolist() for f in dataclasses.fields(net)}
     (run / "best.json").write_text(json.dumps({"genes": genes, "fitness_m": float(fitness[best]),
                                                "status": status[best], "generation": generation,
-                                               "network": network, "scenario": scenario.describe(),
+                                               "network": network, "scenario": scenarios[0].describe(),
+                                               **({"extra_scenarios": [s.describe() for s in scenarios[1:]]}
+                                                  if len(scenarios) > 1 else {}),
                                                "seed": cfg.ga.seed, "code_version": version}, indent=1) + "\n")
     if export_best:
         from tailwalker.fmu.export import export_fmu

@@ -2,7 +2,10 @@
 
 Built in (paper sections 5-6): ``paper`` (25 s, 0 to 8 degrees in steps of 2 every 5 s),
 ``constant:<degrees>`` (25 s), ``scenario-a`` (35 s from 10 degrees, 2 less every 5 s, down to -2:
-Fig. 18a) and ``scenario-b`` (40 s from -2 degrees, 2 more every 5 s, up to 12: Fig. 18b). A user's
+Fig. 18a) and ``scenario-b`` (40 s from -2 degrees, 2 more every 5 s, up to 12: Fig. 18b); beyond the
+paper, ``paper-reversed`` (25 s from 8 degrees, 2 less every 5 s, down to 0), the paper's staircase
+run backwards in time, a second training profile for controllers that answer the slope rather than
+the clock (docs/evolution.md). A user's
 own scenario is a TOML file (``duration = 30``, ``times = [0, 10]``, ``slopes_deg = [0, 4]``,
 optional ``interpolation = "linear"``) or a CSV file with columns ``time_s,slope_deg`` (the
 duration is then the last time plus the last row's hold, given as an optional ``duration_s`` column
@@ -18,7 +21,7 @@ from pathlib import Path
 from tailwalker.model.config import read_toml
 from tailwalker.model.slope import SlopeProfile
 
-BUILT_IN = ("paper", "constant:<degrees>", "scenario-a", "scenario-b")
+BUILT_IN = ("paper", "paper-reversed", "constant:<degrees>", "scenario-a", "scenario-b")
 
 
 @dataclass(frozen=True)
@@ -55,6 +58,8 @@ def get_scenario(spec: str) -> Scenario:
     """A built-in scenario by name, or a user's scenario from a .toml or .csv file."""
     if spec == "paper":
         return staircase("paper", 0.0, 2.0, 5)
+    if spec == "paper-reversed":
+        return staircase("paper-reversed", 8.0, -2.0, 5)
     if spec == "scenario-a":
         return staircase("scenario-a", 10.0, -2.0, 7)
     if spec == "scenario-b":

@@ -23,11 +23,30 @@ def test_toml_and_overrides(tmp_path):
     assert quick.digest() != cfg.digest()
 
 
+def test_extra_scenarios(tmp_path):
+    """More training scenarios: all of them get the duration override; a config without any has the
+    same dict and digest as before the option existed (old runs can still be resumed)."""
+    path = tmp_path / "two.toml"
+    path.write_text('[trial]\nextra_scenarios = ["paper-reversed", "constant:2"]\nduration = 3\n')
+    cfg = load_config(path)
+    assert [s.name for s in cfg.scenarios()] == ["paper", "paper-reversed", "constant:2"]
+    assert [s.duration for s in cfg.scenarios()] == [3, 3, 3] and cfg.scenario().name == "paper"
+    assert cfg.to_dict()["trial"]["extra_scenarios"] == ["paper-reversed", "constant:2"]
+    again = with_overrides(cfg)
+    assert again.digest() == cfg.digest()
+    plain = load_config(None)
+    assert "extra_scenarios" not in plain.to_dict()["trial"] and len(plain.scenarios()) == 1
+    assert plain.digest() != with_overrides(cfg, duration=25.0).digest()
+
+
 @pytest.mark.parametrize("text, word", [
     ("[evolution]\npopulation = 'many'\n", "evolution.population"),
     ("[evolution]\nsize = 3\n", "size"),
     ("[trial]\nscenario = 'moon'\n", "moon"),
     ("[trial]\nduration = 'long'\n", "trial.duration"),
+    ("[trial]\nextra_scenarios = ['paper', 'moon']\n", "moon"),
+    ("[trial]\nextra_scenarios = [3]\n", "trial.extra_scenarios"),
+    ("[trial]\nextra_scenarios = 'paper'\n", "trial.extra_scenarios"),
     ("[trial]\nduration = -3\n", "trial.duration"),
     ("[trial]\nintegrator = 'leapfrog'\n", "leapfrog"),
     ("[ranges]\nK = [9]\n", "range K"),

@@ -14,6 +14,7 @@ from tailwalker.evolve import evaluate as ev
 from tailwalker.evolve.config import load_config, with_overrides
 from tailwalker.evolve.evaluate import PoolEvaluator, SerialEvaluator
 from tailwalker.evolve.evolution import evolve
+from tailwalker.evolve.scenarios import get_scenario
 
 import evolve_helpers
 
@@ -104,6 +105,22 @@ def test_killed_and_resumed_equals_uninterrupted(tmp_path):
     subprocess.run([sys.executable, "-m", "tailwalker.studies.cli", "evolve", "--resume", str(cut), "--workers", "1",
                     "--no-fmu-export"], check=True, capture_output=True)
     assert outcome(cut) == outcome(whole)
+
+
+def test_fitness_over_several_scenarios_is_the_mean(tmp_path):
+    """Scored on two scenarios, a genome's fitness is the mean of its two single-scenario scores; a
+    trial that is not ok gives the pair its status, with the scenario's name in the message."""
+    cfg = tiny()
+    settings = cfg.trial_settings()
+    genes = np.random.default_rng(3).random(24)
+    flat, fall = (with_overrides(load_config(None), duration=1.0).scenario(),
+                  get_scenario("constant:30").with_duration(1.0))
+    one, other = ev.score(genes, flat, settings), ev.score(genes, fall, settings)
+    assert (one.status, other.status) == ("ok", "fell")
+    both = ev.score(genes, (flat, fall), settings)
+    assert both.fitness == (one.fitness + other.fitness) / 2
+    assert both.status == "fell" and both.message.startswith("constant:30: ")
+    assert ev.score(genes, (flat,), settings) == one
 
 
 def test_a_failing_trial_scores_zero_and_is_logged(tmp_path, monkeypatch):

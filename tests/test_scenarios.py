@@ -11,6 +11,14 @@ def test_paper_scenario():
     assert [math.degrees(s.slope(t)) for t in (0, 5, 10, 15, 20, 24.9)] == pytest.approx([0, 2, 4, 6, 8, 8])
 
 
+def test_paper_reversed_is_the_staircase_backwards_in_time():
+    s, paper = get_scenario("paper-reversed"), get_scenario("paper")
+    assert s.duration == paper.duration == 25.0
+    for t in (0.0, 2.5, 7.5, 12.5, 17.5, 22.5):
+        assert s.slope(t) == pytest.approx(paper.slope(paper.duration - t))
+    assert math.degrees(s.start_slope) == pytest.approx(8)
+
+
 def test_post_evaluation_scenarios():
     a, b = get_scenario("scenario-a"), get_scenario("scenario-b")
     assert a.duration == 35.0 and math.degrees(a.start_slope) == pytest.approx(10)
