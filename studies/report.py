@@ -78,10 +78,16 @@ def claims(run: Path) -> list[Claim]:
         reached = next((int(g["generation"]) for g in gens if float(g["best_m"]) >= float(best["fitness_m"]) - 1e-6), None)
         n = len(gens)
         trial = (_json(run / "config.json") or {}).get("trial", {})
-        what = f"best fitness (distance in {trial.get('duration') or 25:g} s, scenario {trial.get('scenario', 'paper')})"
+        names = [trial.get("scenario", "paper"), *trial.get("extra_scenarios", [])]
+        duration = f"{trial.get('duration') or 25:g} s"
+        if len(names) == 1:
+            what = f"best fitness (distance in {duration}, scenario {names[0]})"
+            verdict = ("yes" if best["fitness_m"] >= 3.0 else "no") if n >= 70 else "not measured (short run)"
+        else:
+            what = f"best fitness (mean distance in {duration} over the scenarios {', '.join(names)})"
+            verdict = "not comparable (the paper scores one profile)"
         out.append(Claim(what, "about 3.0 m in 25 s on 0-8 deg, plateau after generation 59 of 70",
-                         f"{best['fitness_m']:.3f} m, reached in generation {reached} of {n}",
-                         ("yes" if best["fitness_m"] >= 3.0 else "no") if n >= 70 else "not measured (short run)"))
+                         f"{best['fitness_m']:.3f} m, reached in generation {reached} of {n}", verdict))
     pt = _json(st / "paper-trial" / "summary.json")
     if pt:
         v0, v8 = pt.get("speed_first_segment_mps"), pt.get("speed_last_segment_mps")

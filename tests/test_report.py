@@ -32,3 +32,18 @@ def test_claims_against_the_paper(tmp_path):
     assert got["step length at start / end of the trial"] == "yes"  # within 20 %
     md, page = write_report(tmp_path)
     assert "| constant slopes walked |" in md.read_text() and page.read_text().startswith("<!doctype html>")
+
+
+def test_fitness_claim_over_several_profiles_is_not_held_against_the_papers(tmp_path):
+    """A run scored on more profiles than the paper's gives a mean distance, not the paper's fitness."""
+    (tmp_path / "best.json").write_text(json.dumps({"fitness_m": 3.2}))
+    (tmp_path / "generations.csv").write_text("generation,best_m\n" + "".join(f"{g},3.2\n" for g in range(70)))
+    config = {"trial": {"scenario": "paper"}}
+    (tmp_path / "config.json").write_text(json.dumps(config))
+    (single,) = claims(tmp_path)
+    assert single.holds == "yes" and "scenario paper" in single.what
+    config["trial"]["extra_scenarios"] = ["paper-reversed"]
+    (tmp_path / "config.json").write_text(json.dumps(config))
+    (mean,) = claims(tmp_path)
+    assert "mean distance" in mean.what and "paper-reversed" in mean.what
+    assert mean.holds.startswith("not comparable")
