@@ -75,6 +75,9 @@ def run_trial(genes: Sequence[float], scenario: Scenario, settings: TrialSetting
     co = cosimulate(controller, genes, settings.model, scenario.slope, scenario.duration,
                     dt=settings.communication_step, poses=poses, record_every=1 if keep_series else 0)
     gait = summarize(co.series)
+    # eq. 15 to the last solved state: equal to the series' own distance, except after a solver
+    # failure when not every step was recorded
+    gait["distance_m"] = co.distance
     if not keep_series:  # two samples: the tail energy's trapezoid would be meaningless
         gait["tail_energy_J"] = float("nan")
     summary = {**gait, "fitness_m": gait["distance_m"], "status": co.status, "message": co.message,

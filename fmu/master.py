@@ -18,6 +18,8 @@ import time
 from dataclasses import dataclass
 from typing import Sequence
 
+import numpy as np
+
 from tailwalker.controller.interface import Controller
 from tailwalker.controller.outputs import ControllerOutputs
 from tailwalker.model.parameters import ModelParameters
@@ -43,6 +45,9 @@ class CosimulationResult:
     setup_time: float        #: wall seconds to reset the controller and build and initialise the biped
     realtime_factor: float
     solver: dict
+    #: paper eq. 15: the torso's straight-line ground-plane distance from the start to the end of the
+    #: last successful step, whatever the recording rate (a solver failure's own state is not recorded)
+    distance: float = float("nan")
 
     @property
     def overhead_share(self) -> float:
@@ -60,7 +65,9 @@ def cosimulate(controller: Controller, genes: Sequence[float], params: ModelPara
     ``record_every`` samples the time series every that many communication steps; 0 records only the
     first and the last state (the GA's scoring: the distance of eq. 15 needs nothing else). The first
     and the last state are always recorded, so the distance is exact at any rate, and reading the
-    state does not change it, so the trajectory is the same at every rate."""
+    state does not change it, so the trajectory is the same at every rate. A solver failure's own
+    state is not recorded; :attr:`CosimulationResult.distance` is the distance to the last solved
+    state at every rate (the series then ends at its last sample)."""
     if not dt > 0:
         raise ValueError(f"communication step {dt!r}: expected a positive number of seconds")
     if not (isinstance(record_every, int) and record_every >= 0):
@@ -76,6 +83,7 @@ def cosimulate(controller: Controller, genes: Sequence[float], params: ModelPara
                 "out1": o[0], "out2": o[1], "out3": o[2], "out4": o[3]}
 
     rec.sample(sim, network())
+    x0, z0 = sim.torso_ground_position
     setup = time.perf_counter() - wall0
     n = int(round(duration / dt))
     every = record_every or n + 1  # 0: never inside the run, only at its end
@@ -96,7 +104,8 @@ def cosimulate(controller: Controller, genes: Sequence[float], params: ModelPara
             if not alive:
                 break
     wall = time.perf_counter() - wall0
+    x1, z1 = sim.torso_ground_position
     return CosimulationResult(series=rec.arrays(), status=sim.status, message=sim.message,
                               simulated_time=sim.time, wall_time=wall, controller_time=t_controller,
                               plant_time=sim.wall_time - plant0, setup_time=setup, realtime_factor=sim.time / wall if wall else float("nan"),
-                              solver=sim.solver_statistics())
+                              solver=sim.solver_statistics(), distance=float(np.hypot(x1 - x0, z1 - z0)))

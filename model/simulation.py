@@ -130,6 +130,10 @@ class BipedSimulation:
             ok = self.solver.InitializeSolver(self.mbs, self.settings)
         self._it = self.solver.it  # a view of the solver's own counters (no copy): kept for the step loop
         self._step_size = params.solver.step_size
+        x, _, z, _ = self._torso_state()
+        #: (x, z) of the torso at the end of the last successful step [m]: where a run that ends in a
+        #: solver failure got to (the failed state itself is not a physical one)
+        self.torso_ground_position = (x, z)
         if not ok:
             self._fail("the solver could not be initialised")
 
@@ -214,7 +218,8 @@ class BipedSimulation:
     def _is_up(self) -> bool:
         """False when the robot has fallen: hips too low, torso rolled too far, legs leaning too far."""
         fall = self.params.fall
-        height, roll = self.torso_height_and_roll()
+        x, height, z, roll = self._torso_state()
+        self.torso_ground_position = (x, z)  # only a solved state gets here
         if not (height >= fall.min_hip_height and abs(roll) <= fall.max_roll):  # NaN fails too
             return False
         for spring in self._springs:
@@ -223,20 +228,26 @@ class BipedSimulation:
         return True
 
     def torso_height_and_roll(self) -> tuple[float, float]:
-        """Height of the torso (on the hip axes) [m] and :meth:`roll` [rad]; NaN if the state is not finite.
+        """Height of the torso (on the hip axes) [m] and :meth:`roll` [rad]; NaN if the state is not finite."""
+        _, y, _, roll = self._torso_state()
+        return y, roll
+
+    def _torso_state(self) -> tuple[float, float, float, float]:
+        """(x, y, z) of the torso [m] and :meth:`roll` [rad]; all NaN if the state is not finite.
 
         The fall check runs this after every communication step, so it reads the torso's node
         coordinates in one call (position and Euler parameters, each reference plus displacement)
-        rather than its position and rotation matrix in two."""
+        rather than its position and rotation matrix in two; the position is the sum Exudyn's own
+        position output forms, so it is the same number."""
         c = self.mbs.GetNodeOutput(self._torso_node, _OUT.Coordinates).tolist()
         r = self._torso_reference
         e0, e1, e2, e3 = r[3] + c[3], r[4] + c[4], r[5] + c[5], r[6] + c[6]
-        y = r[1] + c[1]
-        if not math.isfinite(c[0] + y + c[2] + e0 + e1 + e2 + e3):
-            return math.nan, math.nan
+        x, y, z = r[0] + c[0], r[1] + c[1], r[2] + c[2]
+        if not math.isfinite(x + y + z + e0 + e1 + e2 + e3):
+            return math.nan, math.nan, math.nan, math.nan
         # the torso's up axis is column 1 of its rotation matrix: R[2][1] and R[1][1] from the parameters,
         # in the form Exudyn's RotationMatrix output uses (they differ from others by the norm's error)
-        return y, math.atan2(2 * (e2 * e3 + e0 * e1), 1 - 2 * (e1 * e1 + e3 * e3))
+        return x, y, z, math.atan2(2 * (e2 * e3 + e0 * e1), 1 - 2 * (e1 * e1 + e3 * e3))
 
     # ---- measurements -------------------------------------------------------------------------
     def body_position(self, name: str) -> np.ndarray:

@@ -54,6 +54,35 @@ def test_sparse_recording_keeps_the_exact_distance():
     assert c.series["torso_x"][-1] == a.series["torso_x"][-1] and c.series["torso_z"][-1] == a.series["torso_z"][-1]
 
 
+def test_a_solver_failure_scores_the_distance_to_the_last_solved_state(monkeypatch):
+    """A solver failure (injected at t = 2 s: the step is refused as Exudyn's failure would be)
+    scores the distance to the last solved state at every recording rate, the GA's first-and-last
+    scoring included, and that is the full series' own eq. 15 (earlier, that scoring gave 0)."""
+    from tailwalker.model.simulation import BipedSimulation
+
+    real = BipedSimulation.advance_to
+
+    def failing(self, end):
+        if end > 2.0 + 1e-9 and self.status == "ok":
+            self._fail("injected failure")
+            return False
+        return real(self, end)
+
+    monkeypatch.setattr(BipedSimulation, "advance_to", failing)
+    genes = random_genome(np.random.default_rng(9))
+    scenario = get_scenario("paper").with_duration(2.5)
+    runs = {every: cosimulate(ReferenceController(), genes, MODEL, scenario.slope, scenario.duration, record_every=every)
+            for every in (1, 7, 0)}
+    full = runs[1]
+    assert all(r.status == "solver-failed" and r.message == "injected failure" for r in runs.values())
+    assert full.series["t"][-1] == pytest.approx(2.0)
+    eq15 = float(np.hypot(full.series["torso_x"][-1] - full.series["torso_x"][0],
+                          full.series["torso_z"][-1] - full.series["torso_z"][0]))
+    assert eq15 > 0.005  # the robot moved: a score of 0 would be wrong
+    assert [r.distance for r in runs.values()] == [eq15] * 3
+    assert runs[0].series["t"].tolist() == [0.0]  # the failed state was not recorded
+
+
 @pytest.mark.parametrize("every", [-1, 1.5, "10"])
 def test_a_bad_recording_rate_is_named(every):
     with pytest.raises(ValueError, match="record_every"):
