@@ -9,6 +9,7 @@ continues: a finished evolution is not repeated, studies skip their finished tri
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import os
 import sys
 from dataclasses import dataclass
@@ -60,6 +61,7 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.set_defaults(preset="paper")
     p.add_argument("--config", type=Path, help="evolution config (TOML); default: the paper's")
     p.add_argument("--seed", type=int)
+    p.add_argument("--generations", type=int, help="override the preset's (and the config's) number of generations")
     p.add_argument("--workers", type=int, default=os.cpu_count() or 1)
 
 
@@ -105,7 +107,10 @@ def reproduce(out: Path, preset: Preset, config: Path | None = None, seed: int |
 
 
 def main(args: argparse.Namespace) -> int:
-    md, page = reproduce(args.out, PRESETS[args.preset], args.config, args.seed, args.workers)
+    preset = PRESETS[args.preset]
+    if args.generations is not None:
+        preset = dataclasses.replace(preset, generations=args.generations)
+    md, page = reproduce(args.out, preset, args.config, args.seed, args.workers)
     print(f"reproduce: wrote {page} and {md}")
     return 0
 

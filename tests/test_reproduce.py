@@ -39,3 +39,14 @@ def test_rerun_continues_without_redoing(smoke_run, capsys):
 def test_another_config_in_the_same_folder_is_refused(smoke_run, capsys):
     assert main(["reproduce", "--preset", "smoke", "--out", str(smoke_run), "--seed", "4"]) == 2
     assert "another config" in capsys.readouterr().err
+
+
+def test_generations_override_reaches_the_config(smoke_run, capsys):
+    """``--generations`` replaces the preset's number: the smoke preset's own 2 continues the run,
+    3 is another config for the same folder, 0 is named as out of range."""
+    assert main(["reproduce", "--preset", "smoke", "--out", str(smoke_run), "--seed", "3", "--workers", "1",
+                 "--generations", "2"]) == 0
+    assert main(["reproduce", "--preset", "smoke", "--out", str(smoke_run), "--seed", "3", "--generations", "3"]) == 2
+    assert "another config" in capsys.readouterr().err
+    assert main(["reproduce", "--preset", "smoke", "--out", str(smoke_run), "--seed", "3", "--generations", "0"]) == 2
+    assert "evolution.generations" in capsys.readouterr().err
