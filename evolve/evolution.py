@@ -85,6 +85,9 @@ def evolve(cfg: EvolutionConfig, run: Path, evaluator: Evaluator, resume: bool =
         rng.bit_generator.state = cp.rng_state
         population, fitness, status = np.array(cp.population), np.array(cp.fitness), list(cp.status)
         generation, history = cp.generation, cp.history
+        if cp.config_digest != cfg.digest():  # forced: from now on the run is the new config's, even
+            # if nothing is left to run (e.g. fewer generations: stop a run early and keep its result)
+            ckpt.save(run, dataclasses.replace(cp, config=cfg.to_dict(), config_digest=cfg.digest()))
         progress(f"resuming {run} after generation {generation}")
     else:
         run.mkdir(parents=True, exist_ok=True)

@@ -77,6 +77,28 @@ def test_resumed_equals_uninterrupted(serial_run, tmp_path):
     assert outcome(tmp_path) == outcome(serial_run)
 
 
+def test_a_run_stopped_early_keeps_its_result_under_the_shorter_config(serial_run, tmp_path):
+    """A run of 5 generations stopped after 3, then resumed with --force and 3 generations, ends at
+    once as a 3-generation run would have; its checkpoint then holds the shorter config, so it
+    resumes without --force."""
+    class Stop(Exception):
+        pass
+
+    def stop_after_three(line):
+        if line.startswith("generation 3/"):
+            raise Stop
+
+    with pytest.raises(Stop):
+        evolve(tiny(generations=5), tmp_path, SerialEvaluator(), progress=stop_after_three, export_best=False)
+    result = evolve(tiny(generations=3), tmp_path, SerialEvaluator(), resume=True, force=True,
+                    progress=lambda s: None, export_best=False)
+    assert outcome(tmp_path) == outcome(serial_run)
+    cp = json.loads((tmp_path / "checkpoint.json").read_text())
+    assert cp["config"]["evolution"]["generations"] == 3 and cp["generation"] == 2
+    assert result.best_fitness == max(cp["fitness"]) and (tmp_path / "best.json").is_file()
+    evolve(tiny(generations=3), tmp_path, SerialEvaluator(), resume=True, progress=lambda s: None, export_best=False)
+
+
 def test_changed_config_is_refused(serial_run, tmp_path):
     with pytest.raises(ValueError, match="seed"):
         evolve(tiny(seed=6), serial_run, SerialEvaluator(), resume=True, progress=lambda s: None)
