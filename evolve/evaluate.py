@@ -1,7 +1,8 @@
 """Scoring genomes in parallel: any ``concurrent.futures``-style executor, or Dask.
 
 :func:`score` is the unit of work sent to workers: a pure function of (genes, scenario or
-scenarios, settings) that never raises; a trial that fails for any reason scores 0 with status ``error`` and its message.
+scenarios, settings) that never raises; a trial that fails for any reason scores 0 with status
+``error`` and its message.
 :class:`PoolEvaluator` runs a list of genomes on a local process pool (spawned workers, each keeping
 one FMU instance) and, should a worker die, starts a new pool and runs the lost trials again.
 :class:`DaskEvaluator` does the same on a Dask cluster (``dask.distributed``, the ``dask`` extra),
