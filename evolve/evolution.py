@@ -71,8 +71,7 @@ def evolve(cfg: EvolutionConfig, run: Path, evaluator: Evaluator, resume: bool =
            progress: Callable[[str], None] = print, export_best: bool = True) -> EvolutionResult:
     """Run (or continue) an evolution in folder ``run``."""
     run = Path(run)
-    scenarios, settings = cfg.scenarios(), cfg.trial_settings()
-    scenario = scenarios[0] if len(scenarios) == 1 else scenarios  # what each genome is scored on
+    scenarios, settings = cfg.scenarios(), cfg.trial_settings()  # each genome is scored on all of them
     if resume:
         cp = ckpt.load(run)
         if cp.config_digest != cfg.digest():
@@ -112,7 +111,7 @@ def evolve(cfg: EvolutionConfig, run: Path, evaluator: Evaluator, resume: bool =
             fitness = np.array([fitness[o] if o >= 0 else 0.0 for o in origin])
             status = [status[o] if o >= 0 else "" for o in origin]
         new = np.flatnonzero(origin < 0)
-        scores = evaluator.evaluate([population[i] for i in new], scenario, settings)
+        scores = evaluator.evaluate([population[i] for i in new], scenarios, settings)
         for i, s in zip(new, scores):
             fitness[i], status[i] = s.fitness, s.status
         _log_failures(run, generation, population[new], scores)

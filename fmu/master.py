@@ -47,7 +47,7 @@ class CosimulationResult:
     solver: dict
     #: paper eq. 15: the torso's straight-line ground-plane distance from the start to the end of the
     #: last successful step, whatever the recording rate (a solver failure's own state is not recorded)
-    distance: float = float("nan")
+    distance: float
 
     @property
     def overhead_share(self) -> float:
