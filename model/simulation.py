@@ -126,6 +126,7 @@ class BipedSimulation:
         self.wall_time = 0.0
         self._steps = 0    # accepted solver steps over all calls (Exudyn counts per SolveSteps call)
         self._nominal = 0  # steps the calls would take without any step cut
+        self._retries = 0  # communication steps solved again without the contacts' step cuts
         with quiet():
             ok = self.solver.InitializeSolver(self.mbs, self.settings)
         self._it = self.solver.it  # a view of the solver's own counters (no copy): kept for the step loop
@@ -188,23 +189,18 @@ class BipedSimulation:
         """
         if self.status != OK:
             return False
-        it = self._it
-        it.endTime = end
+        self._it.endTime = end
         config = exu.config
         console = config.printToConsole
         if console:  # as quiet(), unless the caller already is
             config.printToConsole = False
-        t_wall = time.perf_counter()
         try:
-            ok = self.solver.SolveSteps(self.mbs, self.settings)
-        except Exception as exc:  # Exudyn raises on a diverged Newton or a singular matrix
-            ok = False
-            self.message = (str(exc).strip().splitlines() or [type(exc).__name__])[0]
+            ok = self._solve()
+            if ok is False:
+                ok = self._retry_without_contact_step_cuts()
         finally:
-            self.wall_time += time.perf_counter() - t_wall
             if console:
                 config.printToConsole = True
-        self._steps += max(int(it.currentStepIndex) - 1, 0)
         self._nominal += max(int(math.ceil((end - self.time) / self._step_size - 1e-9)), 0)
         if not ok:
             self._fail(self.message or "the Newton iteration did not converge, even at the smallest step")
@@ -214,6 +210,42 @@ class BipedSimulation:
             self.status = FELL
             return False
         return True
+
+    def _solve(self) -> bool | None:
+        """One ``SolveSteps`` call to the end time already set: True if it got there, False if Exudyn
+        gave up at its smallest step (the state is then the last accepted step's), None if it raised
+        (a diverged Newton or a singular matrix; the state is then not usable)."""
+        t_wall = time.perf_counter()
+        try:
+            ok = bool(self.solver.SolveSteps(self.mbs, self.settings))
+        except Exception as exc:
+            ok = None
+            self.message = (str(exc).strip().splitlines() or [type(exc).__name__])[0]
+        finally:
+            self.wall_time += time.perf_counter() - t_wall
+        self._steps += max(int(self._it.currentStepIndex) - 1, 0)
+        return ok
+
+    def _retry_without_contact_step_cuts(self) -> bool:
+        """Solve the rest of a refused communication step again, without the contacts' recommended
+        step sizes, once.
+
+        Exudyn refuses a step when a sole corner's contact state keeps switching however small the
+        step: each discontinuous iteration asks for a smaller step, down to the minimum, while Newton
+        converges at every one. Measured: all 18 solver failures of the seed-1 paper run were this,
+        most of them as the torso hit the roll stop; solved again, 16 of those trials walked the full
+        25 s (docs/performance.md). Without the recommended step sizes the solver iterates the contact
+        state (at most ``discontinuous.maxIterations`` times) and goes on, Exudyn's own behaviour for
+        contacts that give no recommendation. Only the refused communication step runs this way, so
+        a run that never fails is not changed."""
+        disc = self.settings.timeIntegration.discontinuous  # read at every step by Exudyn, not copied
+        disc.useRecommendedStepSize = False
+        try:
+            ok = self._solve()
+        finally:
+            disc.useRecommendedStepSize = True
+        self._retries += 1
+        return bool(ok)
 
     def _is_up(self) -> bool:
         """False when the robot has fallen: hips too low, torso rolled too far, legs leaning too far."""
@@ -307,11 +339,15 @@ class BipedSimulation:
         """Counts since the start: accepted steps, Newton iterations, Jacobians (each one a
         factorization), steps beyond the nominal ``time / step_size`` (the step cuts after a failed
         Newton or at a contact's recommended step size), discontinuous iterations, switches to full
-        Newton; ``rejected_steps`` is Exudyn's error-controlled step counter (0 for this solver)."""
+        Newton; ``rejected_steps`` is Exudyn's error-controlled step counter (0 for this solver);
+        ``contact_retries``: communication steps solved again without the contacts' recommended step
+        sizes after Exudyn refused them (:meth:`_retry_without_contact_step_cuts`)."""
         it = self.solver.it
         return {"steps": self._steps, "newton_iterations": int(it.newtonStepsCount),
                 "jacobians": int(it.newtonJacobiCount),
                 "rejected_steps": int(it.rejectedAutomaticStepSizeSteps),
                 "cut_steps": max(self._steps - self._nominal, 0),
                 "discontinuous_iterations": int(it.discontinuousIterationsCount),
-                "full_newton_switches": int(it.rejectedModifiedNewtonSteps)}
+                "full_newton_switches": int(it.rejectedModifiedNewtonSteps),
+                "contact_retries": self._retries}
+

@@ -158,3 +158,29 @@ def test_joints_stay_closed_25s(variant):
         assert sim.advance_to(0.25 * k)
         worst = max(worst, max_joint_error(sim))
     assert worst < 1e-6
+
+
+#: a genome of the seed-1 paper run (docs/results.md, generation 52) whose trial Exudyn refused at 1.47 s
+CHATTER_GENES = [0.4637235983983427, 0.35102386263458685, 0.9741344294864881, 0.17020617447974906, 0.7533654181283584,
+                 0.33785420277925504, 0.13217884161919569, 0.4030815170063091, 0.3927293976673866, 0.8744412014424732,
+                 0.41160560154239245, 0.08204500601562204, 0.7965972722817363, 0.6304850337513488, 0.10299519574461202,
+                 0.11317416004642233, 0.46593324116426427, 0.09208896568911618, 0.6317521922027585, 0.6163837910949103,
+                 0.46324003628737986, 0.884521531618113, 0.3166584421740133, 0.021463876277191374]
+
+
+def test_a_refused_contact_step_is_solved_again_not_a_solver_failure(monkeypatch):
+    """At 1.47 s of this trial the torso hits the roll stop and a stance-foot corner's contact keeps
+    switching however small the step, so Exudyn refuses the step. Solving that communication step
+    again without the contacts' recommended step sizes goes on and the robot walks; without the
+    retry the same trial ends 'solver-failed' there."""
+    from tailwalker.evolve.config import EvolutionConfig
+    from tailwalker.evolve.scenarios import get_scenario
+    from tailwalker.evolve.trial import run_trial
+
+    settings, scenario = EvolutionConfig().trial_settings(), get_scenario("paper").with_duration(2.0)
+    rescued = run_trial(CHATTER_GENES, scenario, settings, keep_series=False)
+    assert rescued.status == "ok" and rescued.summary["solver"]["contact_retries"] == 1
+    monkeypatch.setattr(BipedSimulation, "_retry_without_contact_step_cuts", lambda self: False)
+    refused = run_trial(CHATTER_GENES, scenario, settings, keep_series=False)
+    assert refused.status == "solver-failed"
+    assert 1.4 < refused.summary["simulated_time_s"] < 1.5
