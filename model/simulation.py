@@ -232,9 +232,9 @@ class BipedSimulation:
 
         Exudyn refuses a step when a sole corner's contact state keeps switching however small the
         step: each discontinuous iteration asks for a smaller step, down to the minimum, while Newton
-        converges at every one. Measured: all 18 solver failures of the seed-1 paper run were this,
-        most of them as the torso hit the roll stop; solved again, 16 of those trials walked the full
-        25 s (docs/performance.md). Without the recommended step sizes the solver iterates the contact
+        converges at every one (Exudyn's verbose log, docs/performance.md). Measured with
+        benchmarks/rerun_failures.py: all 18 solver failures of the seed-1 paper run went on when
+        solved again this way, most had the torso at the roll stop, and 16 walked the full 25 s. Without the recommended step sizes the solver iterates the contact
         state (at most ``discontinuous.maxIterations`` times) and goes on, Exudyn's own behaviour for
         contacts that give no recommendation. Only the refused communication step runs this way, so
         a run that never fails is not changed."""
@@ -350,4 +350,3 @@ class BipedSimulation:
                 "discontinuous_iterations": int(it.discontinuousIterationsCount),
                 "full_newton_switches": int(it.rejectedModifiedNewtonSteps),
                 "contact_retries": self._retries}
-

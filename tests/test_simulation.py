@@ -169,7 +169,7 @@ CHATTER_GENES = [0.4637235983983427, 0.35102386263458685, 0.9741344294864881, 0.
 
 
 def test_a_refused_contact_step_is_solved_again_not_a_solver_failure(monkeypatch):
-    """At 1.47 s of this trial the torso hits the roll stop and a stance-foot corner's contact keeps
+    """At 1.47 s of this trial the torso hits the roll stop and a sole corner's contact keeps
     switching however small the step, so Exudyn refuses the step. Solving that communication step
     again without the contacts' recommended step sizes goes on and the robot walks; without the
     retry the same trial ends 'solver-failed' there."""
