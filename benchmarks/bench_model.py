@@ -21,6 +21,7 @@ from typing import Any, Callable
 import exudyn as exu
 
 import tailwalker.model.simulation as simulation
+from tailwalker.model.engine import engine
 from tailwalker.model.parameters import ModelParameters
 from tailwalker.model.run import run
 from tailwalker.model.simulation import GaitCommand
@@ -118,7 +119,7 @@ def main() -> None:
     args = ap.parse_args()
 
     d = ModelParameters()
-    print(f"# {platform.machine()}, Python {platform.python_version()}, Exudyn {exu.__version__}, "
+    print(f"# {platform.machine()}, Python {platform.python_version()}, Exudyn {exu.__version__} ({engine()['exudyn_module']}), "
           f"{os.cpu_count()} cores, load average {os.getloadavg()[0]:.2f} at start")
     print(f"# {args.duration:g} s flat walk (f {WALK.frequency}, K {WALK.stiffness}, theta0 {WALK.theta0}, "
           f"b {WALK.damping}); defaults: step {d.solver.step_size * 1e3:g} ms, Newton rel. tol. "

@@ -13,6 +13,8 @@ from importlib import metadata
 from pathlib import Path
 from typing import Any
 
+from tailwalker.model.engine import engine
+
 CHECKPOINT = "checkpoint.json"
 
 
@@ -30,8 +32,10 @@ class Checkpoint:
 
 
 def code_version() -> dict[str, str]:
-    """The installed tailwalker version and, when run from a git checkout, its commit."""
-    info = {"tailwalker": metadata.version("tailwalker") if _installed() else "unknown"}
+    """The installed tailwalker version, the loaded Exudyn (version and compiled module: they set the
+    round-off, so a run continues bit for bit only under the same ones) and, when run from a git
+    checkout, its commit."""
+    info = {"tailwalker": metadata.version("tailwalker") if _installed() else "unknown", **engine()}
     here = Path(__file__).resolve().parent
     try:
         commit = subprocess.run(["git", "rev-parse", "HEAD"], cwd=here, capture_output=True, text=True,
@@ -40,6 +44,14 @@ def code_version() -> dict[str, str]:
     except (OSError, subprocess.SubprocessError):
         pass
     return info
+
+
+def engine_differences(recorded: dict[str, str]) -> list[str]:
+    """How the Exudyn that wrote a checkpoint (its ``code_version``) differs from the loaded one:
+    ``["exudyn_module: 'exudynCPP' -> 'exudynCPPfast'"]``, or nothing. A checkpoint that recorded no
+    engine (written before it was recorded) differs in nothing."""
+    now = engine()
+    return [f"{k}: {recorded[k]!r} -> {now[k]!r}" for k in now if k in recorded and recorded[k] != now[k]]
 
 
 def _installed() -> bool:

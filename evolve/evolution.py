@@ -80,6 +80,13 @@ def evolve(cfg: EvolutionConfig, run: Path, evaluator: Evaluator, resume: bool =
                 raise ValueError(f"{run} was started with another config ({'; '.join(changed[:6])}); "
                                  f"use --force to continue anyway")
             progress(f"resuming with a changed config: {'; '.join(changed)}")
+        engine_changed = ckpt.engine_differences(cp.code_version)
+        if engine_changed:
+            if not force:
+                raise ValueError(f"{run} was run with another Exudyn ({'; '.join(engine_changed)}), so it would not "
+                                 f"continue as it began (EXUDYN_MODULE=fast loads exudynCPPfast, unset it for "
+                                 f"exudynCPP); use --force to continue anyway")
+            progress(f"resuming with another Exudyn: {'; '.join(engine_changed)}")
         rng = np.random.default_rng()
         rng.bit_generator.state = cp.rng_state
         population, fitness, status = np.array(cp.population), np.array(cp.fitness), list(cp.status)

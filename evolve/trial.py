@@ -15,6 +15,7 @@ from tailwalker.controller.genome import check_genome
 from tailwalker.controller.interface import Controller, ControllerSettings
 from tailwalker.controller.reference import ReferenceController
 from tailwalker.fmu.master import cosimulate
+from tailwalker.model.engine import engine
 from tailwalker.model.gait import summarize
 from tailwalker.model.parameters import ModelParameters
 
@@ -85,6 +86,6 @@ def run_trial(genes: Sequence[float], scenario: Scenario, settings: TrialSetting
                "realtime_factor": co.realtime_factor, "controller_share": co.controller_time / co.wall_time,
                "overhead_share": co.overhead_share, "solver": co.solver, "scenario": scenario.describe(),
                "genes": list(genes), "controller": settings.controller, "variant": settings.model.solver.variant,
-               "communication_step_s": settings.communication_step}
+               "communication_step_s": settings.communication_step, **engine()}
     return TrialResult(fitness=float(gait["distance_m"]), status=co.status, message=co.message, summary=summary,
                        series=co.series if keep_series else {})

@@ -12,6 +12,7 @@ from typing import Callable
 
 import numpy as np
 
+from .engine import engine
 from .gait import summarize
 from .parameters import ModelParameters, to_dict
 from .recording import Recorder
@@ -63,6 +64,6 @@ def run(params: ModelParameters, schedule: GaitCommand | Schedule, slope: SlopeP
     series = rec.arrays()
     summary: dict[str, object] = dict(summarize(series))
     summary.update(status=sim.status, message=sim.message, simulated_time_s=sim.time,
-                   realtime_factor=sim.realtime_factor, variant=params.solver.variant,
+                   realtime_factor=sim.realtime_factor, variant=params.solver.variant, **engine(),
                    solver=sim.solver_statistics(), parameters=to_dict(params))
     return RunResult(series=series, summary=summary, status=sim.status, message=sim.message)

@@ -17,6 +17,7 @@ def test_simulate_writes_its_outputs(tmp_path):
                 "variant", "inputs"):
         assert key in summary
     assert summary["variant"] == "minimal" and summary["inputs"]["theta0_rad"] == [0.06, 0.07]
+    assert summary["exudyn_module"] in ("exudynCPP", "exudynCPPfast") and summary["exudyn"]  # the round-off's source
     for name in ("series.csv", "steps.csv", "gait.png"):
         assert (out / name).stat().st_size > 0
     header = (out / "series.csv").read_text().splitlines()[0].split(",")
@@ -74,6 +75,6 @@ def test_trial_writes_its_outputs(tmp_path):
     assert main(["trial", "--genome", str(genome), "--scenario", "paper", "--duration", "1",
                  "--variant", "minimal", "--out", str(out)]) == 0
     summary = json.loads((out / "summary.json").read_text())
-    assert {"fitness_m", "status", "realtime_factor", "scenario", "genes"} <= set(summary)
+    assert {"fitness_m", "status", "realtime_factor", "scenario", "genes", "exudyn", "exudyn_module"} <= set(summary)
     for name in ("series.csv", "outputs.png", "hidden.png", "ankles.png"):
         assert (out / name).stat().st_size > 0

@@ -1,5 +1,5 @@
 """Evolution runs: one seed, one result (serial, pool, Dask, resumed, killed and resumed); bad
-trials and dead workers do not stop a run; a changed config is refused on resume."""
+trials and dead workers do not stop a run; a changed config or Exudyn module is refused on resume."""
 import json
 import os
 import signal
@@ -102,6 +102,23 @@ def test_a_run_stopped_early_keeps_its_result_under_the_shorter_config(serial_ru
 def test_changed_config_is_refused(serial_run, tmp_path):
     with pytest.raises(ValueError, match="seed"):
         evolve(tiny(seed=6), serial_run, SerialEvaluator(), resume=True, progress=lambda s: None)
+
+
+def test_a_run_made_under_another_exudyn_module_is_refused_on_resume(tmp_path):
+    """The two compiled Exudyn modules round differently, so a run continues bit for bit only under
+    the one it began with: another one is refused (naming both), --force continues and says so."""
+    evolve(tiny(generations=2), tmp_path, SerialEvaluator(), progress=lambda s: None, export_best=False)
+    path = tmp_path / "checkpoint.json"
+    cp = json.loads(path.read_text())
+    assert cp["code_version"]["exudyn_module"] in ("exudynCPP", "exudynCPPfast")
+    here = cp["code_version"]["exudyn_module"]
+    cp["code_version"]["exudyn_module"] = "exudynCPPother"
+    path.write_text(json.dumps(cp))
+    with pytest.raises(ValueError, match=f"exudyn_module: 'exudynCPPother' -> '{here}'"):
+        evolve(tiny(generations=2), tmp_path, SerialEvaluator(), resume=True, progress=lambda s: None)
+    said = []  # the same config: only the engine differs
+    evolve(tiny(generations=2), tmp_path, SerialEvaluator(), resume=True, force=True, progress=said.append, export_best=False)
+    assert any("another Exudyn" in line for line in said)
 
 
 def test_killed_and_resumed_equals_uninterrupted(tmp_path):
