@@ -1,12 +1,13 @@
 """Real-time factor of the Exudyn biped: a 25 s flat walking run for both variants.
 
-Run: python benchmarks/bench_model.py [--duration 25] [--repeats 3] [--compare [--compare-duration 10]]
+Run: python benchmarks/bench_model.py [--duration 25] [--repeats 3] [--compare [--compare-duration 10]] [--timers]
 
 Prints, per variant, the median of ``--repeats`` runs of the real-time factor (simulated seconds per
 wall-clock second spent in the solver, one core; "with I/O" also counts recording and the fall
 checks) with the solver's counts and the gait statistics, so that a faster setting that changes the
 physics shows up. ``--compare`` adds a table that changes one setting at a time from the defaults
-(minimal variant). Not a test: numbers depend on the machine and on what else runs on it;
+(minimal variant); ``--timers`` a table of where the solver's time goes, from Exudyn's own timers
+(5 s walk per variant; the fast build, ``EXUDYN_MODULE=fast``, has them compiled out). Not a test: numbers depend on the machine and on what else runs on it;
 docs/performance.md records a run.
 """
 from __future__ import annotations
@@ -109,6 +110,46 @@ def comparisons() -> list[tuple[str, dict[str, dict[str, Any]], Patch | None]]:
     ]
 
 
+def solver_timers(params: ModelParameters, duration: float) -> tuple[float, dict[str, float]]:
+    """Wall seconds of a flat walk stepped every 10 ms, and Exudyn's own timers of its parts [s]."""
+    original = simulation.solver_settings
+
+    def timed(p: ModelParameters) -> exu.SimulationSettings:
+        s = original(p)
+        s.show.computationTime = True
+        return s
+    simulation.solver_settings = timed
+    try:
+        sim = simulation.BipedSimulation(params, WALK)
+    finally:
+        simulation.solver_settings = original
+    n = int(round(duration / 0.01))
+    start = time.perf_counter()
+    with simulation.quiet():
+        for k in range(n):
+            if not sim.advance_to((k + 1) * 0.01):
+                break
+    wall = time.perf_counter() - start
+    timer = sim.solver.timer
+    parts = {name: getattr(timer, name) for name in dir(timer)
+             if not name.startswith("_") and isinstance(getattr(timer, name), float)}
+    return wall, parts
+
+
+def print_timers(variants: list[str], duration: float = 5.0) -> None:
+    measured = {v: solver_timers(ModelParameters().replace(solver={"variant": v}), duration) for v in variants}
+    names = sorted({n for _, parts in measured.values() for n in parts},
+                   key=lambda n: -max(parts.get(n, 0.0) for _, parts in measured.values()))
+    names = [n for n in names if max(parts.get(n, 0.0) for _, parts in measured.values()) >= 0.001]
+    print(f"\n# Exudyn's timers, {duration:g} s flat walk stepped every 10 ms [s]")
+    print("| part | " + " | ".join(f"{v} ({measured[v][0]:.2f} s wall)" for v in variants) + " |")
+    print("| --- |" + " --- |" * len(variants))
+    for n in names:
+        print(f"| {n} | " + " | ".join(f"{measured[v][1].get(n, 0.0):.3f}" for v in variants) + " |")
+    if not names:
+        print("# all timers read 0: this Exudyn build has them compiled out (the fast build does)")
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--duration", type=float, default=25.0, help="simulated seconds per run (default 25)")
@@ -116,6 +157,7 @@ def main() -> None:
     ap.add_argument("--variants", nargs="+", default=["redundant", "minimal"])
     ap.add_argument("--compare", action="store_true", help="also change one setting at a time (minimal)")
     ap.add_argument("--compare-duration", type=float, default=10.0)
+    ap.add_argument("--timers", action="store_true", help="also print Exudyn's timers of a 5 s walk per variant")
     args = ap.parse_args()
 
     d = ModelParameters()
@@ -139,6 +181,8 @@ def main() -> None:
             params = ModelParameters().replace(**overrides)
             print(row(label, measure(params, args.compare_duration, args.repeats, patch), args.compare_duration),
                   flush=True)
+    if args.timers:
+        print_timers(args.variants)
 
 
 if __name__ == "__main__":

@@ -9,7 +9,11 @@ trial``; the floor (what a bare loop of ``SolveSteps`` calls spends outside Exud
 cost instead of carrying its state over. Not a test: run it on an otherwise idle machine and record the output in
 docs/performance.md.
 
-    python benchmarks/bench_trial.py [--duration 25] [--repeat 3] [--variant minimal]
+    python benchmarks/bench_trial.py [--duration 25] [--repeat 3] [--variant minimal] [--cold] [--genomes N]
+
+``--cold`` adds what single calls cost right after ``SolveSteps`` returns and warm; ``--genomes N``
+the real-time factor of N random genomes' GA-scoring trials in a row (what a GA worker does; run it
+under both Exudyn builds, ``EXUDYN_MODULE=fast`` or not, to compare them).
 """
 from __future__ import annotations
 
@@ -18,11 +22,12 @@ import platform
 import statistics
 import time
 
+import exudyn as exu
 import numpy as np
 
 from tailwalker.controller.genome import random_genome
 from tailwalker.evolve.scenarios import get_scenario
-from tailwalker.evolve.trial import TrialSettings, worker_controller
+from tailwalker.evolve.trial import TrialSettings, run_trial, worker_controller
 from tailwalker.fmu.master import cosimulate
 from tailwalker.model.engine import engine
 from tailwalker.model.parameters import ModelParameters
@@ -34,6 +39,8 @@ def main() -> None:
     ap.add_argument("--duration", type=float, default=25.0)
     ap.add_argument("--repeat", type=int, default=3)
     ap.add_argument("--variant", default="minimal", choices=("minimal", "redundant"))
+    ap.add_argument("--cold", action="store_true", help="also time single calls right after SolveSteps and warm")
+    ap.add_argument("--genomes", type=int, default=0, help="also run N random genomes' trials in a row")
     args = ap.parse_args()
     model = ModelParameters().replace(solver={"variant": args.variant})
     settings = TrialSettings(model=model)
@@ -68,6 +75,10 @@ def main() -> None:
     steps = args.duration / 0.01
     print(f"# re-initialising the solver would cost {1e3 * init:.2f} ms per communication step, "
           f"{init * steps:.1f} s per {args.duration:g} s trial; carrying its state over costs nothing")
+    if args.cold:
+        print_cold_costs(model)
+    if args.genomes:
+        print_genome_batch(settings, scenario, args.genomes)
 
 
 def bare_loop_share(model: ModelParameters, duration: float, dt: float = 0.01) -> float:
@@ -87,6 +98,66 @@ def bare_loop_share(model: ModelParameters, duration: float, dt: float = 0.01) -
             inside += time.perf_counter() - t0
         total = time.perf_counter() - start
     return 1.0 - inside / total
+
+
+def print_cold_costs(model: ModelParameters, steps: int = 300) -> None:
+    """Microseconds of single calls made right after ``SolveSteps`` returns (in a loop of 10 ms
+    communication steps) and of the same calls repeated at once (warm)."""
+    sim = BipedSimulation(model, GaitCommand(0.6, 9.5, 0.06, 0.5))
+    sim.advance_to(0.5)
+    mbs, solver, settings, it = sim.mbs, sim.solver, sim.settings, sim.solver.it
+    node, springs, coords, rotation = sim._torso_node, sim._springs, exu.OutputVariableType.Coordinates, exu.OutputVariableType.Rotation
+    names = ("first attribute read (it.currentStepIndex)", "torso node coordinates (GetNodeOutput)",
+             "first ankle angle (GetObjectOutput)", "second ankle angle", "torso node coordinates again (warm)")
+    cold = dict.fromkeys(names, 0.0)
+    t = time.perf_counter
+    with quiet():
+        for k in range(steps):
+            it.endTime = 0.5 + (k + 1) * 0.01
+            solver.SolveSteps(mbs, settings)
+            t0 = t(); int(it.currentStepIndex)
+            t1 = t(); mbs.GetNodeOutput(node, coords)
+            t2 = t(); mbs.GetObjectOutput(springs[0], rotation)
+            t3 = t(); mbs.GetObjectOutput(springs[1], rotation)
+            t4 = t(); mbs.GetNodeOutput(node, coords)
+            t5 = t()
+            for name, dt in zip(names, (t1 - t0, t2 - t1, t3 - t2, t4 - t3, t5 - t4)):
+                cold[name] += dt
+        sim.time = 0.5 + steps * 0.01
+        inputs_cold = 0.0
+        for k in range(steps):
+            it.endTime = sim.time + 0.01
+            solver.SolveSteps(mbs, settings)
+            sim.time += 0.01
+            t0 = t(); sim.set_inputs(0.6, 9.5 + 1e-9 * (k % 2), 0.06, 0.5); inputs_cold += t() - t0
+    n = 2000
+    t0 = t()
+    for k in range(n):
+        sim.set_inputs(0.6, 9.5 + 1e-9 * (k % 2), 0.06, 0.5)
+    inputs_warm = (t() - t0) / n
+    t0 = t()
+    for _ in range(n):
+        sim._is_up()
+    fall_warm = (t() - t0) / n
+    print(f"# right after SolveSteps ({model.solver.variant}, mean of {steps} communication steps) [us]: "
+          + "; ".join(f"{name} {1e6 * v / steps:.1f}" for name, v in cold.items())
+          + f"; set_inputs (six SetObjectParameter) {1e6 * inputs_cold / steps:.1f}")
+    print(f"# warm, repeated {n} times [us]: set_inputs {1e6 * inputs_warm:.1f}; the fall check {1e6 * fall_warm:.1f}")
+
+
+def print_genome_batch(settings: TrialSettings, scenario, n: int, seed: int = 11) -> None:
+    """Real-time factor of ``n`` random genomes' GA-scoring trials run one after the other."""
+    rng = np.random.default_rng(seed)
+    genomes = [random_genome(rng) for _ in range(n)]
+    start, simulated, statuses = time.perf_counter(), 0.0, []
+    for genes in genomes:
+        result = run_trial(genes, scenario, settings)
+        simulated += result.summary["simulated_time_s"]
+        statuses.append(result.status)
+    wall = time.perf_counter() - start
+    print(f"# {n} random genomes (seed {seed}), {scenario.name} trials in a row, GA scoring: {simulated:.1f} s "
+          f"simulated in {wall:.1f} s, real-time factor {simulated / wall:.2f} ({statuses.count('ok')} ok, "
+          f"{statuses.count('fell')} fell, {statuses.count('solver-failed')} solver-failed)")
 
 
 if __name__ == "__main__":
