@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import json
 import sys
 from pathlib import Path
@@ -10,24 +11,29 @@ from pathlib import Path
 from tailwalker.controller.genome import load_genome
 from tailwalker.model.cli import positive
 from tailwalker.model.config import load_model
-from tailwalker.model.parameters import VARIANTS
+from tailwalker.model.parameters import VARIANTS, from_dict, to_dict
 from tailwalker.model.recording import finite_or_none, save_series
 
+from .config import config_of_genome_file
 from .figures import ankle_figure, hidden_figure, outputs_figure
-from .scenarios import BUILT_IN, get_scenario
+from .scenarios import BUILT_IN, Scenario, get_scenario
 from .trial import TrialSettings, run_trial
 
 
 def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("trial", help="one genome on one scenario (closed loop, FMU controller)", description=__doc__)
-    p.add_argument("--genome", type=Path, required=True, help='JSON file {"genes": [24 numbers in [0, 1]]}')
-    p.add_argument("--scenario", default="paper", help=f"{', '.join(BUILT_IN)}, or a .toml/.csv profile")
+    p.add_argument("--genome", type=Path, required=True,
+                   help='JSON file {"genes": [24 numbers in [0, 1]]}; a run\'s best.json also brings the '
+                        "settings it was scored with (scenario, model, output ranges, controller), which the "
+                        "options below override")
+    p.add_argument("--scenario", help=f"{', '.join(BUILT_IN)}, or a .toml/.csv profile (default: the genome "
+                                      "file's first scoring scenario, else paper)")
     p.add_argument("--duration", type=positive, help="override the scenario's duration [s]")
-    p.add_argument("--controller", choices=("fmu", "reference"), default="fmu")
-    p.add_argument("--fmi-version", type=int, choices=(2, 3), default=2)
-    p.add_argument("--communication-step", type=positive, default=0.01, help="co-simulation step [s]")
-    p.add_argument("--variant", choices=VARIANTS)
-    p.add_argument("--config", type=Path, help="TOML model configuration")
+    p.add_argument("--controller", choices=("fmu", "reference"), help="default: the genome file's, else fmu")
+    p.add_argument("--fmi-version", type=int, choices=(2, 3), help="default: the genome file's, else 2")
+    p.add_argument("--communication-step", type=positive, help="co-simulation step [s] (default: the genome file's, else 0.01)")
+    p.add_argument("--variant", choices=VARIANTS, help="default: the genome file's, else redundant")
+    p.add_argument("--config", type=Path, help="TOML model configuration (replaces the genome file's model)")
     p.add_argument("--format", choices=("csv", "npz"), default="csv")
     p.add_argument("--out", "-o", type=Path, required=True)
     p.set_defaults(func=main)
@@ -90,18 +96,39 @@ def json_ready(value):
     return value
 
 
-def main(args: argparse.Namespace) -> int:
+def trial_inputs(args: argparse.Namespace) -> tuple[tuple[float, ...], Scenario, TrialSettings, str]:
+    """Genome, scenario and settings of ``tailwalker trial``, and where the settings came from.
+
+    A genome file that records its run's config (an evolution's ``best.json``) is replayed as it was
+    scored: its first scenario, model, output ranges, controller and communication step; each option
+    given on the command line overrides its part. Without one, the defaults (redundant variant, the
+    paper's ranges) apply, and a GA-written file from before configs were recorded gets a note, since
+    its run most likely used other settings (the GA's default is the minimal variant)."""
     genes = load_genome(args.genome)
-    scenario = get_scenario(args.scenario)
+    run_cfg = config_of_genome_file(args.genome)
+    if run_cfg is None and "code_version" in json.loads(args.genome.read_text(encoding="utf-8")):
+        print(f"trial: note: {args.genome} does not record the settings its run scored it with; using the "
+              "defaults and the options given (see the run's checkpoint.json for its config)", file=sys.stderr)
+    scenario = get_scenario(args.scenario) if args.scenario else run_cfg.scenario() if run_cfg else get_scenario("paper")
     if args.duration:
         scenario = scenario.with_duration(args.duration)
-    model = load_model(args.config, overrides={"solver": {"variant": args.variant}} if args.variant else None)
-    settings = TrialSettings(model=model, controller=args.controller, fmi_version=args.fmi_version,
-                             communication_step=args.communication_step)
+    base = run_cfg.trial_settings() if run_cfg else TrialSettings()
+    model = load_model(args.config) if args.config else base.model
+    if args.variant:
+        model = from_dict(to_dict(model), overrides={"solver": {"variant": args.variant}})
+    given = {"controller": args.controller, "fmi_version": args.fmi_version, "communication_step": args.communication_step}
+    settings = dataclasses.replace(base, model=model, **{k: v for k, v in given.items() if v is not None})
+    return genes, scenario, settings, "the genome file's run config" if run_cfg else "the defaults"
+
+
+def main(args: argparse.Namespace) -> int:
+    genes, scenario, settings, source = trial_inputs(args)
     args.out.mkdir(parents=True, exist_ok=True)
-    print(f"trial: {scenario.name}, {scenario.duration:g} s ...", file=sys.stderr, flush=True)
+    print(f"trial: {scenario.name}, {scenario.duration:g} s, variant {settings.model.solver.variant}, "
+          f"settings from {source} and the options given ...", file=sys.stderr, flush=True)
     result = run_trial(genes, scenario, settings)
-    (args.out / "summary.json").write_text(json.dumps(json_ready(result.summary), indent=2) + "\n")
+    summary = {**result.summary, "settings_from": source}
+    (args.out / "summary.json").write_text(json.dumps(json_ready(summary), indent=2) + "\n")
     save_series(result.series, args.out / f"series.{args.format}")
     title = f"{scenario.name}: {result.status}, fitness {result.fitness:.3f} m"
     outputs_figure(result.series, args.out / "outputs.png", title)

@@ -146,6 +146,22 @@ def from_mapping(data: dict[str, Any]) -> EvolutionConfig:
     return cfg.validate()
 
 
+def config_of_genome_file(path: Path) -> EvolutionConfig | None:
+    """The run config a genome file records (``best.json`` keeps its run's under ``"config"``), or
+    None when it records none; a malformed one raises naming the file. Call after
+    :func:`~tailwalker.controller.genome.load_genome` has checked that the file is a JSON object."""
+    data = json.loads(Path(path).read_text(encoding="utf-8"))
+    if "config" not in data:
+        return None
+    if not isinstance(data["config"], dict):
+        raise ValueError(f"genome file {str(path)!r}: \"config\" must be an object (a run's config), "
+                         f"not {type(data['config']).__name__}")
+    try:
+        return from_mapping(data["config"])
+    except ValueError as exc:
+        raise ValueError(f"genome file {str(path)!r}: config: {exc}") from None
+
+
 def load_config(path: Path | None) -> EvolutionConfig:
     """The paper's defaults, or a TOML file on top of them."""
     return from_mapping(read_toml(path) if path is not None else {})

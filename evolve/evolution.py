@@ -3,7 +3,8 @@
 Run folder contents (README: output files): ``checkpoint.json`` (after every generation),
 ``generations.csv`` (best, mean and worst fitness and the best genome per generation),
 ``fitness.png`` (paper Fig. 10), ``failures.jsonl`` (trials that did not end ``ok``, with genome),
-``config.json``; at the end ``best.json`` (genome, decoded network, fitness) and ``best.fmu``
+``config.json``; at the end ``best.json`` (genome, decoded network, fitness, and the run's config, so
+that ``tailwalker trial --genome RUN/best.json`` replays it as it was scored) and ``best.fmu``
 (the controller exported for the best genome).
 
 Generation 0 is the random initial population; ``generations`` counts every evaluated population,
@@ -145,7 +146,8 @@ def evolve(cfg: EvolutionConfig, run: Path, evaluator: Evaluator, resume: bool =
                                                "network": network, "scenario": scenarios[0].describe(),
                                                **({"extra_scenarios": [s.describe() for s in scenarios[1:]]}
                                                   if len(scenarios) > 1 else {}),
-                                               "seed": cfg.ga.seed, "code_version": version}, indent=1) + "\n")
+                                               "seed": cfg.ga.seed, "code_version": version,
+                                               "config": cfg.to_dict()}, indent=1) + "\n")
     if export_best:
         from tailwalker.fmu.export import export_fmu
 

@@ -2,7 +2,8 @@
 
 ``--run RUN`` takes the run's best genome (``best.json``, else the best of its last checkpoint) and
 the exact trial settings the run was evolved with; ``--genome FILE`` takes a genome file and the
-default evolution settings (optionally a ``--config``). Both are checked before any simulation.
+settings of its ``--config``, else the run config the file records (an evolution's ``best.json``),
+else the default evolution settings. Both are checked before any simulation.
 """
 from __future__ import annotations
 
@@ -12,7 +13,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from tailwalker.controller.genome import check_genome, load_genome
-from tailwalker.evolve.config import EvolutionConfig, load_config
+from tailwalker.evolve.config import EvolutionConfig, config_of_genome_file, load_config
 from tailwalker.evolve.evolution import config_of_run
 from tailwalker.evolve.trial import TrialSettings
 
@@ -32,7 +33,8 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     g = p.add_mutually_exclusive_group(required=True)
     g.add_argument("--run", type=Path, help="evolution run folder: its best genome and its settings")
     g.add_argument("--genome", type=Path, help='genome file {"genes": [24 numbers in [0, 1]]}')
-    p.add_argument("--config", type=Path, help="with --genome: evolution config (TOML) for the trial settings")
+    p.add_argument("--config", type=Path, help="with --genome: evolution config (TOML) for the trial settings "
+                                               "(default: the one the genome file records, else the paper's)")
 
 
 def best_of_run(run: Path) -> tuple[float, ...]:
@@ -52,4 +54,6 @@ def from_args(args: argparse.Namespace) -> ControllerSource:
         if not args.run.is_dir():
             raise FileNotFoundError(f"run folder {args.run} does not exist")
         return ControllerSource(best_of_run(args.run), config_of_run(args.run), str(args.run))
-    return ControllerSource(load_genome(args.genome), load_config(args.config), str(args.genome))
+    genes = load_genome(args.genome)
+    cfg = load_config(args.config) if args.config is not None else config_of_genome_file(args.genome)
+    return ControllerSource(genes, cfg or load_config(None), str(args.genome))

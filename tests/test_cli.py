@@ -68,6 +68,16 @@ def test_bad_config_value(tmp_path, capsys):
     assert "robot.m_tail" in capsys.readouterr().err
 
 
+@pytest.mark.parametrize("config, expected", [(5, "must be an object"), ({"trial": {"duration": -1}}, "config: ")])
+def test_trial_bad_config_in_genome_file(tmp_path, capsys, config, expected):
+    genome = tmp_path / "g.json"
+    genome.write_text(json.dumps({"genes": list(random_genome(np.random.default_rng(5))), "config": config}))
+    assert main(["trial", "--genome", str(genome), "--out", str(tmp_path / "o")]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "g.json" in err[0] and expected in err[0]
+    assert not (tmp_path / "o").exists()  # refused before any simulation
+
+
 def test_trial_writes_its_outputs(tmp_path):
     genome = tmp_path / "g.json"
     save_genome(genome, random_genome(np.random.default_rng(5)))

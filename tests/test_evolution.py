@@ -48,6 +48,24 @@ def test_run_folder_contents(serial_run):
     assert best_per_gen == sorted(best_per_gen)
 
 
+def test_trial_replays_best_json_as_scored(serial_run, tmp_path, capsys):
+    """best.json keeps its run's config, so ``tailwalker trial --genome RUN/best.json`` scores the
+    genome as the GA did (the run's scenario and duration, the minimal variant, its ranges): the
+    same fitness to the last bit. With the defaults (redundant variant, 25 s) it would differ."""
+    from tailwalker.studies.cli import main
+
+    best = json.loads((serial_run / "best.json").read_text())
+    assert best["config"]["model"]["solver"]["variant"] == "minimal"
+    assert main(["trial", "--genome", str(serial_run / "best.json"), "--out", str(tmp_path / "t")]) == 0
+    summary = json.loads((tmp_path / "t" / "summary.json").read_text())
+    assert summary["fitness_m"] == best["fitness_m"] and summary["simulated_time_s"] <= 0.3 + 1e-9
+    assert summary["variant"] == "minimal" and summary["settings_from"] == "the genome file's run config"
+    assert main(["trial", "--genome", str(serial_run / "best.json"), "--variant", "redundant",
+                 "--out", str(tmp_path / "r")]) == 0  # an option overrides its part only
+    summary = json.loads((tmp_path / "r" / "summary.json").read_text())
+    assert summary["variant"] == "redundant" and summary["scenario"]["duration_s"] == 0.3
+
+
 def test_process_pool_equals_serial(serial_run, tmp_path):
     pool = PoolEvaluator(2)
     try:
