@@ -13,11 +13,12 @@ docs/performance.md records a run.
 from __future__ import annotations
 
 import argparse
+import contextlib
 import os
 import platform
 import statistics
 import time
-from typing import Any, Callable
+from typing import Any, Callable, Iterator
 
 import exudyn as exu
 
@@ -34,8 +35,9 @@ WALK = GaitCommand(frequency=0.6, stiffness=9.5, theta0=0.06, damping=0.5)
 Patch = Callable[[exu.SimulationSettings], None]
 
 
-def measure(params: ModelParameters, duration: float, repeats: int, patch: Patch | None = None) -> dict[str, Any]:
-    """Median real-time factors of ``repeats`` runs; counts and gait of the last (they are deterministic)."""
+@contextlib.contextmanager
+def patched_settings(patch: Patch | None) -> Iterator[None]:
+    """Inside the block, every simulation built gets Exudyn settings with ``patch`` applied."""
     original = simulation.solver_settings
     if patch is not None:
         def patched(p: ModelParameters) -> exu.SimulationSettings:
@@ -44,14 +46,20 @@ def measure(params: ModelParameters, duration: float, repeats: int, patch: Patch
             return s
         simulation.solver_settings = patched
     try:
+        yield
+    finally:
+        simulation.solver_settings = original
+
+
+def measure(params: ModelParameters, duration: float, repeats: int, patch: Patch | None = None) -> dict[str, Any]:
+    """Median real-time factors of ``repeats`` runs; counts and gait of the last (they are deterministic)."""
+    with patched_settings(patch):
         rtf, total = [], []
         for _ in range(repeats):
             start = time.perf_counter()
             result = run(params, WALK, SlopeProfile.constant(0.0), duration)
             total.append(result.summary["simulated_time_s"] / (time.perf_counter() - start))
             rtf.append(result.summary["realtime_factor"])
-    finally:
-        simulation.solver_settings = original
     s = result.summary
     return {"rtf": statistics.median(rtf), "rtf_all": rtf, "rtf_total": statistics.median(total),
             "status": s["status"], "solver": s["solver"], "speed": s["steady_speed_mps"],
@@ -112,17 +120,8 @@ def comparisons() -> list[tuple[str, dict[str, dict[str, Any]], Patch | None]]:
 
 def solver_timers(params: ModelParameters, duration: float) -> tuple[float, dict[str, float]]:
     """Wall seconds of a flat walk stepped every 10 ms, and Exudyn's own timers of its parts [s]."""
-    original = simulation.solver_settings
-
-    def timed(p: ModelParameters) -> exu.SimulationSettings:
-        s = original(p)
-        s.show.computationTime = True
-        return s
-    simulation.solver_settings = timed
-    try:
+    with patched_settings(setting("show.computationTime", True)):
         sim = simulation.BipedSimulation(params, WALK)
-    finally:
-        simulation.solver_settings = original
     n = int(round(duration / 0.01))
     start = time.perf_counter()
     with simulation.quiet():

@@ -33,6 +33,9 @@ from tailwalker.model.engine import engine
 from tailwalker.model.parameters import ModelParameters
 from tailwalker.model.simulation import BipedSimulation, GaitCommand, quiet
 
+#: the flat walk of the benchmarks without a controller (bench_model.py's, inside Table 2's ranges)
+FLAT_WALK = GaitCommand(0.6, 9.5, 0.06, 0.5)
+
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
@@ -66,7 +69,7 @@ def main() -> None:
     floors = [bare_loop_share(model, args.duration) for _ in range(args.repeat)]
     print(f"# floor: a bare loop of SolveSteps calls every 10 ms (no controller, no inputs, no checks, a flat walk) "
           f"spends {100 * statistics.median(floors):.2f} % of its wall time outside Exudyn (median of {args.repeat})")
-    sim = BipedSimulation(model, GaitCommand(0.6, 9.5, 0.06, 0.5))
+    sim = BipedSimulation(model, FLAT_WALK)
     sim.advance_to(1.0)
     t0 = time.perf_counter()
     for _ in range(20):
@@ -86,7 +89,7 @@ def bare_loop_share(model: ModelParameters, duration: float, dt: float = 0.01) -
     (set the end time, call ``SolveSteps``): what returning to Python costs by itself. On a CPU whose
     caches Exudyn's solver refills, the first Python after each call runs several times slower than
     warm code (docs/performance.md), so this floor is a property of the machine, not of the loop."""
-    sim = BipedSimulation(model, GaitCommand(0.6, 9.5, 0.06, 0.5))
+    sim = BipedSimulation(model, FLAT_WALK)
     solver, mbs, settings, it = sim.solver, sim.mbs, sim.settings, sim.solver.it
     inside = 0.0
     with quiet():
@@ -103,7 +106,7 @@ def bare_loop_share(model: ModelParameters, duration: float, dt: float = 0.01) -
 def print_cold_costs(model: ModelParameters, steps: int = 300) -> None:
     """Microseconds of single calls made right after ``SolveSteps`` returns (in a loop of 10 ms
     communication steps) and of the same calls repeated at once (warm)."""
-    sim = BipedSimulation(model, GaitCommand(0.6, 9.5, 0.06, 0.5))
+    sim = BipedSimulation(model, FLAT_WALK)
     sim.advance_to(0.5)
     mbs, solver, settings, it = sim.mbs, sim.solver, sim.settings, sim.solver.it
     node, springs, coords, rotation = sim._torso_node, sim._springs, exu.OutputVariableType.Coordinates, exu.OutputVariableType.Rotation

@@ -11,7 +11,7 @@ from pathlib import Path
 from tailwalker.controller.genome import load_genome
 from tailwalker.model.cli import positive
 from tailwalker.model.config import load_model
-from tailwalker.model.parameters import VARIANTS, from_dict, to_dict
+from tailwalker.model.parameters import VARIANTS
 from tailwalker.model.recording import finite_or_none, save_series
 
 from .config import config_of_genome_file
@@ -115,7 +115,7 @@ def trial_inputs(args: argparse.Namespace) -> tuple[tuple[float, ...], Scenario,
     base = run_cfg.trial_settings() if run_cfg else TrialSettings()
     model = load_model(args.config) if args.config else base.model
     if args.variant:
-        model = from_dict(to_dict(model), overrides={"solver": {"variant": args.variant}})
+        model = model.replace(solver={"variant": args.variant})
     given = {"controller": args.controller, "fmi_version": args.fmi_version, "communication_step": args.communication_step}
     settings = dataclasses.replace(base, model=model, **{k: v for k, v in given.items() if v is not None})
     return genes, scenario, settings, "the genome file's run config" if run_cfg else "the defaults"
