@@ -25,7 +25,7 @@ from tailwalker.controller.outputs import OutputRanges
 from tailwalker.model.config import read_toml
 from tailwalker.model.parameters import ModelParameters, dataclass_from_table, from_dict, to_dict
 
-from .scenarios import Scenario, get_scenario
+from .scenarios import Scenario, get_scenario, recorded_spec
 from .trial import TrialSettings
 
 
@@ -58,9 +58,11 @@ class GAParameters:
 class TrialConfig:
     """Which trial every genome is scored on."""
 
-    scenario: str = "paper"
+    #: a built-in scenario's name, or a scenario table (a profile file's content: a config loaded from
+    #: TOML records a file as its table, :func:`~.scenarios.recorded_spec`)
+    scenario: str | dict = "paper"
     #: more scenarios every genome is scored on; the fitness is then the mean distance over all
-    extra_scenarios: tuple[str, ...] = ()
+    extra_scenarios: tuple[str | dict, ...] = ()
     duration: float | None = None      #: override the scenarios' duration [s]
     controller: str = "fmu"
     fmi_version: int = 2
@@ -72,9 +74,9 @@ class TrialConfig:
         d = self.duration
         if d is not None and (isinstance(d, bool) or not isinstance(d, (int, float)) or not math.isfinite(d) or d <= 0):
             raise ValueError(f"trial.duration = {d!r}: expected a positive number of seconds")
-        if not isinstance(self.scenario, str):
+        if not isinstance(self.scenario, (str, dict)):
             raise ValueError(f"trial.scenario = {self.scenario!r}: expected a scenario name or file")
-        if not (isinstance(self.extra_scenarios, tuple) and all(isinstance(x, str) for x in self.extra_scenarios)):
+        if not (isinstance(self.extra_scenarios, tuple) and all(isinstance(x, (str, dict)) for x in self.extra_scenarios)):
             raise ValueError(f"trial.extra_scenarios = {self.extra_scenarios!r}: expected a list of scenario names or files")
 
 
@@ -133,14 +135,32 @@ class EvolutionConfig:
         return self
 
 
-def from_mapping(data: dict[str, Any]) -> EvolutionConfig:
-    """Validated config from a nested dict (a parsed TOML file or a checkpoint's copy)."""
+def _trial_config(table: Any, base: Path | None) -> TrialConfig:
+    """``[trial]`` with its scenario specs as a run records them (a profile file becomes its table)."""
+    if not isinstance(table, dict):
+        return dataclass_from_table(TrialConfig, table, "trial")  # raises, naming the table
+    table = dict(table)
+    specs: dict[str, Any] = {}
+    if "scenario" in table:
+        specs["scenario"] = recorded_spec(table.pop("scenario"), base)
+    if "extra_scenarios" in table:
+        extra = table.pop("extra_scenarios")
+        specs["extra_scenarios"] = tuple(recorded_spec(x, base) for x in extra) if isinstance(extra, list) else extra
+    return dataclasses.replace(dataclass_from_table(TrialConfig, table, "trial"), **specs)  # checks the specs' types
+
+
+def from_mapping(data: dict[str, Any], base: Path | None = None) -> EvolutionConfig:
+    """Validated config from a nested dict (a parsed TOML file or a checkpoint's copy).
+
+    A scenario given as a profile file is read now and kept as its table (a relative path counts
+    from ``base``, the config file's folder, else from the working directory): the config, its
+    digest and everything that records it (checkpoint, ``best.json``) then hold the profile itself."""
     data = dict(data)
     unknown = sorted(set(data) - {"evolution", "trial", "ranges", "model"})
     if unknown:
         raise ValueError(f"unknown config table(s) {', '.join(unknown)}; expected evolution, trial, ranges, model")
     cfg = EvolutionConfig(ga=dataclass_from_table(GAParameters, data.get("evolution", {}), "evolution"),
-                          trial=dataclass_from_table(TrialConfig, data.get("trial", {}), "trial"),
+                          trial=_trial_config(data.get("trial", {}), base),
                           ranges=dataclass_from_table(OutputRanges, data.get("ranges", {}), "ranges"),
                           model=from_dict(to_dict(evolution_model()), overrides=data.get("model", {})))
     return cfg.validate()
@@ -163,8 +183,10 @@ def config_of_genome_file(path: Path) -> EvolutionConfig | None:
 
 
 def load_config(path: Path | None) -> EvolutionConfig:
-    """The paper's defaults, or a TOML file on top of them."""
-    return from_mapping(read_toml(path) if path is not None else {})
+    """The paper's defaults, or a TOML file on top of them; profile files it names count from its folder."""
+    if path is None:
+        return from_mapping({})
+    return from_mapping(read_toml(path), base=Path(path).parent)
 
 
 def with_overrides(cfg: EvolutionConfig, **kw: Any) -> EvolutionConfig:

@@ -75,8 +75,10 @@ def evolve(cfg: EvolutionConfig, run: Path, evaluator: Evaluator, resume: bool =
     scenarios, settings = cfg.scenarios(), cfg.trial_settings()  # each genome is scored on all of them
     if resume:
         cp = ckpt.load(run)
-        if cp.config_digest != cfg.digest():
-            changed = ckpt.differences(cp.config, cfg.to_dict())
+        # the config it was started with, read as now: a profile file an older run names is read again
+        started = from_mapping(cp.config)
+        if started.digest() != cfg.digest():
+            changed = ckpt.differences(started.to_dict(), cfg.to_dict())
             if not force:
                 raise ValueError(f"{run} was started with another config ({'; '.join(changed[:6])}); "
                                  f"use --force to continue anyway")
@@ -93,7 +95,8 @@ def evolve(cfg: EvolutionConfig, run: Path, evaluator: Evaluator, resume: bool =
         population, fitness, status = np.array(cp.population), np.array(cp.fitness), list(cp.status)
         generation, history = cp.generation, cp.history
         if cp.config_digest != cfg.digest():  # forced: from now on the run is the new config's, even
-            # if nothing is left to run (e.g. fewer generations: stop a run early and keep its result)
+            # if nothing is left to run (e.g. fewer generations: stop a run early and keep its result);
+            # or an older run's profile file, from now on recorded as its table
             ckpt.save(run, dataclasses.replace(cp, config=cfg.to_dict(), config_digest=cfg.digest()))
         progress(f"resuming {run} after generation {generation}")
     else:

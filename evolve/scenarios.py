@@ -17,11 +17,14 @@ import csv
 import math
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any, Mapping
 
 from tailwalker.model.config import read_toml
 from tailwalker.model.slope import SlopeProfile
 
 BUILT_IN = ("paper", "paper-reversed", "constant:<degrees>", "scenario-a", "scenario-b")
+#: the keys of a scenario table: a profile file's content with its name (``interpolation`` optional)
+TABLE_KEYS = ("name", "duration", "times", "slopes_deg", "interpolation")
 
 
 @dataclass(frozen=True)
@@ -54,8 +57,11 @@ def staircase(name: str, start_deg: float, step_deg: float, count: int, period: 
     return Scenario(name, SlopeProfile.staircase(degrees, period), count * period)
 
 
-def get_scenario(spec: str) -> Scenario:
-    """A built-in scenario by name, or a user's scenario from a .toml or .csv file."""
+def get_scenario(spec: str | Mapping[str, Any]) -> Scenario:
+    """A built-in scenario by name, a user's scenario from a .toml or .csv file, or a scenario table
+    (:func:`profile_table`: how a run's config records a scenario it read from a file)."""
+    if isinstance(spec, Mapping):
+        return scenario_from_table(spec, f"scenario table {spec.get('name', '?')!r}")
     if spec == "paper":
         return staircase("paper", 0.0, 2.0, 5)
     if spec == "paper-reversed":
@@ -70,13 +76,22 @@ def get_scenario(spec: str) -> Scenario:
         except ValueError:
             raise ValueError(f"scenario {spec!r}: expected constant:<degrees>, e.g. constant:4") from None
         return Scenario(spec, SlopeProfile.constant(math.radians(degrees)), 25.0)
-    path = Path(spec)
-    if path.suffix in (".toml", ".csv"):
-        return _from_file(path)
+    if is_profile_file(spec):
+        path = Path(spec)
+        return scenario_from_table(profile_table(path), f"scenario file {path}")
     raise ValueError(f"unknown scenario {spec!r}: expected one of {', '.join(BUILT_IN)}, or a .toml or .csv file")
 
 
-def _from_file(path: Path) -> Scenario:
+def is_profile_file(spec: object) -> bool:
+    """Whether a scenario spec names a profile file (by its suffix) rather than a built-in scenario."""
+    return isinstance(spec, str) and Path(spec).suffix in (".toml", ".csv")
+
+
+def profile_table(path: Path) -> dict[str, Any]:
+    """A profile file's content as a scenario table ``{name, duration, times, slopes_deg,
+    interpolation}``: the name is the file's stem, the numbers are the file's own (degrees are
+    converted to radians only when the scenario is built, so a recorded table gives the same slopes
+    to the last bit)."""
     if not path.is_file():
         raise FileNotFoundError(f"scenario file {path} does not exist")
     if path.suffix == ".toml":
@@ -98,9 +113,70 @@ def _from_file(path: Path) -> Scenario:
         except (TypeError, ValueError) as exc:
             raise ValueError(f"scenario file {path}: {exc}") from None
         interpolation = "constant"
+    return normalized_table({"name": path.stem, "duration": duration, "times": times, "slopes_deg": slopes,
+                             "interpolation": interpolation}, f"scenario file {path}")
+
+
+def normalized_table(table: Mapping[str, Any], where: str) -> dict[str, Any]:
+    """A scenario table with its keys checked and its numbers as floats (so a table and its copy
+    read back from JSON are equal, and so are their config digests)."""
+    if not isinstance(table, Mapping):
+        raise ValueError(f"{where}: expected a table with keys {', '.join(TABLE_KEYS)}, got {table!r}")
+    unknown = sorted(set(table) - set(TABLE_KEYS))
+    missing = [k for k in TABLE_KEYS if k not in table and k != "interpolation"]
+    if unknown or missing:
+        raise ValueError(f"{where}: " + "; ".join(
+            ([f"unknown key(s) {', '.join(unknown)}"] if unknown else [])
+            + ([f"missing key(s) {', '.join(missing)}"] if missing else []))
+            + f" (expected {', '.join(TABLE_KEYS)})")
     try:
-        profile = SlopeProfile(tuple(float(t) for t in times), tuple(math.radians(float(s)) for s in slopes),
-                               interpolation)
-        return Scenario(path.stem, profile, float(duration))
+        name, interpolation = table["name"], table.get("interpolation", "constant")
+        if not isinstance(name, str) or not isinstance(interpolation, str):
+            raise TypeError("name and interpolation must be strings")
+        times, slopes = table["times"], table["slopes_deg"]
+        if isinstance(times, (str, bytes)) or isinstance(slopes, (str, bytes)):
+            raise TypeError("times and slopes_deg must be lists of numbers")
+        return {"name": name, "duration": _number(table["duration"]), "times": [_number(t) for t in times],
+                "slopes_deg": [_number(s) for s in slopes], "interpolation": interpolation}
     except (TypeError, ValueError) as exc:
-        raise ValueError(f"scenario file {path}: {exc}") from None
+        raise ValueError(f"{where}: {exc}") from None
+
+
+def _number(value: Any) -> float:
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        raise TypeError(f"{value!r} is not a number")
+    return float(value)
+
+
+def scenario_from_table(table: Mapping[str, Any], where: str) -> Scenario:
+    """The scenario a (checked) scenario table describes; ``where`` names it in errors."""
+    t = normalized_table(table, where)
+    try:
+        profile = SlopeProfile(tuple(t["times"]), tuple(math.radians(s) for s in t["slopes_deg"]), t["interpolation"])
+        return Scenario(t["name"], profile, t["duration"])
+    except (TypeError, ValueError) as exc:
+        raise ValueError(f"{where}: {exc}") from None
+
+
+def recorded_spec(spec: Any, base: Path | None = None) -> str | dict[str, Any]:
+    """A scenario spec as a run's config records it: a built-in name as it is, a profile file as its
+    table (:func:`profile_table`; a relative path counts from ``base``, else from the working
+    directory), so that resuming or replaying the run needs neither the file nor the folder it was
+    started in, and an edited file is a changed config."""
+    if is_profile_file(spec):
+        path = Path(spec)
+        if base is not None and not path.is_absolute():
+            path = base / path
+        table = profile_table(path)
+        scenario_from_table(table, f"scenario file {path}")  # a bad profile fails here, naming the file
+        return table
+    if isinstance(spec, Mapping):
+        table = normalized_table(spec, f"scenario table {spec.get('name', '?')!r}")
+        scenario_from_table(table, f"scenario table {table['name']!r}")
+        return table
+    return spec
+
+
+def spec_name(spec: str | Mapping[str, Any]) -> str:
+    """How a scenario spec is named in tables and reports."""
+    return str(spec.get("name", "?")) if isinstance(spec, Mapping) else spec

@@ -18,7 +18,7 @@ from importlib import metadata
 from pathlib import Path
 from typing import Any
 
-from tailwalker.evolve.scenarios import get_scenario
+from tailwalker.evolve.scenarios import get_scenario, spec_name
 from .walking import contiguous_limits
 
 STUDIES = "studies"
@@ -78,7 +78,7 @@ def claims(run: Path) -> list[Claim]:
         reached = next((int(g["generation"]) for g in gens if float(g["best_m"]) >= float(best["fitness_m"]) - 1e-6), None)
         n = len(gens)
         trial = (_json(run / "config.json") or {}).get("trial", {})
-        names = [trial.get("scenario", "paper"), *trial.get("extra_scenarios", [])]
+        names = [spec_name(x) for x in (trial.get("scenario", "paper"), *trial.get("extra_scenarios", []))]
         duration = f"{trial.get('duration') or 25:g} s"
         if len(names) == 1:
             what = f"best fitness (distance in {duration}, scenario {names[0]})"

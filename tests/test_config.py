@@ -1,3 +1,5 @@
+import json
+
 import pytest
 
 from tailwalker.evolve.config import load_config, with_overrides
@@ -54,9 +56,79 @@ def test_extra_scenarios(tmp_path):
     ("[model.robot]\nm_tail = -1.0\n", "m_tail"),
     ("[extra]\na = 1\n", "extra"),
     ("not toml [", "TOML"),
+    ("[trial]\nextra_scenarios = [{name = 'x', duration = 2, times = [0]}]\n", "missing key"),
+    ("[trial]\nextra_scenarios = [{name = 'x', duration = 2, times = [0], slopes_deg = [1], v = 3}]\n", "unknown key"),
+    ("[trial]\nextra_scenarios = [{name = 'x', duration = 2, times = [0], slopes_deg = ['up']}]\n", "not a number"),
+    ("[trial]\nscenario = {name = 'x', duration = -2, times = [0], slopes_deg = [1]}\n", "duration"),
 ])
 def test_bad_configs_name_the_key(tmp_path, text, word):
     path = tmp_path / "bad.toml"
     path.write_text(text)
     with pytest.raises(ValueError, match=word):
+        load_config(path)
+
+
+def test_shipped_study_configs_load(monkeypatch):
+    """Every file in studies/configs/ is an evolution config or a slope profile that loads from the
+    repository root (where docs/results.md runs them), and each config's scenarios resolve."""
+    from pathlib import Path
+
+    from tailwalker.evolve.scenarios import get_scenario
+
+    root = Path(__file__).resolve().parents[1]
+    monkeypatch.chdir(root)
+    files = sorted((root / "studies" / "configs").glob("*.toml"))
+    assert files
+    profiles = configs = 0
+    for path in files:
+        rel = str(path.relative_to(root))
+        if "slopes_deg" in path.read_text():
+            scenario = get_scenario(rel)
+            assert scenario.duration > 0 and len(scenario.slope.values) > 0
+            profiles += 1
+        else:
+            cfg = load_config(path)
+            assert cfg.scenarios()[0].name == "paper"
+            configs += 1
+    assert profiles and configs
+
+
+PROFILE = "duration = 2\ntimes = [0, 1]\nslopes_deg = [0, 7.3]\n"
+
+
+def test_a_profile_file_is_recorded_as_its_table(tmp_path, monkeypatch):
+    """A config naming a profile file keeps the file's content (relative paths count from the
+    config's folder): the digest does not depend on the working directory, the config rebuilt from
+    its own dict (a checkpoint's copy) needs no file and gives the same slopes to the bit, and an
+    edited file is a changed config."""
+    from tailwalker.evolve.config import from_mapping
+    from tailwalker.evolve.scenarios import get_scenario
+
+    (tmp_path / "cfg").mkdir()
+    (tmp_path / "cfg" / "steep.toml").write_text(PROFILE)
+    path = tmp_path / "cfg" / "run.toml"
+    path.write_text('[trial]\nextra_scenarios = ["paper-reversed", "steep.toml"]\n')
+    cfg = load_config(path)
+    recorded = cfg.to_dict()["trial"]["extra_scenarios"]
+    assert recorded[0] == "paper-reversed"
+    assert recorded[1] == {"name": "steep", "duration": 2.0, "times": [0.0, 1.0], "slopes_deg": [0.0, 7.3],
+                           "interpolation": "constant"}
+    monkeypatch.chdir(tmp_path)  # another working directory: same config
+    assert load_config(path).digest() == cfg.digest()
+    (tmp_path / "cfg" / "steep.toml").unlink()
+    again = from_mapping(json.loads(json.dumps(cfg.to_dict())))
+    assert again.digest() == cfg.digest() and again.to_dict() == cfg.to_dict()
+    (tmp_path / "steep.toml").write_text(PROFILE)
+    from_file = get_scenario(str(tmp_path / "steep.toml"))
+    from_table = again.scenarios()[2]
+    assert (from_table.name, from_table.duration) == (from_file.name, from_file.duration)
+    assert from_table.slope.values == from_file.slope.values and from_table.slope.times == from_file.slope.times
+    (tmp_path / "cfg" / "steep.toml").write_text(PROFILE.replace("7.3", "7.4"))
+    assert load_config(path).digest() != cfg.digest()
+
+
+def test_a_missing_profile_file_is_named(tmp_path):
+    path = tmp_path / "run.toml"
+    path.write_text('[trial]\nextra_scenarios = ["nowhere.csv"]\n')
+    with pytest.raises(FileNotFoundError, match="nowhere.csv"):
         load_config(path)

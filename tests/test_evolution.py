@@ -207,3 +207,30 @@ def test_a_dead_worker_has_its_trials_run_again(tmp_path, monkeypatch, serial_ru
         pool.close()
     assert (tmp_path / "marker").exists()
     assert outcome(tmp_path / "run") == outcome(serial_run)
+
+
+def test_a_run_on_a_profile_file_records_it(serial_run, tmp_path):
+    """A run scored on a profile file keeps the profile in its checkpoint and best.json: it resumes
+    (to the same result as a run never stopped) after the file is gone, and a config whose file was
+    edited meanwhile is a changed config."""
+    def cfg(generations, folder):
+        return with_overrides(load_config(folder / "run.toml"), generations=generations, population=4, seed=5,
+                              duration=0.3)
+
+    profile = tmp_path / "p"
+    profile.mkdir()
+    (profile / "run.toml").write_text('[trial]\nextra_scenarios = ["hill.toml"]\n')
+    (profile / "hill.toml").write_text("duration = 25\ntimes = [0, 0.1]\nslopes_deg = [0, 6]\n")
+    full, cut = tmp_path / "full", tmp_path / "cut"
+    evolve(cfg(2, profile), full, SerialEvaluator(), progress=lambda s: None, export_best=False)
+    evolve(cfg(1, profile), cut, SerialEvaluator(), progress=lambda s: None, export_best=False)
+    best = json.loads((full / "best.json").read_text())
+    assert best["config"]["trial"]["extra_scenarios"][0]["slopes_deg"] == [0.0, 6.0]
+    wanted = cfg(2, profile)
+    (profile / "hill.toml").write_text("duration = 25\ntimes = [0, 0.1]\nslopes_deg = [0, 5]\n")
+    with pytest.raises(ValueError, match="extra_scenarios"):
+        evolve(cfg(2, profile), cut, SerialEvaluator(), resume=True, progress=lambda s: None)
+    (profile / "hill.toml").unlink()
+    evolve(wanted, cut, SerialEvaluator(), resume=True, force=True, progress=lambda s: None, export_best=False)
+    assert outcome(cut) == outcome(full)
+    assert outcome(full) != outcome(serial_run)  # the second profile counts
