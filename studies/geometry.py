@@ -9,7 +9,6 @@ when it walks fast with long, clean steps *and* survives the staircase. Writes `
 from __future__ import annotations
 
 import argparse
-import csv
 import itertools
 import math
 from pathlib import Path
@@ -26,6 +25,7 @@ from tailwalker.model.simulation import GaitCommand  # noqa: E402
 from tailwalker.model.slope import SlopeProfile  # noqa: E402
 
 from .jobs import Job, run_jobs  # noqa: E402
+from .tables import write_rows  # noqa: E402
 
 STAIR_THETA0 = (0.06, 0.06, 0.07, 0.12, 0.12)
 KEYS = ("steady_speed_mps", "step_length_m", "min_foot_clearance_m", "max_stance_slip_m", "distance_m")
@@ -69,10 +69,7 @@ def study(out: Path, workers: int, quick: bool = False, flat_duration: float = 1
         rows.append({**g, **{f"flat_{k}": flat.get(k) for k in ("status", *KEYS)},
                      "stairs_status": stairs.get("status"), "stairs_distance_m": stairs.get("distance_m"),
                      "stairs_time_s": stairs.get("time_s")})
-    with open(out / "geometry.csv", "w", newline="") as fh:
-        w = csv.DictWriter(fh, fieldnames=list(rows[0]))
-        w.writeheader()
-        w.writerows(rows)
+    write_rows(rows, out / "geometry.csv")
     _figure(rows, out / "geometry.png")
     return rows
 

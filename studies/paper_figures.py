@@ -38,9 +38,15 @@ def stride_period(series: dict[str, np.ndarray]) -> float:
     return 1.0 / f if f > 0 else 1.0
 
 
+#: the commands a segment's means are taken of (series columns): f [Hz], K [N m/rad], theta0 [rad], b [N m s/rad]
+COMMANDS = ("f", "K", "theta0", "b")
+
+
 def segments(series: dict[str, np.ndarray]) -> list[dict[str, Any]]:
     """Per constant-slope segment: distance, mean velocity and mean acceleration of the centre of
-    mass along x (paper Fig. 15), and the steps taken in it."""
+    mass along x (paper Fig. 15), the steps taken in it, and the mean of each command the controller
+    set (f, K, theta0, b): whether a controller answers the slope or the clock shows in these, e.g.
+    theta0 on the level segments of a profile that returns to level ground."""
     t, s = series["t"], series["slope"]
     edges = [0] + [i + 1 for i in np.flatnonzero(np.diff(s) != 0)] + [t.size]
     found = steps(series)
@@ -55,7 +61,8 @@ def segments(series: dict[str, np.ndarray]) -> list[dict[str, Any]]:
         rows.append({"slope_deg": math.degrees(s[a]), "t_start_s": float(t0), "t_end_s": float(t1),
                      "distance_m": float(x[b - 1] - x[a]), "mean_velocity_mps": float((x[b - 1] - x[a]) / (t1 - t0)),
                      "mean_acceleration_mps2": float((v[b - 1] - v[a]) / (t1 - t0)), "steps": len(inside),
-                     "step_length_m": float(np.mean([st.length for st in inside])) if inside else float("nan")})
+                     "step_length_m": float(np.mean([st.length for st in inside])) if inside else float("nan"),
+                     **{f"mean_{name}": float(np.mean(series[name][a:b])) for name in COMMANDS if name in series}})
     return rows
 
 
@@ -119,9 +126,10 @@ def limit_cycle_figure(series: dict[str, np.ndarray], path: Path, title: str) ->
 
 
 def slope_trial_figure(series: dict[str, np.ndarray], path: Path, title: str) -> None:
-    """Fig. 18: torso progress and speed on a changing slope."""
+    """Fig. 18: torso progress and speed on a changing slope, and the ankle rest angle the controller
+    set (its answer to the slope, if it has one)."""
     t = series["t"]
-    fig, (a1, a2) = plt.subplots(2, 1, figsize=(8, 5.5), sharex=True)
+    fig, (a1, a2, a3) = plt.subplots(3, 1, figsize=(8, 7.5), sharex=True)
     a1.plot(t, series["torso_x"], label="torso x")
     ax = a1.twinx()
     ax.plot(t, np.degrees(series["slope"]), "k:", label="slope")
@@ -129,7 +137,9 @@ def slope_trial_figure(series: dict[str, np.ndarray], path: Path, title: str) ->
     a1.set_ylabel("distance [m]")
     a2.plot(t, smoothed(t, series["torso_vx"], stride_period(series)))
     a2.set_ylabel("velocity, stride average [m/s]")
-    a2.set_xlabel("time [s]")
-    for a in (a1, a2):
+    a3.plot(t, series["theta0"], color="tab:green")
+    a3.set_ylabel("ankle rest angle theta0 [rad]")
+    a3.set_xlabel("time [s]")
+    for a in (a1, a2, a3):
         a.grid(alpha=0.3)
     _save(fig, path, title)

@@ -10,7 +10,6 @@ numbers the report compares with the paper.
 from __future__ import annotations
 
 import argparse
-import csv
 import json
 import math
 from pathlib import Path
@@ -26,6 +25,7 @@ from tailwalker.model.recording import load_csv, save_series
 from . import controller_source
 from .paper_figures import (limit_cycle_figure, power_figure, segments, segments_figure,
                             velocity_steps_figure)
+from .tables import write_rows
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
@@ -43,10 +43,7 @@ def analyse(series: dict, out: Path, title: str, base: dict[str, Any]) -> dict[s
     limit_cycle_figure(series, out / "limit_cycles.png", title)
     rows = segments(series)
     segments_figure(rows, out / "segments.png", title)
-    with open(out / "segments.csv", "w", newline="") as fh:
-        w = csv.DictWriter(fh, fieldnames=list(rows[0]))
-        w.writeheader()
-        w.writerows(rows)
+    write_rows(rows, out / "segments.csv")
     found = steps(series)
     first = [s.length for s in found[:3]]
     last = [s.length for s in found[-3:]]

@@ -2,7 +2,9 @@
 
 Runs ``scenario-a`` (35 s from 10 degrees down to -2), ``scenario-b`` (40 s from -2 up to 12) and any
 profile given with ``--profile`` (a .toml or .csv file, see evolve/scenarios.py). Per scenario it
-writes ``<name>.csv`` (time series) and ``<name>.png``; ``scenarios.csv`` holds one row each.
+writes ``<name>.csv`` (time series), ``<name>.png`` and ``<name>_segments.csv`` (per constant-slope
+segment: distance, speed, steps and the mean f, K, theta0 and b the controller set, so whether it
+answers the slope can be read off); ``scenarios.csv`` holds one row each.
 """
 from __future__ import annotations
 
@@ -17,7 +19,8 @@ from tailwalker.model.recording import load_csv, save_series
 
 from . import controller_source
 from .jobs import Job, run_jobs
-from .paper_figures import slope_trial_figure
+from .paper_figures import segments, slope_trial_figure
+from .tables import write_rows
 
 
 def scenario_trial(genes: list[float], settings: TrialSettings, spec: str, out: str,
@@ -53,6 +56,7 @@ def study(source: controller_source.ControllerSource, out: Path, specs: list[str
         series = load_csv(out / f"{row['scenario']}.csv")
         slope_trial_figure(series, out / f"{row['scenario']}.png",
                            f"{row['scenario']}: {row['status']}, {row['fitness_m']:.2f} m (paper Fig. 18)")
+        write_rows(segments(series), out / f"{row['scenario']}_segments.csv")
     with open(out / "scenarios.csv", "w", newline="") as fh:
         w = csv.DictWriter(fh, fieldnames=["scenario", "status", "fitness_m", "duration_s", "time_s",
                                            "steady_speed_mps", "step_length_m"], extrasaction="ignore")

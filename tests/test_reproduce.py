@@ -21,8 +21,10 @@ def test_everything_is_written(smoke_run):
     for name in ("paper-trial/outputs.png", "paper-trial/segments.csv", "paper-trial/limit_cycles.png",
                  "slope-range/slope-range.csv", "slope-range/slope-range.png",
                  "initial-conditions/initial-conditions.csv", "scenarios/scenarios.csv", "scenarios/scenario-a.png",
+                 "scenarios/scenario-a_segments.csv",
                  "parameter-ranges/walking_ranges.csv", "parameter-ranges/heatmap.png", "animation/walk.gif"):
         assert (st / name).stat().st_size > 0, name
+    assert "mean_theta0" in (st / "scenarios" / "scenario-a_segments.csv").read_text().splitlines()[0]
     report = (smoke_run / "report.md").read_text()
     assert "| best fitness" in report and "## Provenance" in report and "exudyn" in report
     html = (smoke_run / "report.html").read_text()
