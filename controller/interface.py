@@ -23,6 +23,10 @@ from .network import Integrator
 from .outputs import ControllerOutputs, OutputRanges
 
 
+#: slope unit -> factor from radians (the controller's input is always given in radians)
+SLOPE_SCALES = {"rad": 1.0, "deg": 180.0 / math.pi}
+
+
 class ControllerInputError(ValueError):
     """A slope, step size or setting that is not a finite number in its allowed range."""
 
@@ -43,10 +47,21 @@ class ControllerSettings:
     integrator: Integrator = Integrator.RK4
     internal_step: float = 1e-3  # nominal internal step [s]; each communication step is split evenly
     ranges: OutputRanges = field(default_factory=OutputRanges)
+    #: the unit the network reads the slope in, x = g * gamma (eq. 8): "rad" (our reading, the default)
+    #: or "deg" (the paper gives every slope in degrees and leaves eq. 8's unit open; with g in
+    #: [-5, 5], 8 degrees gives x up to 0.7 in radians but 40 in degrees, a saturating input)
+    slope_unit: str = "rad"
 
     def __post_init__(self) -> None:
         check_finite("internal_step", self.internal_step, positive=True)
         object.__setattr__(self, "integrator", Integrator(self.integrator))
+        if self.slope_unit not in SLOPE_SCALES:
+            raise ControllerInputError(f"slope_unit = {self.slope_unit!r}, expected one of {', '.join(SLOPE_SCALES)}")
+
+    @property
+    def slope_scale(self) -> float:
+        """What the slope in radians is multiplied by before the gain: 1 or 180/pi."""
+        return SLOPE_SCALES[self.slope_unit]
 
 
 @runtime_checkable

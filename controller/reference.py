@@ -46,7 +46,7 @@ class ReferenceController:
         slope = check_finite("slope", slope_rad)
         dt = check_finite("dt", dt, positive=True)
         s = self.settings
-        self._y = dyn.advance(self._y[0], self._y[1], slope, dt, s.internal_step, s.integrator)
+        self._y = dyn.advance(self._y[0], self._y[1], s.slope_scale * slope, dt, s.internal_step, s.integrator)
         self._slope = slope
         self._time += dt
         return self.outputs
@@ -62,7 +62,7 @@ class ReferenceController:
     @property
     def delta(self) -> tuple[float, float]:
         dyn = self._dynamics()
-        return dyn.delta(self._y[0], self._y[1], *dyn.input_current(self._slope))
+        return dyn.delta(self._y[0], self._y[1], *dyn.input_current(self.settings.slope_scale * self._slope))
 
     @property
     def out(self) -> tuple[float, float, float, float]:

@@ -20,7 +20,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from tailwalker.controller.interface import ControllerSettings
+from tailwalker.controller.interface import SLOPE_SCALES, ControllerSettings
 from tailwalker.controller.outputs import OutputRanges
 from tailwalker.model.config import read_toml
 from tailwalker.model.parameters import ModelParameters, dataclass_from_table, from_dict, to_dict
@@ -69,6 +69,8 @@ class TrialConfig:
     communication_step: float = 0.01
     internal_step: float = 1e-3
     integrator: str = "rk4"
+    #: the unit the network reads the slope in (eq. 8): "rad" or "deg" (ControllerSettings.slope_unit)
+    slope_unit: str = "rad"
 
     def __post_init__(self) -> None:
         d = self.duration
@@ -109,8 +111,10 @@ class EvolutionConfig:
         integrators = {i.name.lower(): i for i in Integrator}
         if self.trial.integrator not in integrators:
             raise ValueError(f"trial.integrator = {self.trial.integrator!r}: expected one of {', '.join(integrators)}")
+        if self.trial.slope_unit not in SLOPE_SCALES:
+            raise ValueError(f"trial.slope_unit = {self.trial.slope_unit!r}: expected one of {', '.join(SLOPE_SCALES)}")
         cs = ControllerSettings(integrator=integrators[self.trial.integrator], internal_step=self.trial.internal_step,
-                                ranges=self.ranges)
+                                ranges=self.ranges, slope_unit=self.trial.slope_unit)
         return TrialSettings(model=self.model, controller=self.trial.controller, fmi_version=self.trial.fmi_version,
                              controller_settings=cs, communication_step=self.trial.communication_step)
 
@@ -120,6 +124,8 @@ class EvolutionConfig:
             del trial["extra_scenarios"]
         else:
             trial["extra_scenarios"] = list(trial["extra_scenarios"])
+        if trial["slope_unit"] == "rad":  # the same for the slope unit
+            del trial["slope_unit"]
         return {"evolution": dataclasses.asdict(self.ga), "trial": trial,
                 "ranges": {k: list(v) for k, v in dataclasses.asdict(self.ranges).items()},
                 "model": to_dict(self.model)}

@@ -202,7 +202,8 @@ class FmuController:
         self._state_vr = _references(vr[n] for n in state_names)
         self._state = _doubles(len(state_names))
         range_names = [f"{o.name}_{end}" for o in OUTPUT_SPECS for end in ("min", "max")]
-        self._param_names = ["internal_step", *range_names, *(f"gene[{i}]" for i in range(1, 25)), "y[1]", "y[2]"]
+        self._param_names = ["internal_step", *range_names, *(f"gene[{i}]" for i in range(1, 25)), "y[1]", "y[2]",
+                             "slope_scale"]
         self._param_vr = _references(vr[n] for n in self._param_names)
         self._param = _doubles(len(self._param_names))
         self._integrator_vr = _references([vr["integrator"]])
@@ -220,7 +221,8 @@ class FmuController:
         self.api.reset()
         self._integrator[0] = int(s.integrator)
         self.api.call("set_int", self._integrator_vr, self._integrator)
-        self._param[:] = [s.internal_step, *s.ranges.flat(), *(float(g) for g in genes), *map(float, y0)]
+        self._param[:] = [s.internal_step, *s.ranges.flat(), *(float(g) for g in genes), *map(float, y0),
+                          s.slope_scale]
         self.api.call("set", self._param_vr, self._param)
         self.api.initialize(0.0)
         self._time = 0.0

@@ -115,6 +115,12 @@ def model_variables(
              unit="1", description=f"network output {k} in (0, 1), eq. 12")
         for k in (1, 2, 3, 4)
     ]
+    rows += [  # last, so that the value references before it are those of FMUs made before it
+        dict(name="slope_scale", group="slope_scale", type="Real", causality="parameter", variability="fixed",
+             unit="1", start=float(s.slope_scale), min=1e-9,
+             description="the slope input is multiplied by this before the gain of eq. 8: 1 reads gamma in "
+                         "rad, 180/pi in degrees"),
+    ]
     return tuple(Variable(vr=vr, **row) for vr, row in enumerate(rows))
 
 

@@ -56,6 +56,7 @@ def test_extra_scenarios(tmp_path):
     ("[model.robot]\nm_tail = -1.0\n", "m_tail"),
     ("[extra]\na = 1\n", "extra"),
     ("not toml [", "TOML"),
+    ("[trial]\nslope_unit = 'grad'\n", "trial.slope_unit"),
     ("[trial]\nextra_scenarios = [{name = 'x', duration = 2, times = [0]}]\n", "missing key"),
     ("[trial]\nextra_scenarios = [{name = 'x', duration = 2, times = [0], slopes_deg = [1], v = 3}]\n", "unknown key"),
     ("[trial]\nextra_scenarios = [{name = 'x', duration = 2, times = [0], slopes_deg = ['up']}]\n", "not a number"),
@@ -132,3 +133,14 @@ def test_a_missing_profile_file_is_named(tmp_path):
     path.write_text('[trial]\nextra_scenarios = ["nowhere.csv"]\n')
     with pytest.raises(FileNotFoundError, match="nowhere.csv"):
         load_config(path)
+
+
+def test_slope_unit(tmp_path):
+    """[trial] slope_unit = "deg" reaches the controller settings and the recorded config; the default
+    "rad" is absent from it, so the configs of runs made before the option keep their digest."""
+    path = tmp_path / "deg.toml"
+    path.write_text('[trial]\nslope_unit = "deg"\n')
+    cfg = load_config(path)
+    assert cfg.trial_settings().controller_settings.slope_unit == "deg"
+    assert cfg.to_dict()["trial"]["slope_unit"] == "deg" and cfg.digest() != load_config(None).digest()
+    assert "slope_unit" not in load_config(None).to_dict()["trial"]

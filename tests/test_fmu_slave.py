@@ -57,6 +57,25 @@ def test_agrees_with_euler_and_y0(controller):
         fmu_ctrl.close()
 
 
+def test_slope_in_degrees_agrees_with_reference(controller):
+    """slope_unit = "deg": the FMU (its slope_scale parameter) and the reference agree, and reading
+    the slope in degrees is the same as feeding the radian network the slope's number of degrees."""
+    deg = ControllerSettings(slope_unit="deg")
+    genes = random_genome(np.random.default_rng(4))
+    fmu_ctrl = FmuController(controller.path, fmi_version=controller.fmi_version, settings=deg)
+    try:
+        fmu = run(fmu_ctrl, genes, 0.01, 1000)
+    finally:
+        fmu_ctrl.close()
+    ref = run(ReferenceController(deg), genes, 0.01, 1000)
+    assert np.abs(fmu - ref).max() <= 1e-12
+    rad = ReferenceController(ControllerSettings())
+    rad.reset(genes)
+    as_degrees = [rad.step(deg.slope_scale * staircase(n * 0.01), 0.01) for n in range(1000)]
+    assert tuple(as_degrees[-1]) == tuple(ref[-1, :4])
+    assert np.abs(fmu - run(rad, genes, 0.01, 1000)).max() > 1e-6  # the unit matters
+
+
 def rss_pages():
     with open("/proc/self/statm") as f:
         return int(f.read().split()[1])

@@ -127,7 +127,7 @@ static TwStatus check_reference(TwInstance *inst, unsigned int vr, int integer, 
 static void update_derived(TwInstance *inst) {
     double *v = inst->values;
     double current[CTRNN_HIDDEN];
-    ctrnn_input_current(&inst->net, v[TW_VR_SLOPE], current);
+    ctrnn_input_current(&inst->net, v[TW_VR_SLOPE_SCALE] * v[TW_VR_SLOPE], current);
     ctrnn_delta(&inst->net, &v[TW_VR_Y], current, &v[TW_VR_DELTA]);
     ctrnn_out(&inst->net, &v[TW_VR_Y], &v[TW_VR_OUT]);
     for (int k = 0; k < TW_N_OUTPUT; k++) {
@@ -227,7 +227,7 @@ TwStatus tw_do_step(TwInstance *inst, double t, double dt, const char *function)
         return TW_ERROR;
     }
     double y[CTRNN_HIDDEN] = {v[TW_VR_Y], v[TW_VR_Y + 1]};
-    ctrnn_advance(&inst->net, y, v[TW_VR_SLOPE], dt, v[TW_VR_H], (int)v[TW_VR_INTEGRATOR]);
+    ctrnn_advance(&inst->net, y, v[TW_VR_SLOPE_SCALE] * v[TW_VR_SLOPE], dt, v[TW_VR_H], (int)v[TW_VR_INTEGRATOR]);
     if (!isfinite(y[0]) || !isfinite(y[1])) {
         tw_log(inst, TW_ERROR, "%s: the network state became non-finite (y = %g, %g) at t = %g: "
                "the internal step %g s is too large for this genome's time constants", function, y[0], y[1],
