@@ -1,13 +1,15 @@
 """Real-time factor of the Exudyn biped: a 25 s flat walking run for both variants.
 
 Run: python benchmarks/bench_model.py [--duration 25] [--repeats 3] [--compare [--compare-duration 10]] [--timers]
+[--jacobian-reuse]
 
 Prints, per variant, the median of ``--repeats`` runs of the real-time factor (simulated seconds per
 wall-clock second spent in the solver, one core; "with I/O" also counts recording and the fall
 checks) with the solver's counts and the gait statistics, so that a faster setting that changes the
 physics shows up. ``--compare`` adds a table that changes one setting at a time from the defaults
 (minimal variant); ``--timers`` a table of where the solver's time goes, from Exudyn's own timers
-(5 s walk per variant; the fast build, ``EXUDYN_MODULE=fast``, has them compiled out). Not a test: numbers depend on the machine and on what else runs on it;
+(5 s walk per variant; the fast build, ``EXUDYN_MODULE=fast``, has them compiled out);
+``--jacobian-reuse`` whether longer ``SolveSteps`` calls or keeping the Jacobian across calls pay. Not a test: numbers depend on the machine and on what else runs on it;
 docs/performance.md records a run.
 """
 from __future__ import annotations
@@ -149,6 +151,46 @@ def print_timers(variants: list[str], duration: float = 5.0) -> None:
         print("# all timers read 0: this Exudyn build has them compiled out (the fast build does)")
 
 
+def reuse_run(params: ModelParameters, duration: float, chunk: float, keep_first_jacobian: bool) -> dict[str, Any]:
+    """A flat walk advanced in ``SolveSteps`` calls of ``chunk`` seconds. Exudyn computes a Jacobian
+    at the start of every call; ``keep_first_jacobian`` clears that request in a pre-step function
+    on each call's first step (Python at every step), so Newton goes on with the last one."""
+    sim = simulation.BipedSimulation(params, WALK)
+    if keep_first_jacobian:
+        it, conv = sim.solver.it, sim.solver.conv
+
+        def keep(mbs: Any, t: float) -> bool:
+            if it.currentStepIndex == 1:
+                conv.jacobianUpdateRequested = False
+            return True
+
+        sim.mbs.SetPreStepUserFunction(keep)
+    n = int(round(duration / chunk))
+    start = time.perf_counter()
+    with simulation.quiet():
+        for k in range(n):
+            if not sim.advance_to((k + 1) * chunk):
+                break
+    wall = time.perf_counter() - start
+    c = sim.solver_statistics()
+    return {"rtf": sim.time / wall, "status": sim.status, "iterations": c["newton_iterations"],
+            "jacobians": c["jacobians"], "x": sim.torso_ground_position[0]}
+
+
+def print_jacobian_reuse(variants: list[str], duration: float = 10.0) -> None:
+    """Does keeping the Jacobian across communication steps pay? Longer calls and the pre-step hook."""
+    print(f"\n# keeping the Jacobian across SolveSteps calls, {duration:g} s flat walk, one run each")
+    print("| variant | calls every | first Jacobian of a call | RTF | Newton it. | Jacobians | status | torso x [m] |")
+    print("| --- | --- | --- | --- | --- | --- | --- | --- |")
+    cases = [(0.01, False), (0.05, False), (0.25, False), (1.0, False), (0.01, True)]
+    for v in variants:
+        params = ModelParameters().replace(solver={"variant": v})
+        for chunk, keep in cases:
+            m = reuse_run(params, duration, chunk, keep)
+            print(f"| {v} | {chunk * 1e3:g} ms | {'kept (pre-step hook)' if keep else 'computed'} | {m['rtf']:.2f} "
+                  f"| {m['iterations']} | {m['jacobians']} | {m['status']} | {m['x']:.4f} |", flush=True)
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--duration", type=float, default=25.0, help="simulated seconds per run (default 25)")
@@ -157,6 +199,8 @@ def main() -> None:
     ap.add_argument("--compare", action="store_true", help="also change one setting at a time (minimal)")
     ap.add_argument("--compare-duration", type=float, default=10.0)
     ap.add_argument("--timers", action="store_true", help="also print Exudyn's timers of a 5 s walk per variant")
+    ap.add_argument("--jacobian-reuse", action="store_true",
+                    help="also measure longer SolveSteps calls and keeping the Jacobian across calls (10 s walks)")
     args = ap.parse_args()
 
     d = ModelParameters()
@@ -182,6 +226,8 @@ def main() -> None:
                   flush=True)
     if args.timers:
         print_timers(args.variants)
+    if args.jacobian_reuse:
+        print_jacobian_reuse(args.variants)
 
 
 if __name__ == "__main__":
