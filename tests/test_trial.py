@@ -1,3 +1,4 @@
+import json
 import math
 
 import numpy as np
@@ -46,3 +47,33 @@ def test_a_trial_is_a_pure_function_of_its_inputs():
     first = run_trial(g1, scenario, settings).fitness
     run_trial(g2, scenario, settings)
     assert run_trial(g1, scenario, settings).fitness == first
+
+
+def test_the_slope_reader_answers_the_slope_through_the_whole_loop():
+    """studies/configs/slope-reader.json (hand-made, slope read in degrees): over the first 8 s of
+    flat-steep (0 then 8 degrees) the FMU sets theta0 about 0.11 rad higher on the 8 degree step, and
+    the robot climbs it; the same genes reading the slope in radians hardly move theta0 (their input
+    changes by 0.07 instead of 4), as the docs say. Fails if the slope stops reaching the network,
+    or its unit the FMU."""
+    import dataclasses
+    from pathlib import Path
+
+    from tailwalker.evolve.config import config_of_genome_file
+    from tailwalker.studies.paper_figures import segments
+
+    path = Path(__file__).resolve().parents[1] / "studies" / "configs" / "slope-reader.json"
+    cfg = config_of_genome_file(path)
+    genes = json.loads(path.read_text())["genes"]
+    scenario = cfg.scenarios()[1].with_duration(8.0)
+    assert scenario.name == "flat-steep"
+    settings = cfg.trial_settings()
+    assert settings.controller_settings.slope_unit == "deg"
+    deg = run_trial(genes, scenario, settings)
+    level, steep = segments(deg.series)[:2]
+    assert deg.status == "ok" and steep["mean_velocity_mps"] > 0.03
+    assert steep["mean_theta0"] - level["mean_theta0"] > 0.08
+    rad_settings = dataclasses.replace(settings, controller_settings=dataclasses.replace(
+        settings.controller_settings, slope_unit="rad"))
+    rad = run_trial(genes, scenario, rad_settings)
+    level, steep = segments(rad.series)[:2]
+    assert abs(steep["mean_theta0"] - level["mean_theta0"]) < 0.01
