@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import argparse
+import dataclasses
 from pathlib import Path
 
 from tailwalker.controller.genome import load_genome
@@ -33,18 +34,34 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     export.add_argument("--fmi-version", type=int, choices=(2, 3), default=2, help="FMI version (default 2)")
     export.add_argument("--genome", type=Path, metavar="FILE",
                         help='JSON file {"genes": [24 numbers in [0, 1]]}: the genes\' start values')
-    export.add_argument("--integrator", choices=[i.name.lower() for i in Integrator], default="rk4",
-                        help="start value of the integrator parameter (default rk4)")
-    export.add_argument("--internal-step", type=_positive_float, default=1e-3, metavar="SECONDS",
-                        help="start value of the internal step (default 0.001 s)")
+    export.add_argument("--integrator", choices=[i.name.lower() for i in Integrator],
+                        help="start value of the integrator parameter (default: the genome file's run "
+                             "config, else rk4)")
+    export.add_argument("--internal-step", type=_positive_float, metavar="SECONDS",
+                        help="start value of the internal step (default: the genome file's run config, "
+                             "else 0.001 s)")
     export.add_argument("-o", "--output", type=Path, required=True, metavar="PATH.fmu", help="FMU to write")
     export.set_defaults(func=run_export)
 
 
 def run_export(args: argparse.Namespace) -> int:
-    """Export the FMU as the parsed arguments say; returns the exit status."""
+    """Export the FMU as the parsed arguments say; returns the exit status.
+
+    A genome file that records its run's config (an evolution's ``best.json``) also gives the
+    controller settings the genome was evolved with (output ranges, integrator, internal step, slope
+    unit) as the FMU's start values, so the FMU behaves in another tool as in the evolution; the
+    options override their part."""
     genes = load_genome(args.genome) if args.genome else None
-    settings = ControllerSettings(integrator=Integrator[args.integrator.upper()], internal_step=args.internal_step)
+    settings, source = ControllerSettings(), "the defaults"
+    if args.genome:
+        from tailwalker.evolve.config import config_of_genome_file
+
+        run_cfg = config_of_genome_file(args.genome)
+        if run_cfg is not None:
+            settings, source = run_cfg.trial_settings().controller_settings, "the genome file's run config"
+    overrides = {k: v for k, v in (("integrator", Integrator[args.integrator.upper()] if args.integrator else None),
+                                   ("internal_step", args.internal_step)) if v is not None}
+    settings = dataclasses.replace(settings, **overrides)
     path = export_fmu(args.output, args.fmi_version, genes, settings)
-    print(f"wrote {path} (FMI {args.fmi_version}.0 co-simulation)")
+    print(f"wrote {path} (FMI {args.fmi_version}.0 co-simulation; settings from {source})")
     return 0

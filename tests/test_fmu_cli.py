@@ -19,6 +19,26 @@ def test_export_with_genome(tmp_path, capsys):
     assert md.fmiVersion == "3.0" and float(starts["gene[24]"]) == 0.25 and int(starts["integrator"]) == 0
 
 
+def test_export_of_a_run_genome_keeps_its_settings(tmp_path, capsys):
+    """A genome file with its run's config (best.json) exports an FMU whose start values are the
+    settings the genome was evolved with: here the slope reader's theta0 range up to 0.20 rad and its
+    slope in degrees; an option overrides its part only."""
+    from pathlib import Path
+
+    genome = Path(__file__).resolve().parents[1] / "studies" / "configs" / "slope-reader.json"
+    out = tmp_path / "reader.fmu"
+    assert main(["fmu", "export", "--genome", str(genome), "--internal-step", "0.002", "-o", str(out)]) == 0
+    assert "the genome file's run config" in capsys.readouterr().out
+    starts = {v.name: v.start for v in read_model_description(str(out)).modelVariables}
+    assert float(starts["theta0_max"]) == 0.2 and float(starts["slope_scale"]) == pytest.approx(57.29577951308232)
+    assert float(starts["internal_step"]) == 0.002 and int(starts["integrator"]) == 1
+    plain = tmp_path / "g.json"
+    plain.write_text(json.dumps({"genes": [0.25] * 24}))
+    assert main(["fmu", "export", "--genome", str(plain), "-o", str(tmp_path / "p.fmu")]) == 0
+    starts = {v.name: v.start for v in read_model_description(str(tmp_path / "p.fmu")).modelVariables}
+    assert float(starts["theta0_max"]) == 0.12 and float(starts["slope_scale"]) == 1.0
+
+
 @pytest.mark.parametrize("args, message", [
     (["--genome", "{tmp}/missing.json"], "does not exist"),
     (["--genome", "{tmp}/bad.json"], "gene 1"),
