@@ -20,6 +20,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from tailwalker.controller.genome import GENES
 from tailwalker.controller.interface import SLOPE_SCALES, ControllerSettings
 from tailwalker.controller.outputs import OutputRanges
 from tailwalker.model.config import read_toml
@@ -40,6 +41,10 @@ class GAParameters:
     mutation_genes: int = 1
     mutation_sigma: float = 0.1
     seed: int = 1
+    #: beyond the paper: where generation 0 draws some genes, in physical units, e.g.
+    #: ``{tau_1 = [0.1, 5], tau_2 = [0.1, 5]}`` (gene names as in docs/controller.md); each such gene is
+    #: uniform over its range instead of over the gene's full map. Mutation and crossover are unchanged.
+    initial_ranges: dict = field(default_factory=dict)
 
     def __post_init__(self) -> None:
         ints = {"population": (2, 10_000), "elites": (0, self.population - 1), "generations": (1, 100_000),
@@ -52,6 +57,28 @@ class GAParameters:
             raise ValueError(f"evolution.crossover_probability = {self.crossover_probability!r}: expected a number in [0, 1]")
         if not (math.isfinite(self.mutation_sigma) and self.mutation_sigma > 0):
             raise ValueError(f"evolution.mutation_sigma = {self.mutation_sigma!r}: expected a positive number")
+        genes = {g.name: g for g in GENES}
+        for name, span in self.initial_ranges.items():
+            if name not in genes:
+                raise ValueError(f"evolution.initial_ranges: unknown gene {name!r}; expected some of {', '.join(genes)}")
+            g = genes[name]
+            lo_hi = (min(g.low, g.high), max(g.low, g.high))
+            if not (isinstance(span, (list, tuple)) and len(span) == 2
+                    and all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in span)
+                    and lo_hi[0] <= span[0] < span[1] <= lo_hi[1]):
+                raise ValueError(f"evolution.initial_ranges.{name} = {span!r}: expected [low, high] with "
+                                 f"{lo_hi[0]:g} <= low < high <= {lo_hi[1]:g} {g.unit}")
+
+    def initial_gene_spans(self) -> dict[int, tuple[float, float]]:
+        """Gene index -> (first, last) gene value of generation 0's draw, from ``initial_ranges``."""
+        index = {g.name: i for i, g in enumerate(GENES)}
+        spans = {}
+        for name, (low, high) in self.initial_ranges.items():
+            i = index[name]
+            g = GENES[i]
+            first, last = ((v - g.low) / (g.high - g.low) for v in (low, high))
+            spans[i] = (min(first, last), max(first, last))
+        return spans
 
 
 @dataclass(frozen=True)
@@ -126,7 +153,12 @@ class EvolutionConfig:
             trial["extra_scenarios"] = list(trial["extra_scenarios"])
         if trial["slope_unit"] == "rad":  # the same for the slope unit
             del trial["slope_unit"]
-        return {"evolution": dataclasses.asdict(self.ga), "trial": trial,
+        evolution = dataclasses.asdict(self.ga)
+        if not evolution["initial_ranges"]:  # absent when unused, so runs from before it keep their digest
+            del evolution["initial_ranges"]
+        else:
+            evolution["initial_ranges"] = {k: [float(v) for v in span] for k, span in sorted(evolution["initial_ranges"].items())}
+        return {"evolution": evolution, "trial": trial,
                 "ranges": {k: list(v) for k, v in dataclasses.asdict(self.ranges).items()},
                 "model": to_dict(self.model)}
 

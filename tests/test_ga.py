@@ -12,6 +12,25 @@ def test_initial_population_is_uniform_in_the_unit_cube():
     assert pop.mean() == pytest.approx(0.5, abs=0.01)
 
 
+def test_initial_ranges_draw_some_genes_in_a_span():
+    """evolution.initial_ranges: tau_1 in [0.1, 5] s decodes into that span for every genome of
+    generation 0; every other gene is the paper's draw for the seed, and with no entry the population
+    is the paper's exactly."""
+    from tailwalker.controller.genome import decode
+
+    paper = initial_population(GAParameters(population=500), np.random.default_rng(3))
+    ga = GAParameters(population=500, initial_ranges={"tau_1": [0.1, 5.0]})
+    pop = initial_population(ga, np.random.default_rng(3))
+    taus = np.array([decode(g).tau[0] for g in pop])
+    assert taus.min() >= 0.1 - 1e-12 and taus.max() <= 5.0 + 1e-12 and taus.max() > 4.5
+    assert np.array_equal(np.delete(pop, 14, axis=1), np.delete(paper, 14, axis=1))
+    assert np.array_equal(initial_population(GAParameters(population=500), np.random.default_rng(3)), paper)
+    with pytest.raises(ValueError, match="tau_3"):
+        GAParameters(initial_ranges={"tau_3": [0.1, 5]})
+    with pytest.raises(ValueError, match="tau_1"):
+        GAParameters(initial_ranges={"tau_1": [0.05, 5]})  # below the gene's map
+
+
 def test_roulette_is_fitness_proportional():
     rng = np.random.default_rng(1)
     fitness = np.array([1.0, 3.0, 0.0, 6.0])
