@@ -21,7 +21,7 @@ from pathlib import Path
 from typing import Any
 
 from tailwalker.controller.genome import GENES
-from tailwalker.controller.interface import SLOPE_SCALES, ControllerSettings
+from tailwalker.controller.interface import ControllerInputError, ControllerSettings
 from tailwalker.controller.outputs import OutputRanges
 from tailwalker.model.config import read_toml
 from tailwalker.model.parameters import ModelParameters, dataclass_from_table, from_dict, to_dict
@@ -62,22 +62,19 @@ class GAParameters:
             if name not in genes:
                 raise ValueError(f"evolution.initial_ranges: unknown gene {name!r}; expected some of {', '.join(genes)}")
             g = genes[name]
-            lo_hi = (min(g.low, g.high), max(g.low, g.high))
             if not (isinstance(span, (list, tuple)) and len(span) == 2
                     and all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in span)
-                    and lo_hi[0] <= span[0] < span[1] <= lo_hi[1]):
+                    and g.low <= span[0] < span[1] <= g.high):
                 raise ValueError(f"evolution.initial_ranges.{name} = {span!r}: expected [low, high] with "
-                                 f"{lo_hi[0]:g} <= low < high <= {lo_hi[1]:g} {g.unit}")
+                                 f"{g.low:g} <= low < high <= {g.high:g} {g.unit}")
 
     def initial_gene_spans(self) -> dict[int, tuple[float, float]]:
         """Gene index -> (first, last) gene value of generation 0's draw, from ``initial_ranges``."""
         index = {g.name: i for i, g in enumerate(GENES)}
         spans = {}
-        for name, (low, high) in self.initial_ranges.items():
-            i = index[name]
-            g = GENES[i]
-            first, last = ((v - g.low) / (g.high - g.low) for v in (low, high))
-            spans[i] = (min(first, last), max(first, last))
+        for name, span in self.initial_ranges.items():
+            g = GENES[index[name]]
+            spans[index[name]] = tuple((v - g.low) / (g.high - g.low) for v in span)  # low < high: checked
         return spans
 
 
@@ -138,10 +135,11 @@ class EvolutionConfig:
         integrators = {i.name.lower(): i for i in Integrator}
         if self.trial.integrator not in integrators:
             raise ValueError(f"trial.integrator = {self.trial.integrator!r}: expected one of {', '.join(integrators)}")
-        if self.trial.slope_unit not in SLOPE_SCALES:
-            raise ValueError(f"trial.slope_unit = {self.trial.slope_unit!r}: expected one of {', '.join(SLOPE_SCALES)}")
-        cs = ControllerSettings(integrator=integrators[self.trial.integrator], internal_step=self.trial.internal_step,
-                                ranges=self.ranges, slope_unit=self.trial.slope_unit)
+        try:
+            cs = ControllerSettings(integrator=integrators[self.trial.integrator], internal_step=self.trial.internal_step,
+                                    ranges=self.ranges, slope_unit=self.trial.slope_unit)
+        except ControllerInputError as exc:  # it names the setting; the config's key is trial.<setting>
+            raise ValueError(f"trial.{exc}") from None
         return TrialSettings(model=self.model, controller=self.trial.controller, fmi_version=self.trial.fmi_version,
                              controller_settings=cs, communication_step=self.trial.communication_step)
 

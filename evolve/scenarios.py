@@ -167,14 +167,14 @@ def recorded_spec(spec: Any, base: Path | None = None) -> str | dict[str, Any]:
         path = Path(spec)
         if base is not None and not path.is_absolute():
             path = base / path
-        table = profile_table(path)
-        scenario_from_table(table, f"scenario file {path}")  # a bad profile fails here, naming the file
-        return table
-    if isinstance(spec, Mapping):
-        table = normalized_table(spec, f"scenario table {spec.get('name', '?')!r}")
-        scenario_from_table(table, f"scenario table {table['name']!r}")
-        return table
-    return spec
+        table, where = profile_table(path), f"scenario file {path}"
+    elif isinstance(spec, Mapping):
+        where = f"scenario table {spec.get('name', '?')!r}"
+        table = normalized_table(spec, where)
+    else:
+        return spec
+    scenario_from_table(table, where)  # a bad profile fails here, naming where it came from
+    return table
 
 
 def spec_name(spec: str | Mapping[str, Any]) -> str:
