@@ -11,6 +11,7 @@ neuron 2, i.e. the weight ``w_(h1->h2)`` that multiplies ``sigma(y_1 + theta_h1)
 from __future__ import annotations
 
 import json
+import math
 from dataclasses import dataclass
 from os import PathLike
 from typing import Sequence
@@ -27,6 +28,19 @@ KIND_RANGES: dict[str, tuple[float, float]] = {
 
 #: Physical unit of each kind of gene (time constants in seconds, the rest dimensionless).
 KIND_UNITS: dict[str, str] = {"weight": "1", "time_constant": "s", "bias": "1", "gain": "1/rad"}
+
+#: How the time-constant genes map onto [0.1, 100] s: "linear" (the paper) or "log" (beyond the paper:
+#: tau = 0.1 * 1000**gene, so a mutation step changes tau by the same factor at 0.2 s as at 20 s; under
+#: the linear map a random gene gives tau below 5 s with probability 4.9 %, under "log" 57 %).
+#: Every other gene maps linearly either way.
+TAU_MAPS: tuple[str, ...] = ("linear", "log")
+
+
+def check_tau_map(tau_map: str) -> str:
+    """Return ``tau_map`` if it is one of :data:`TAU_MAPS`, else raise ValueError naming it."""
+    if tau_map not in TAU_MAPS:
+        raise ValueError(f"tau_map = {tau_map!r}, expected one of {', '.join(TAU_MAPS)}")
+    return tau_map
 
 
 @dataclass(frozen=True)
@@ -52,9 +66,22 @@ class Gene:
         """Unit of the decoded value."""
         return KIND_UNITS[self.kind]
 
-    def decode(self, value: float) -> float:
-        """Linear map of a gene value in [0, 1] onto the physical range."""
+    def is_logarithmic(self, tau_map: str = "linear") -> bool:
+        """True if this gene maps logarithmically under ``tau_map`` (time constants with "log")."""
+        return self.kind == "time_constant" and check_tau_map(tau_map) == "log"
+
+    def decode(self, value: float, tau_map: str = "linear") -> float:
+        """Map a gene value in [0, 1] onto the physical range: linearly, or for a time constant under
+        ``tau_map = "log"`` as low * (high / low) ** value (the FMU's C code computes the same)."""
+        if self.is_logarithmic(tau_map):
+            return self.low * (self.high / self.low) ** value
         return self.low + (self.high - self.low) * value
+
+    def encode(self, physical: float, tau_map: str = "linear") -> float:
+        """The gene value that :meth:`decode` maps onto ``physical`` (inside the range)."""
+        if self.is_logarithmic(tau_map):
+            return math.log(physical / self.low) / math.log(self.high / self.low)
+        return (physical - self.low) / (self.high - self.low)
 
 
 def _table() -> tuple[Gene, ...]:
@@ -122,14 +149,16 @@ def check_genome(genes: Sequence[float]) -> tuple[float, ...]:
     return values
 
 
-def decode_values(genes: Sequence[float]) -> tuple[float, ...]:
+def decode_values(genes: Sequence[float], tau_map: str = "linear") -> tuple[float, ...]:
     """Check the genome and map each gene onto its physical range, in genome order."""
-    return tuple(gene.decode(v) for gene, v in zip(GENES, check_genome(genes)))
+    check_tau_map(tau_map)
+    return tuple(gene.decode(v, tau_map) for gene, v in zip(GENES, check_genome(genes)))
 
 
-def decode(genes: Sequence[float]) -> Network:
-    """Decode a genome into a :class:`Network` (raises :class:`GenomeError` if invalid)."""
-    p = dict(zip((gene.name for gene in GENES), decode_values(genes)))
+def decode(genes: Sequence[float], tau_map: str = "linear") -> Network:
+    """Decode a genome into a :class:`Network` (raises :class:`GenomeError` if invalid); ``tau_map``
+    is how the time constants map (:data:`TAU_MAPS`)."""
+    p = dict(zip((gene.name for gene in GENES), decode_values(genes, tau_map)))
     return Network(
         w_in=np.array([p["w_I_h1"], p["w_I_h2"]]),
         w_hh=np.array([[p[f"w_h{j}_h{i}"] for j in (1, 2)] for i in (1, 2)]),

@@ -19,6 +19,7 @@ import math
 from dataclasses import dataclass, field
 from typing import Protocol, Sequence, runtime_checkable
 
+from .genome import TAU_MAPS
 from .network import Integrator
 from .outputs import ControllerOutputs, OutputRanges
 
@@ -51,12 +52,17 @@ class ControllerSettings:
     #: or "deg" (the paper gives every slope in degrees and leaves eq. 8's unit open; with g in
     #: [-5, 5], 8 degrees gives x up to 0.7 in radians but 40 in degrees, a saturating input)
     slope_unit: str = "rad"
+    #: how the genes of the two time constants map onto [0.1, 100] s: "linear" (the paper, the default)
+    #: or "log" (tau = 0.1 * 1000**gene; :data:`~.genome.TAU_MAPS`)
+    tau_map: str = "linear"
 
     def __post_init__(self) -> None:
         check_finite("internal_step", self.internal_step, positive=True)
         object.__setattr__(self, "integrator", Integrator(self.integrator))
         if self.slope_unit not in SLOPE_SCALES:
             raise ControllerInputError(f"slope_unit = {self.slope_unit!r}, expected one of {', '.join(SLOPE_SCALES)}")
+        if self.tau_map not in TAU_MAPS:
+            raise ControllerInputError(f"tau_map = {self.tau_map!r}, expected one of {', '.join(TAU_MAPS)}")
 
     @property
     def slope_scale(self) -> float:

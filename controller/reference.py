@@ -24,7 +24,7 @@ class ReferenceController:
 
     def reset(self, genes: Sequence[float], y0: Sequence[float] | None = None) -> ControllerOutputs:
         """Decode the genome (raises GenomeError if invalid) and start at t = 0, y = y0 (default 0)."""
-        self._dyn = CtrnnDynamics(decode(genes))
+        self._dyn = CtrnnDynamics(decode(genes, self.settings.tau_map))
         if y0 is None:
             self._y = (0.0, 0.0)
         else:

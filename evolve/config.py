@@ -68,13 +68,14 @@ class GAParameters:
                 raise ValueError(f"evolution.initial_ranges.{name} = {span!r}: expected [low, high] with "
                                  f"{g.low:g} <= low < high <= {g.high:g} {g.unit}")
 
-    def initial_gene_spans(self) -> dict[int, tuple[float, float]]:
-        """Gene index -> (first, last) gene value of generation 0's draw, from ``initial_ranges``."""
+    def initial_gene_spans(self, tau_map: str = "linear") -> dict[int, tuple[float, float]]:
+        """Gene index -> (first, last) gene value of generation 0's draw, from ``initial_ranges``; the
+        physical spans are mapped back through the genes' map (``tau_map`` for the time constants)."""
         index = {g.name: i for i, g in enumerate(GENES)}
         spans = {}
         for name, span in self.initial_ranges.items():
             g = GENES[index[name]]
-            spans[index[name]] = tuple((v - g.low) / (g.high - g.low) for v in span)  # low < high: checked
+            spans[index[name]] = tuple(g.encode(v, tau_map) for v in span)  # low < high: checked
         return spans
 
 
@@ -95,6 +96,8 @@ class TrialConfig:
     integrator: str = "rk4"
     #: the unit the network reads the slope in (eq. 8): "rad" or "deg" (ControllerSettings.slope_unit)
     slope_unit: str = "rad"
+    #: how the time-constant genes map onto [0.1, 100] s: "linear" or "log" (ControllerSettings.tau_map)
+    tau_map: str = "linear"
 
     def __post_init__(self) -> None:
         d = self.duration
@@ -137,7 +140,8 @@ class EvolutionConfig:
             raise ValueError(f"trial.integrator = {self.trial.integrator!r}: expected one of {', '.join(integrators)}")
         try:
             cs = ControllerSettings(integrator=integrators[self.trial.integrator], internal_step=self.trial.internal_step,
-                                    ranges=self.ranges, slope_unit=self.trial.slope_unit)
+                                    ranges=self.ranges, slope_unit=self.trial.slope_unit,
+                                    tau_map=self.trial.tau_map)
         except ControllerInputError as exc:  # it names the setting; the config's key is trial.<setting>
             raise ValueError(f"trial.{exc}") from None
         return TrialSettings(model=self.model, controller=self.trial.controller, fmi_version=self.trial.fmi_version,
@@ -149,8 +153,9 @@ class EvolutionConfig:
             del trial["extra_scenarios"]
         else:
             trial["extra_scenarios"] = list(trial["extra_scenarios"])
-        if trial["slope_unit"] == "rad":  # the same for the slope unit
-            del trial["slope_unit"]
+        for key, default in (("slope_unit", "rad"), ("tau_map", "linear")):  # the same for these
+            if trial[key] == default:
+                del trial[key]
         evolution = dataclasses.asdict(self.ga)
         if not evolution["initial_ranges"]:  # absent when unused, so runs from before it keep their digest
             del evolution["initial_ranges"]

@@ -105,7 +105,7 @@ def evolve(cfg: EvolutionConfig, run: Path, evaluator: Evaluator, resume: bool =
             raise ValueError(f"{run} already holds a run: use --resume {run}, or another --out")
         (run / "failures.jsonl").unlink(missing_ok=True)
         rng = np.random.default_rng(cfg.ga.seed)
-        population = initial_population(cfg.ga, rng)
+        population = initial_population(cfg.ga, rng, cfg.trial.tau_map)
         generation, history = -1, []
     (run / "config.json").write_text(json.dumps(cfg.to_dict(), indent=1) + "\n")
     version = ckpt.code_version()
@@ -142,7 +142,7 @@ def evolve(cfg: EvolutionConfig, run: Path, evaluator: Evaluator, resume: bool =
 
     best = int(ranking(fitness)[0])
     genes = [float(x) for x in population[best]]
-    net = decode(genes)
+    net = decode(genes, cfg.trial.tau_map)
     network = {f.name: np.asarray(getattr(net, f.name)).tolist() for f in dataclasses.fields(net)}
     (run / "best.json").write_text(json.dumps({"genes": genes, "fitness_m": float(fitness[best]),
                                                "status": status[best], "generation": generation,

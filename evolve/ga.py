@@ -16,12 +16,13 @@ from .config import GAParameters
 Population = np.ndarray  #: shape (population, 24), values in [0, 1]
 
 
-def initial_population(ga: GAParameters, rng: np.random.Generator) -> Population:
+def initial_population(ga: GAParameters, rng: np.random.Generator, tau_map: str = "linear") -> Population:
     """Uniform random genomes in [0, 1] (paper: continuous uniform distribution); a gene with an
-    ``initial_ranges`` entry is the same draw mapped onto its span, so the other genes (and, with no
+    ``initial_ranges`` entry is the same draw mapped onto its span (uniform in the gene, so under
+    ``tau_map = "log"`` a time constant is log-uniform in its span), so the other genes (and, with no
     entry, the whole population) are those of the paper's draw for the seed."""
     population = rng.uniform(0.0, 1.0, size=(ga.population, GENE_COUNT))
-    for i, (first, last) in ga.initial_gene_spans().items():
+    for i, (first, last) in ga.initial_gene_spans(tau_map).items():
         population[:, i] = first + (last - first) * population[:, i]
     return population
 

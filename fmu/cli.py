@@ -49,7 +49,7 @@ def run_export(args: argparse.Namespace) -> int:
 
     A genome file that records its run's config (an evolution's ``best.json``) also gives the
     controller settings the genome was evolved with (output ranges, integrator, internal step, slope
-    unit) as the FMU's start values, so the FMU behaves in another tool as in the evolution; the
+    unit, time-constant map) as the FMU's start values, so the FMU behaves in another tool as in the evolution; the
     options override their part."""
     genes = load_genome(args.genome) if args.genome else None
     settings, source = ControllerSettings(), "the defaults"

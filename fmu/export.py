@@ -47,7 +47,7 @@ def export_fmu(path: str | Path, fmi_version: int = 2, genes: Sequence[float] | 
     """Build the FMU and write it to ``path``; returns the path.
 
     ``genes`` (checked, GenomeError if invalid) become the start values of gene[1]..gene[24];
-    ``settings`` give the start values of the integrator, internal step and output ranges.
+    ``settings`` give the start values of the integrator, time-constant map, internal step, output ranges and slope scale.
     """
     path = Path(path)
     if path.suffix.lower() != ".fmu":

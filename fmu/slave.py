@@ -15,7 +15,7 @@ from collections import deque
 from pathlib import Path
 from typing import Iterable, Mapping, Sequence
 
-from tailwalker.controller.genome import GENE_COUNT
+from tailwalker.controller.genome import GENE_COUNT, TAU_MAPS
 from tailwalker.controller.interface import ControllerSettings
 from tailwalker.controller.outputs import OUTPUT_SPECS, ControllerOutputs
 
@@ -141,7 +141,7 @@ class FmuController:
     """The CTRNN FMU as a :class:`~tailwalker.controller.interface.Controller`.
 
     ``fmu_path`` defaults to a cached build of this package's FMU (:func:`~tailwalker.fmu.cache.cached_fmu`)
-    for ``fmi_version``. ``settings`` (integrator, internal step, output ranges) are set at every reset.
+    for ``fmi_version``. ``settings`` (integrator, time-constant map, internal step, output ranges, slope scale) are set at every reset.
     """
 
     def __init__(self, fmu_path: str | Path | None = None, fmi_version: int = 2,
@@ -206,8 +206,8 @@ class FmuController:
                              "slope_scale"]
         self._param_vr = _references(vr[n] for n in self._param_names)
         self._param = _doubles(len(self._param_names))
-        self._integrator_vr = _references([vr["integrator"]])
-        self._integrator = (ctypes.c_int32 * 1)()
+        self._int_param_vr = _references([vr["integrator"], vr["tau_map"]])
+        self._int_param = (ctypes.c_int32 * 2)()
 
     def reset(self, genes: Sequence[float], y0: Sequence[float] | None = None) -> ControllerOutputs:
         """fmiReset, set settings, genes and y0, initialise at t = 0; return the outputs at t = 0."""
@@ -219,8 +219,8 @@ class FmuController:
         s = self.settings
         self._initialised = False
         self.api.reset()
-        self._integrator[0] = int(s.integrator)
-        self.api.call("set_int", self._integrator_vr, self._integrator)
+        self._int_param[:] = [int(s.integrator), TAU_MAPS.index(s.tau_map)]
+        self.api.call("set_int", self._int_param_vr, self._int_param)
         self._param[:] = [s.internal_step, *s.ranges.flat(), *(float(g) for g in genes), *map(float, y0),
                           s.slope_scale]
         self.api.call("set", self._param_vr, self._param)

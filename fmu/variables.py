@@ -10,7 +10,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Sequence
 
-from tailwalker.controller.genome import GENE_COUNT, GENES, check_genome
+from tailwalker.controller.genome import GENE_COUNT, GENES, TAU_MAPS, check_genome
 from tailwalker.controller.interface import ControllerSettings
 from tailwalker.controller.outputs import OUTPUT_SPECS
 
@@ -81,7 +81,8 @@ def model_variables(
     rows += [
         dict(name=f"gene[{i + 1}]", group="gene", type="Real", causality="parameter", variability="tunable",
              unit="1", start=v, min=0.0, max=1.0,
-             description=f"gene {i + 1} ({g.name}: {g.description}), maps onto [{g.low:g}, {g.high:g}] {g.unit}")
+             description=f"gene {i + 1} ({g.name}: {g.description}), maps onto [{g.low:g}, {g.high:g}] {g.unit}"
+                         + (" as tau_map says" if g.kind == "time_constant" else ""))
         for i, (g, v) in enumerate(zip(GENES, gene_start))
     ]
     for o, (low, high) in zip(OUTPUT_SPECS, s.ranges.pairs()):
@@ -120,6 +121,10 @@ def model_variables(
              unit="1", start=float(s.slope_scale), min=1e-9,
              description="the slope input is multiplied by this before the gain of eq. 8: 1 reads gamma in "
                          "rad, 180/pi in degrees"),
+        dict(name="tau_map", group="tau_map", type="Integer", causality="parameter", variability="fixed",
+             start=TAU_MAPS.index(s.tau_map), min=0, max=len(TAU_MAPS) - 1,
+             description="how genes 15 and 16 map onto the time constants' range: 0 linearly (the paper), "
+                         "1 logarithmically, tau = low * (high / low)^gene"),
     ]
     return tuple(Variable(vr=vr, **row) for vr, row in enumerate(rows))
 

@@ -57,6 +57,7 @@ def test_extra_scenarios(tmp_path):
     ("[extra]\na = 1\n", "extra"),
     ("not toml [", "TOML"),
     ("[trial]\nslope_unit = 'grad'\n", "trial.slope_unit"),
+    ("[trial]\ntau_map = 'exp'\n", "trial.tau_map"),
     ("[trial]\nextra_scenarios = [{name = 'x', duration = 2, times = [0]}]\n", "missing key"),
     ("[trial]\nextra_scenarios = [{name = 'x', duration = 2, times = [0], slopes_deg = [1], v = 3}]\n", "unknown key"),
     ("[trial]\nextra_scenarios = [{name = 'x', duration = 2, times = [0], slopes_deg = ['up']}]\n", "not a number"),
@@ -135,12 +136,24 @@ def test_a_missing_profile_file_is_named(tmp_path):
         load_config(path)
 
 
-def test_slope_unit(tmp_path):
-    """[trial] slope_unit = "deg" reaches the controller settings and the recorded config; the default
-    "rad" is absent from it, so the configs of runs made before the option keep their digest."""
-    path = tmp_path / "deg.toml"
-    path.write_text('[trial]\nslope_unit = "deg"\n')
+@pytest.mark.parametrize("key, value", [("slope_unit", "deg"), ("tau_map", "log")])
+def test_controller_setting_keys(tmp_path, key, value):
+    """[trial] slope_unit = "deg" and tau_map = "log" reach the controller settings and the recorded
+    config; their defaults ("rad", "linear") are absent from it, so the configs of runs made before
+    the options keep their digest."""
+    path = tmp_path / "c.toml"
+    path.write_text(f'[trial]\n{key} = "{value}"\n')
     cfg = load_config(path)
-    assert cfg.trial_settings().controller_settings.slope_unit == "deg"
-    assert cfg.to_dict()["trial"]["slope_unit"] == "deg" and cfg.digest() != load_config(None).digest()
-    assert "slope_unit" not in load_config(None).to_dict()["trial"]
+    assert getattr(cfg.trial_settings().controller_settings, key) == value
+    assert cfg.to_dict()["trial"][key] == value and cfg.digest() != load_config(None).digest()
+    assert key not in load_config(None).to_dict()["trial"]
+
+
+def test_initial_ranges_follow_the_tau_map(tmp_path):
+    """initial_ranges of the time constants are mapped back through the run's tau_map: [0.1, 10] s is
+    the first two thirds of the gene under "log" (0.1 * 1000**(2/3) = 10), 9.9 / 99.9 of it linearly."""
+    path = tmp_path / "log.toml"
+    path.write_text('[evolution]\ninitial_ranges = {tau_1 = [0.1, 10.0]}\n[trial]\ntau_map = "log"\n')
+    cfg = load_config(path)
+    assert cfg.ga.initial_gene_spans(cfg.trial.tau_map)[14] == pytest.approx((0.0, 2.0 / 3.0), abs=1e-15)
+    assert cfg.ga.initial_gene_spans()[14] == pytest.approx((0.0, 9.9 / 99.9), abs=1e-15)

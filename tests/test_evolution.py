@@ -234,3 +234,21 @@ def test_a_run_on_a_profile_file_records_it(serial_run, tmp_path):
     evolve(wanted, cut, SerialEvaluator(), resume=True, force=True, progress=lambda s: None, export_best=False)
     assert outcome(cut) == outcome(full)
     assert outcome(full) != outcome(serial_run)  # the second profile counts
+
+
+def test_a_log_tau_run_records_its_map(tmp_path):
+    """[trial] tau_map = "log": best.json's network holds the log-decoded time constants, its config
+    the map, and replaying it with ``tailwalker trial`` gives the GA's fitness to the last bit."""
+    import dataclasses
+
+    from tailwalker.controller.genome import decode
+    from tailwalker.studies.cli import main
+
+    cfg = tiny(generations=1)
+    cfg = dataclasses.replace(cfg, trial=dataclasses.replace(cfg.trial, tau_map="log"))
+    evolve(cfg, tmp_path / "run", SerialEvaluator(), progress=lambda s: None)
+    best = json.loads((tmp_path / "run" / "best.json").read_text())
+    assert best["config"]["trial"]["tau_map"] == "log"
+    assert best["network"]["tau"] == decode(best["genes"], "log").tau.tolist() != decode(best["genes"]).tau.tolist()
+    assert main(["trial", "--genome", str(tmp_path / "run" / "best.json"), "--out", str(tmp_path / "t")]) == 0
+    assert json.loads((tmp_path / "t" / "summary.json").read_text())["fitness_m"] == best["fitness_m"]

@@ -58,3 +58,29 @@ def test_bad_option_values_exit_2():
         with pytest.raises(SystemExit) as info:
             main(argv)
         assert info.value.code == 2
+
+
+def test_export_of_a_log_tau_run_keeps_its_map(tmp_path):
+    """A run evolved with [trial] tau_map = "log" exports an FMU that starts with tau_map = 1, so run
+    by another tool on its start values alone (fmpy's simulate_fmu, no parameter set) it decodes the
+    genes as the run did: its outputs are the log-map reference's, not the linear one's."""
+    import numpy as np
+    from fmpy import simulate_fmu
+
+    from tailwalker.controller import ControllerSettings, ReferenceController
+
+    genes = [0.25] * 24
+    genome = tmp_path / "best.json"
+    genome.write_text(json.dumps({"genes": genes, "config": {"trial": {"tau_map": "log"}}}))
+    out = tmp_path / "log.fmu"
+    assert main(["fmu", "export", "--genome", str(genome), "-o", str(out)]) == 0
+    starts = {v.name: v.start for v in read_model_description(str(out)).modelVariables}
+    assert int(starts["tau_map"]) == 1 and int(starts["integrator"]) == 1
+    result = simulate_fmu(str(out), stop_time=3.0, step_size=0.01, output_interval=0.01, output=["theta0"])
+    theta0 = {}
+    for tau_map in ("log", "linear"):
+        ref = ReferenceController(ControllerSettings(tau_map=tau_map))
+        ref.reset(genes)
+        theta0[tau_map] = [ref.outputs.theta0] + [ref.step(0.0, 0.01).theta0 for _ in range(300)]
+    assert np.abs(result["theta0"] - theta0["log"]).max() <= 1e-12
+    assert np.abs(result["theta0"] - theta0["linear"]).max() > 1e-4

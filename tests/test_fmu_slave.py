@@ -76,6 +76,24 @@ def test_slope_in_degrees_agrees_with_reference(controller):
     assert np.abs(fmu - run(rad, genes, 0.01, 1000)).max() > 1e-6  # the unit matters
 
 
+def test_logarithmic_time_constants_agree_with_reference(controller):
+    """tau_map = "log": the FMU (its tau_map parameter) and the reference decode the time constants
+    the same way and agree along a staircase trial; the map matters for the same genes."""
+    log = ControllerSettings(tau_map="log")
+    genes = list(random_genome(np.random.default_rng(5)))
+    genes[14], genes[15] = 0.2, 0.55  # tau 0.40 s and 4.47 s under "log", 20.1 s and 55.0 s linearly
+    fmu_ctrl = FmuController(controller.path, fmi_version=controller.fmi_version, settings=log)
+    try:
+        fmu = run(fmu_ctrl, genes, 0.01, 1000)
+        fmu_ctrl.settings = ControllerSettings()  # a reset applies the linear map again
+        fmu_linear = run(fmu_ctrl, genes, 0.01, 1000)
+    finally:
+        fmu_ctrl.close()
+    assert np.abs(fmu - run(ReferenceController(log), genes, 0.01, 1000)).max() <= 1e-12
+    assert np.abs(fmu_linear - run(ReferenceController(), genes, 0.01, 1000)).max() <= 1e-12
+    assert np.abs(fmu - fmu_linear).max() > 1e-3
+
+
 def rss_pages():
     with open("/proc/self/statm") as f:
         return int(f.read().split()[1])

@@ -31,6 +31,20 @@ def test_initial_ranges_draw_some_genes_in_a_span():
         GAParameters(initial_ranges={"tau_1": [0.05, 5]})  # below the gene's map
 
 
+def test_initial_ranges_under_the_log_map_are_log_uniform():
+    """With tau_map = "log" the span [0.1, 10] s is drawn uniformly in the gene, so tau is log-uniform:
+    about half the draws lie below the geometric mean, 1 s (a linear draw would put 9 % there)."""
+    from tailwalker.controller.genome import decode
+
+    ga = GAParameters(population=2000, initial_ranges={"tau_2": [0.1, 10.0]})
+    pop = initial_population(ga, np.random.default_rng(3), "log")
+    taus = np.array([decode(g, "log").tau[1] for g in pop])
+    assert taus.min() >= 0.1 - 1e-12 and taus.max() <= 10.0 + 1e-9
+    assert np.mean(taus < 1.0) == pytest.approx(0.5, abs=0.04)
+    linear = np.array([decode(g).tau[1] for g in initial_population(ga, np.random.default_rng(3))])
+    assert np.mean(linear < 1.0) == pytest.approx(0.9 / 9.9, abs=0.03)
+
+
 def test_roulette_is_fitness_proportional():
     rng = np.random.default_rng(1)
     fitness = np.array([1.0, 3.0, 0.0, 6.0])

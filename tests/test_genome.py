@@ -39,6 +39,26 @@ def test_ranges_at_both_ends(end):
     assert net.gain == g
 
 
+def test_logarithmic_time_constants():
+    """tau_map = "log" maps the two time-constant genes onto [0.1, 100] s as 0.1 * 1000**gene (so 0.5
+    gives the geometric mean, sqrt(10) s), encode inverts it, and every other gene maps linearly."""
+    genes = [0.5] * GENE_COUNT
+    log, linear = decode(genes, "log"), decode(genes)
+    assert log.tau == pytest.approx([math.sqrt(10.0)] * 2, rel=1e-14) and linear.tau == pytest.approx([50.05] * 2, rel=1e-14)
+    assert np.array_equal(decode([0.0] * GENE_COUNT, "log").tau, [0.1, 0.1])
+    assert decode([1.0] * GENE_COUNT, "log").tau == pytest.approx([100.0, 100.0], rel=1e-14)
+    for name in ("w_in", "w_hh", "w_ho", "theta_h", "theta_o"):
+        assert np.array_equal(getattr(log, name), getattr(linear, name))
+    assert log.theta_in == linear.theta_in and log.gain == linear.gain
+    tau = GENES[14]
+    for value in (0.1, 0.7, 2.0, 33.0, 100.0):
+        assert tau.decode(tau.encode(value, "log"), "log") == pytest.approx(value, rel=1e-13)
+        assert tau.decode(tau.encode(value)) == pytest.approx(value, rel=1e-13)
+    assert GENES[0].encode(3.0, "log") == GENES[0].encode(3.0) == 0.75
+    with pytest.raises(ValueError, match="tau_map = 'exp'"):
+        decode(genes, "exp")
+
+
 def test_each_gene_lands_in_its_place():
     """Give every gene a distinct value and find it where the equations read it."""
     genes = [(i + 1) / 100 for i in range(GENE_COUNT)]

@@ -3,11 +3,18 @@
 
 #include "ctrnn_core.h"
 
-void ctrnn_decode(const double genes[TW_NUM_GENES], CtrnnNet *net) {
+void ctrnn_decode(const double genes[TW_NUM_GENES], int tau_map, CtrnnNet *net) {
     static const double low[TW_NUM_GENES] = TW_GENE_LOW_INIT;
     static const double high[TW_NUM_GENES] = TW_GENE_HIGH_INIT;
+    static const int taus[CTRNN_HIDDEN] = {TW_GENE_TAU_1, TW_GENE_TAU_2};
     double p[TW_NUM_GENES];
     for (int i = 0; i < TW_NUM_GENES; i++) p[i] = low[i] + (high[i] - low[i]) * genes[i];
+    if (tau_map == CTRNN_TAU_LOG) {
+        for (int j = 0; j < CTRNN_HIDDEN; j++) {
+            int i = taus[j];
+            p[i] = low[i] * pow(high[i] / low[i], genes[i]);
+        }
+    }
 
     net->w_in[0] = p[TW_GENE_W_I_H1];
     net->w_in[1] = p[TW_GENE_W_I_H2];

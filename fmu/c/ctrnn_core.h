@@ -26,8 +26,12 @@ typedef struct {
     double gain;
 } CtrnnNet;
 
-/* Map genes in [0, 1] linearly onto the physical ranges of ctrnn_model.h. */
-void ctrnn_decode(const double genes[TW_NUM_GENES], CtrnnNet *net);
+/* Time-constant map codes (the FMU parameter "tau_map"). */
+enum { CTRNN_TAU_LINEAR = 0, CTRNN_TAU_LOG = 1 };
+
+/* Map genes in [0, 1] onto the physical ranges of ctrnn_model.h: linearly, except the two time
+ * constants under CTRNN_TAU_LOG, which map as low * (high / low)^gene. */
+void ctrnn_decode(const double genes[TW_NUM_GENES], int tau_map, CtrnnNet *net);
 
 /* Logistic function that never overflows. */
 double ctrnn_sigmoid(double x);

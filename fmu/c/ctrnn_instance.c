@@ -35,7 +35,7 @@ void tw_log(const TwInstance *inst, TwStatus status, const char *fmt, ...) {
 
 static void load_start_values(TwInstance *inst) {
     for (int vr = 0; vr < TW_NUM_VARIABLES; vr++) inst->values[vr] = VARIABLES[vr].start;
-    ctrnn_decode(&inst->values[TW_VR_GENE], &inst->net);
+    ctrnn_decode(&inst->values[TW_VR_GENE], (int)inst->values[TW_VR_TAU_MAP], &inst->net);
     inst->state = TW_STATE_INSTANTIATED;
 }
 
@@ -178,12 +178,12 @@ TwStatus tw_set(TwInstance *inst, const unsigned int vr[], size_t n, const doubl
         if (check_reference(inst, vr[i], integer, function) != TW_OK) return TW_ERROR;
         if (check_value(inst, vr[i], values[i], function) != TW_OK) return TW_ERROR;
     }
-    int genes_changed = 0;
+    int genes_changed = 0; /* the genes or their map: the network is decoded again */
     for (size_t i = 0; i < n; i++) {
         inst->values[vr[i]] = values[i];
-        genes_changed |= vr[i] >= TW_VR_GENE && vr[i] < TW_VR_GENE + TW_N_GENE;
+        genes_changed |= (vr[i] >= TW_VR_GENE && vr[i] < TW_VR_GENE + TW_N_GENE) || vr[i] == TW_VR_TAU_MAP;
     }
-    if (genes_changed) ctrnn_decode(&inst->values[TW_VR_GENE], &inst->net);
+    if (genes_changed) ctrnn_decode(&inst->values[TW_VR_GENE], (int)inst->values[TW_VR_TAU_MAP], &inst->net);
     return TW_OK;
 }
 
