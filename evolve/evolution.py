@@ -110,7 +110,7 @@ def evolve(cfg: EvolutionConfig, run: Path, evaluator: Evaluator, resume: bool =
     (run / "config.json").write_text(json.dumps(cfg.to_dict(), indent=1) + "\n")
     version = ckpt.code_version()
     total = cfg.ga.generations
-    session_trials, t_start = 0, time.perf_counter()
+    session_genomes, t_start = 0, time.perf_counter()
 
     while generation + 1 < total:
         generation += 1
@@ -126,7 +126,7 @@ def evolve(cfg: EvolutionConfig, run: Path, evaluator: Evaluator, resume: bool =
         for i, s in zip(new, scores):
             fitness[i], status[i] = s.fitness, s.status
         _log_failures(run, generation, population[new], scores)
-        session_trials += len(new)
+        session_genomes += len(new)
         history.append(_stats(generation, population, fitness, status, len(new)))
         ckpt.save(run, ckpt.Checkpoint(generation=generation, population=population.tolist(),
                                        fitness=fitness.tolist(), status=status, rng_state=rng.bit_generator.state,
@@ -134,11 +134,12 @@ def evolve(cfg: EvolutionConfig, run: Path, evaluator: Evaluator, resume: bool =
                                        code_version=version))
         _write_tables(run, history)
         elapsed = time.perf_counter() - t_start
-        rate = session_trials / elapsed * 60 if elapsed > 0 else float("nan")
+        rate = session_genomes / elapsed * 60 if elapsed > 0 else float("nan")  # genomes per minute
         left = (total - generation - 1) * (cfg.ga.population - cfg.ga.elites) / rate if rate > 0 else float("nan")
         h = history[-1]
         progress(f"generation {generation + 1}/{total}: best {h['best']:.3f} m, mean {h['mean']:.3f} m, "
-                 f"{h['ok']}/{len(population)} ok, {rate:.1f} trials/min, about {left:.1f} min left")
+                 f"{h['ok']}/{len(population)} ok, {rate * len(scenarios):.1f} trials/min "
+                 f"({len(scenarios)} per genome), about {left:.1f} min left")
 
     best = int(ranking(fitness)[0])
     genes = [float(x) for x in population[best]]
