@@ -117,6 +117,10 @@ def comparisons() -> list[tuple[str, dict[str, dict[str, Any]], Patch | None]]:
         ("jacobianConnectorDerivative off", {}, setting("timeIntegration.newton.numericalDifferentiation.jacobianConnectorDerivative", False)),
         ("EigenDense (partial pivot LU)", {}, setting("linearSolver.solverType", exu.LinearSolverType.EigenDense)),
         ("reuseAnalyzedPattern off", {}, setting("linearSolver.reuseAnalyzedPattern", False)),
+        ("adaptiveStepRecoverySteps 1", {}, setting("timeIntegration.adaptiveStepRecoverySteps", 1)),
+        ("adaptiveStepRecoverySteps 3", {}, setting("timeIntegration.adaptiveStepRecoverySteps", 3)),
+        ("adaptiveStepRecoveryIterations 20", {}, setting("timeIntegration.adaptiveStepRecoveryIterations", 20)),
+        ("adaptiveStepIncrease 10", {}, setting("timeIntegration.adaptiveStepIncrease", 10.0)),
     ]
 
 

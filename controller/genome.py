@@ -150,8 +150,8 @@ def check_genome(genes: Sequence[float]) -> tuple[float, ...]:
 
 
 def decode_values(genes: Sequence[float], tau_map: str = "linear") -> tuple[float, ...]:
-    """Check the genome and map each gene onto its physical range, in genome order."""
-    check_tau_map(tau_map)
+    """Check the genome and map each gene onto its physical range, in genome order (a bad
+    ``tau_map`` raises at the first time constant, :meth:`Gene.is_logarithmic`)."""
     return tuple(gene.decode(v, tau_map) for gene, v in zip(GENES, check_genome(genes)))
 
 

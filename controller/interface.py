@@ -19,7 +19,7 @@ import math
 from dataclasses import dataclass, field
 from typing import Protocol, Sequence, runtime_checkable
 
-from .genome import TAU_MAPS
+from .genome import TAU_MAPS, check_tau_map
 from .network import Integrator
 from .outputs import ControllerOutputs, OutputRanges
 
@@ -61,13 +61,20 @@ class ControllerSettings:
         object.__setattr__(self, "integrator", Integrator(self.integrator))
         if self.slope_unit not in SLOPE_SCALES:
             raise ControllerInputError(f"slope_unit = {self.slope_unit!r}, expected one of {', '.join(SLOPE_SCALES)}")
-        if self.tau_map not in TAU_MAPS:
-            raise ControllerInputError(f"tau_map = {self.tau_map!r}, expected one of {', '.join(TAU_MAPS)}")
+        try:
+            check_tau_map(self.tau_map)
+        except ValueError as exc:  # the genome's own check, as this module's error
+            raise ControllerInputError(str(exc)) from None
 
     @property
     def slope_scale(self) -> float:
         """What the slope in radians is multiplied by before the gain: 1 or 180/pi."""
         return SLOPE_SCALES[self.slope_unit]
+
+    @property
+    def tau_map_code(self) -> int:
+        """The FMU's integer for :attr:`tau_map`: its index in :data:`~.genome.TAU_MAPS` (0 linear, 1 log)."""
+        return TAU_MAPS.index(self.tau_map)
 
 
 @runtime_checkable

@@ -15,7 +15,7 @@ from collections import deque
 from pathlib import Path
 from typing import Iterable, Mapping, Sequence
 
-from tailwalker.controller.genome import GENE_COUNT, TAU_MAPS
+from tailwalker.controller.genome import GENE_COUNT
 from tailwalker.controller.interface import ControllerSettings
 from tailwalker.controller.outputs import OUTPUT_SPECS, ControllerOutputs
 
@@ -219,7 +219,7 @@ class FmuController:
         s = self.settings
         self._initialised = False
         self.api.reset()
-        self._int_param[:] = [int(s.integrator), TAU_MAPS.index(s.tau_map)]
+        self._int_param[:] = [int(s.integrator), s.tau_map_code]
         self.api.call("set_int", self._int_param_vr, self._int_param)
         self._param[:] = [s.internal_step, *s.ranges.flat(), *(float(g) for g in genes), *map(float, y0),
                           s.slope_scale]

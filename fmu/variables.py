@@ -122,7 +122,7 @@ def model_variables(
              description="the slope input is multiplied by this before the gain of eq. 8: 1 reads gamma in "
                          "rad, 180/pi in degrees"),
         dict(name="tau_map", group="tau_map", type="Integer", causality="parameter", variability="fixed",
-             start=TAU_MAPS.index(s.tau_map), min=0, max=len(TAU_MAPS) - 1,
+             start=s.tau_map_code, min=0, max=len(TAU_MAPS) - 1,
              description="how genes 15 and 16 map onto the time constants' range: 0 linearly (the paper), "
                          "1 logarithmically, tau = low * (high / low)^gene"),
     ]
