@@ -1,14 +1,15 @@
 """FmuController: the CTRNN FMU driven through fmpy, implementing the controller Protocol.
 
 One FMU instance lives for the controller's lifetime (instantiate once per worker); ``reset`` starts a
-trial with fmiReset, the parameters, and initialisation. ``step`` is setReal(slope) + doStep +
-getReal(outputs) on the raw ctypes functions with preallocated arguments, so a step costs a few
+trial with fmiReset, the parameters, and initialisation. ``step`` is setReal(slope, when it changed) +
+doStep + getReal(outputs) on the raw ctypes functions with preallocated arguments, so a step costs a few
 microseconds. Any FMI status worse than Warning becomes an :class:`FmuError` carrying what the FMU
 logged.
 """
 from __future__ import annotations
 
 import ctypes
+import math
 import shutil
 import weakref
 from collections import deque
@@ -87,7 +88,9 @@ class _Calls:
             self.log.check(self.names[key], status)
 
     def stepper(self, slope_vr: ctypes.Array, slope: ctypes.Array, out_vr: ctypes.Array, out: ctypes.Array):
-        """A function (slope, t, dt) -> list of outputs doing setReal + doStep + getReal (hot path)."""
+        """A function (slope, t, dt) -> list of outputs doing setReal (of a changed slope) + doStep +
+        getReal (hot path). ``slope`` must be NaN whenever the FMU's input may differ from it (after a
+        reset, or a set by name)."""
         set_, do_step, get = (self.functions[k] for k in ("set", "do_step", "get"))
         inst, check, names = self.instance, self.log.check, self.names
         one, n_out = ctypes.c_size_t(1), ctypes.c_size_t(len(out_vr))
@@ -95,10 +98,15 @@ class _Calls:
         t_c, dt_c, no_rollback, do_tail = ctypes.c_double(), ctypes.c_double(), ctypes.c_int(1), self._do_tail
 
         def step(slope_rad: float, t: float, dt: float) -> list[float]:
-            slope[0] = slope_rad
-            status = set_(inst, slope_vr, one, slope, *set_tail)
-            if status:
-                check(names["set"], status)
+            # an FMI input keeps its value until set again, and a scenario's slope changes only a few
+            # times per trial: only a new value is sent (``slope`` holds the last one sent; NaN after a
+            # reset, and a NaN input is never equal to it, so the FMU still rejects it)
+            if slope_rad != slope[0]:
+                slope[0] = slope_rad
+                status = set_(inst, slope_vr, one, slope, *set_tail)
+                if status:
+                    slope[0] = math.nan
+                    check(names["set"], status)
             t_c.value = t
             dt_c.value = dt
             status = do_step(inst, t_c, dt_c, no_rollback, *do_tail)
@@ -196,6 +204,7 @@ class FmuController:
         vr = self.value_references
         self._slope_vr = _references([vr["slope"]])
         self._slope = _doubles(1)
+        self._slope[0] = math.nan
         self._out_vr = _references(vr[o.name] for o in OUTPUT_SPECS)
         self._out = _doubles(len(OUTPUT_SPECS))
         state_names = ["y[1]", "y[2]", "delta[1]", "delta[2]"] + [f"out[{k}]" for k in (1, 2, 3, 4)]
@@ -219,6 +228,7 @@ class FmuController:
         s = self.settings
         self._initialised = False
         self.api.reset()
+        self._slope[0] = math.nan  # the reset input is its start value: the first step sends the slope
         self._int_param[:] = [int(s.integrator), s.tau_map_code]
         self.api.call("set_int", self._int_param_vr, self._int_param)
         self._param[:] = [s.internal_step, *s.ranges.flat(), *(float(g) for g in genes), *map(float, y0),
@@ -230,7 +240,7 @@ class FmuController:
         return self.outputs
 
     def step(self, slope_rad: float, dt: float) -> ControllerOutputs:
-        """setReal(slope), doStep(t, dt), getReal(f, K, theta0, b)."""
+        """setReal(slope) if it differs from the last one sent, doStep(t, dt), getReal(f, K, theta0, b)."""
         values = self._step(slope_rad, self._time, dt)
         self._time += dt
         return ControllerOutputs(*values)
@@ -272,6 +282,7 @@ class FmuController:
         vrs = [self._reference(n) for n in values]
         buf = _doubles(len(vrs))
         buf[:] = [float(v) for v in values.values()]
+        self._slope[0] = math.nan  # the step's record of the slope sent may no longer hold
         self.api.call("set", _references(vrs), buf)
 
     def _reference(self, name: str) -> int:

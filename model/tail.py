@@ -15,14 +15,10 @@ iteration, so no Python runs inside the solver's steps. A test checks that the t
 from __future__ import annotations
 
 import functools
-import itertools
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import exudyn as exu
-
-_instances = itertools.count()
-
 
 @dataclass
 class TailReference:
@@ -34,8 +30,6 @@ class TailReference:
     frequency: float = 0.6   #: current f [Hz]
     phase0: float = 0.0      #: phase reached at ``t0``
     t0: float = 0.0          #: time of the last frequency change
-    prefix: str = field(default_factory=lambda: f"tail{next(_instances)}_")
-    _published: bool = field(default=False, init=False, repr=False, compare=False)
 
     def set_frequency(self, frequency: float, t: float) -> None:
         """From time ``t`` on, run at ``frequency`` [Hz], continuing the phase (and tell Exudyn)."""
@@ -69,19 +63,19 @@ class TailReference:
 
     # ---- the same reference inside Exudyn ------------------------------------------------------
     @functools.cached_property
-    def _names(self) -> tuple[str, str, str]:
-        return self.prefix + "phase0", self.prefix + "t0", self.prefix + "omega"
+    def symbols(self) -> exu.symbolic.Vector:
+        """(phase0, t0, 2 pi f) as one named symbolic vector that the servo torque reads at every
+        Newton iteration. It belongs to this reference alone (Exudyn's global variable set is not
+        used, so no names pile up over the trials of a worker), and :meth:`publish` sets all three
+        in one call: this runs at every communication step that changes f."""
+        return exu.symbolic.Vector("tail", self._values())
+
+    def _values(self) -> list[float]:
+        return [self.phase0, self.t0, 2 * math.pi * self.frequency]
 
     def publish(self) -> None:
-        """Copy phase0, t0 and 2 pi f into the symbolic variables the servo torque reads."""
-        variables = exu.symbolic.variables
-        if not self._published:  # existence checks only once: this runs at every communication step
-            for name in self._names:
-                if not variables.Exists(name):
-                    variables.Add(name, 0.0)
-            self._published = True
-        for name, value in zip(self._names, (self.phase0, self.t0, 2 * math.pi * self.frequency)):
-            variables.Set(name, value)
+        """Copy phase0, t0 and 2 pi f into :attr:`symbols`."""
+        self.symbols.SetVector(self._values())
 
 
 def symbolic_servo_torque(reference: TailReference, kp: float, kd: float, inertia: float):
@@ -92,11 +86,11 @@ def symbolic_servo_torque(reference: TailReference, kp: float, kd: float, inerti
     """
     sym = exu.symbolic
     reference.publish()
-    n_phase, n_t0, n_omega = reference._names
+    values = reference.symbols
     A0, T, k = reference.amplitude, reference.ramp_time, reference.direction
 
     def springTorqueUserFunction(mbs, t, itemNumber, rotation, angularVelocity, stiffness, damping, offset):
-        phi0, t0, w = sym.variables.Get(n_phase), sym.variables.Get(n_t0), sym.variables.Get(n_omega)
+        phi0, t0, w = values[0], values[1], values[2]
         phi = phi0 + w * (t - t0)
         s, c = sym.sin(phi), sym.cos(phi)
         if T > 0:

@@ -41,6 +41,26 @@ def test_agrees_with_reference_over_paper_trial(controller, seed):
     assert controller.time == pytest.approx(25.0)
 
 
+def test_slope_is_sent_again_after_a_reset(controller):
+    """The step sends the slope only when it changes; a reset puts the FMU's input back to its start
+    value, so a second trial on the same constant slope must send it again and repeat the first."""
+    genes = random_genome(np.random.default_rng(4))
+    ref = ReferenceController(controller.settings)
+    trials = []
+    for ctrl in (controller, controller, ref):
+        ctrl.reset(genes)
+        trials.append([ctrl.step(0.1, 0.01) for _ in range(200)])
+    assert trials[0] == trials[1]
+    assert np.abs(np.subtract(trials[0], trials[2])).max() <= 1e-12
+    # a set by name in between is not overwritten by the step's record of what it sent
+    controller.reset(genes)
+    controller.step(0.1, 0.01)
+    controller.set({"slope": 0.0})
+    ref.reset(genes)
+    ref.step(0.1, 0.01)
+    assert np.abs(np.subtract(controller.step(0.1, 0.01), ref.step(0.1, 0.01))).max() <= 1e-12
+
+
 def test_agrees_with_euler_and_y0(controller):
     settings = ControllerSettings(Integrator.EULER, 2e-3)
     genes = random_genome(np.random.default_rng(7))

@@ -47,3 +47,20 @@ def test_symbolic_servo_torque_matches_python():
         qr, qdr, qddr = ref.reference(t)
         expected = kp * (q - qr) + kd * (qd - qdr) - inertia * qddr
         assert fn.Evaluate(mbs, t, 0, q, qd, kp, kd, 0.0) == pytest.approx(expected, abs=1e-12)
+
+
+def test_symbolic_servo_torque_follows_later_frequency_changes():
+    """The compiled user function reads the reference's symbols at every call: a frequency change
+    after it was created reaches it, and another reference's values do not."""
+    ref, other = TailReference(ramp_time=0.0, frequency=0.6), TailReference(ramp_time=0.0, frequency=0.6)
+    mbs = exu.SystemContainer().AddSystem()
+    fn = eu.CreateSymbolicUserFunction(mbs, symbolic_servo_torque(ref, 20.0, 0.5, 0.0), "springTorqueUserFunction",
+                                       itemTypeName="ObjectConnectorTorsionalSpringDamper")
+    names_before = exu.symbolic.variables.GetNames()
+    ref.set_frequency(0.9, 1.3)
+    other.set_frequency(0.2, 0.7)
+    for t in (1.3, 2.0, 3.1):
+        qr, qdr, _ = ref.reference(t)
+        assert fn.Evaluate(mbs, t, 0, 0.0, 0.0, 20.0, 0.5, 0.0) == pytest.approx(-20.0 * qr - 0.5 * qdr, abs=1e-12)
+    # no global symbolic variables: a worker's thousands of trials leave nothing behind
+    assert exu.symbolic.variables.GetNames() == names_before
