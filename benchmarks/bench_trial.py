@@ -54,18 +54,20 @@ def main() -> None:
     print(f"# {platform.machine()}, Python {platform.python_version()}, Exudyn {eng['exudyn']} ({eng['exudyn_module']}); variant {args.variant}; "
           f"paper scenario {args.duration:g} s; communication step 10 ms; median of {args.repeat}")
     print("| recording | real-time factor | setup (reset, build, init) | FMU step share | Exudyn share | "
-          "rest of the loop share |")
-    print("| --- | --- | --- | --- | --- | --- |")
+          "rest of the loop share | outside Exudyn per step |")
+    print("| --- | --- | --- | --- | --- | --- | --- |")
     modes = (("first and last state (GA scoring)", 0), ("every 100 ms", 10), ("every 10 ms (full series)", 1))
     for label, every in modes:
         rows = []
         for _ in range(args.repeat):
             co = cosimulate(controller, genes, model, scenario.slope, scenario.duration, record_every=every)
             loop = co.wall_time - co.setup_time
-            rows.append((co.realtime_factor, co.setup_time, co.controller_time / loop, co.plant_time / loop))
-        rtf, setup, fmu, plant = (statistics.median(x) for x in zip(*rows))
+            steps = co.simulated_time / 0.01
+            rows.append((co.realtime_factor, co.setup_time, co.controller_time / loop, co.plant_time / loop,
+                         (loop - co.plant_time) / steps))
+        rtf, setup, fmu, plant, outside = (statistics.median(x) for x in zip(*rows))
         print(f"| {label} | {rtf:.2f} | {setup:.3f} s | {100 * fmu:.2f} % | {100 * plant:.1f} % | "
-              f"{100 * (1 - fmu - plant):.2f} % |")
+              f"{100 * (1 - fmu - plant):.2f} % | {1e6 * outside:.1f} us |")
     floors = [bare_loop_share(model, args.duration) for _ in range(args.repeat)]
     print(f"# floor: a bare loop of SolveSteps calls every 10 ms (no controller, no inputs, no checks, a flat walk) "
           f"spends {100 * statistics.median(floors):.2f} % of its wall time outside Exudyn (median of {args.repeat})")
