@@ -35,6 +35,8 @@ from tailwalker.model.simulation import BipedSimulation, GaitCommand, quiet
 
 #: the flat walk of the benchmarks without a controller (bench_model.py's, inside Table 2's ranges)
 FLAT_WALK = GaitCommand(0.6, 9.5, 0.06, 0.5)
+#: the communication step of every loop timed here [s] (the master's default)
+STEP = 0.01
 
 
 def main() -> None:
@@ -60,9 +62,9 @@ def main() -> None:
     for label, every in modes:
         rows = []
         for _ in range(args.repeat):
-            co = cosimulate(controller, genes, model, scenario.slope, scenario.duration, record_every=every)
+            co = cosimulate(controller, genes, model, scenario.slope, scenario.duration, dt=STEP, record_every=every)
             loop = co.wall_time - co.setup_time
-            steps = co.simulated_time / 0.01
+            steps = co.simulated_time / STEP
             rows.append((co.realtime_factor, co.setup_time, co.controller_time / loop, co.plant_time / loop,
                          (loop - co.plant_time) / steps))
         rtf, setup, fmu, plant, outside = (statistics.median(x) for x in zip(*rows))
@@ -77,7 +79,7 @@ def main() -> None:
     for _ in range(20):
         sim.solver.InitializeSolver(sim.mbs, sim.settings)
     init = (time.perf_counter() - t0) / 20
-    steps = args.duration / 0.01
+    steps = args.duration / STEP
     print(f"# re-initialising the solver would cost {1e3 * init:.2f} ms per communication step, "
           f"{init * steps:.1f} s per {args.duration:g} s trial; carrying its state over costs nothing")
     if args.cold:
@@ -86,7 +88,7 @@ def main() -> None:
         print_genome_batch(settings, scenario, args.genomes)
 
 
-def bare_loop_share(model: ModelParameters, duration: float, dt: float = 0.01) -> float:
+def bare_loop_share(model: ModelParameters, duration: float, dt: float = STEP) -> float:
     """Share of wall time outside Exudyn of the least a Python master can do per communication step
     (set the end time, call ``SolveSteps``): what returning to Python costs by itself. On a CPU whose
     caches Exudyn's solver refills, the first Python after each call runs several times slower than
@@ -118,7 +120,7 @@ def print_cold_costs(model: ModelParameters, steps: int = 300) -> None:
     t = time.perf_counter
     with quiet():
         for k in range(steps):
-            it.endTime = 0.5 + (k + 1) * 0.01
+            it.endTime = 0.5 + (k + 1) * STEP
             solver.SolveSteps(mbs, settings)
             t0 = t(); int(it.currentStepIndex)
             t1 = t(); mbs.GetNodeOutput(node, coords)
@@ -128,12 +130,12 @@ def print_cold_costs(model: ModelParameters, steps: int = 300) -> None:
             t5 = t()
             for name, dt in zip(names, (t1 - t0, t2 - t1, t3 - t2, t4 - t3, t5 - t4)):
                 cold[name] += dt
-        sim.time = 0.5 + steps * 0.01
+        sim.time = 0.5 + steps * STEP
         inputs_cold = 0.0
         for k in range(steps):
-            it.endTime = sim.time + 0.01
+            it.endTime = sim.time + STEP
             solver.SolveSteps(mbs, settings)
-            sim.time += 0.01
+            sim.time += STEP
             t0 = t(); sim.set_inputs(0.6, 9.5 + 1e-9 * (k % 2), 0.06, 0.5); inputs_cold += t() - t0
     n = 2000
     t0 = t()

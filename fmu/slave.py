@@ -203,8 +203,7 @@ class FmuController:
     def _prepare_buffers(self) -> None:
         vr = self.value_references
         self._slope_vr = _references([vr["slope"]])
-        self._slope = _doubles(1)
-        self._slope[0] = math.nan
+        self._slope = _doubles(1)  # the slope last sent; reset() clears it
         self._out_vr = _references(vr[o.name] for o in OUTPUT_SPECS)
         self._out = _doubles(len(OUTPUT_SPECS))
         state_names = ["y[1]", "y[2]", "delta[1]", "delta[2]"] + [f"out[{k}]" for k in (1, 2, 3, 4)]

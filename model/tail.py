@@ -20,6 +20,7 @@ from dataclasses import dataclass
 
 import exudyn as exu
 
+
 @dataclass
 class TailReference:
     """Phase-continuous sine reference with a smooth amplitude ramp."""
