@@ -1,6 +1,6 @@
 """The genome: 24 genes in [0, 1], their order, their physical ranges, and decoding to a network.
 
-This module is the single definition of the gene layout (paper section 4.3, DESIGN.md section 5).
+This module is the single definition of the gene layout (paper section 4.3; docs/controller.md).
 Everything else (the Python reference network, the FMU's C code and modelDescription.xml, the docs)
 reads :data:`GENES`, so the order cannot drift between implementations.
 

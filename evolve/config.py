@@ -24,7 +24,8 @@ from tailwalker.controller.genome import GENES
 from tailwalker.controller.interface import ControllerInputError, ControllerSettings
 from tailwalker.controller.outputs import OutputRanges
 from tailwalker.model.config import read_toml
-from tailwalker.model.parameters import ModelParameters, dataclass_from_table, from_dict, to_dict
+from tailwalker.model.parameters import (ModelParameters, dataclass_from_table, from_dict, from_record,
+                                         recorded_dict, to_dict)
 
 from .scenarios import Scenario, get_scenario, recorded_spec
 from .trial import TrialSettings
@@ -163,7 +164,7 @@ class EvolutionConfig:
             evolution["initial_ranges"] = {k: [float(v) for v in span] for k, span in sorted(evolution["initial_ranges"].items())}
         return {"evolution": evolution, "trial": trial,
                 "ranges": {k: list(v) for k, v in dataclasses.asdict(self.ranges).items()},
-                "model": to_dict(self.model)}
+                "model": recorded_dict(self.model)}
 
     def digest(self) -> str:
         """Hash of everything that changes results (all of the config)."""
@@ -190,8 +191,10 @@ def _trial_config(table: Any, base: Path | None) -> TrialConfig:
     return dataclasses.replace(dataclass_from_table(TrialConfig, table, "trial"), **specs)  # checks the specs' types
 
 
-def from_mapping(data: dict[str, Any], base: Path | None = None) -> EvolutionConfig:
-    """Validated config from a nested dict (a parsed TOML file or a checkpoint's copy).
+def from_mapping(data: dict[str, Any], base: Path | None = None, recorded: bool = False) -> EvolutionConfig:
+    """Validated config from a nested dict (a parsed TOML file, or with ``recorded`` a run's record:
+    a checkpoint's or ``best.json``'s copy, whose model lacks the keys added after it was made, which
+    then take the value it was made with, :data:`~tailwalker.model.parameters.LEGACY`).
 
     A scenario given as a profile file is read now and kept as its table (a relative path counts
     from ``base``, the config file's folder, else from the working directory): the config, its
@@ -203,8 +206,13 @@ def from_mapping(data: dict[str, Any], base: Path | None = None) -> EvolutionCon
     cfg = EvolutionConfig(ga=dataclass_from_table(GAParameters, data.get("evolution", {}), "evolution"),
                           trial=_trial_config(data.get("trial", {}), base),
                           ranges=dataclass_from_table(OutputRanges, data.get("ranges", {}), "ranges"),
-                          model=from_dict(to_dict(evolution_model()), overrides=data.get("model", {})))
+                          model=(from_record if recorded else _from_defaults)(data.get("model", {}), evolution_model()))
     return cfg.validate()
+
+
+def _from_defaults(model: dict[str, Any], base: ModelParameters) -> ModelParameters:
+    """A config file's ``[model.*]`` tables on top of ``base``."""
+    return from_dict(to_dict(base), overrides=model)
 
 
 def config_of_genome_file(path: Path) -> EvolutionConfig | None:
@@ -218,7 +226,7 @@ def config_of_genome_file(path: Path) -> EvolutionConfig | None:
         raise ValueError(f"genome file {str(path)!r}: \"config\" must be an object (a run's config), "
                          f"not {type(data['config']).__name__}")
     try:
-        return from_mapping(data["config"])
+        return from_mapping(data["config"], recorded=True)
     except ValueError as exc:
         raise ValueError(f"genome file {str(path)!r}: config: {exc}") from None
 

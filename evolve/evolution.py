@@ -76,7 +76,7 @@ def evolve(cfg: EvolutionConfig, run: Path, evaluator: Evaluator, resume: bool =
     if resume:
         cp = ckpt.load(run)
         # the config it was started with, read as now: a profile file an older run names is read again
-        started = from_mapping(cp.config)
+        started = from_mapping(cp.config, recorded=True)
         if started.digest() != cfg.digest():
             changed = ckpt.differences(started.to_dict(), cfg.to_dict())
             if not force:
@@ -161,4 +161,4 @@ def evolve(cfg: EvolutionConfig, run: Path, evaluator: Evaluator, resume: bool =
 
 def config_of_run(run: Path) -> EvolutionConfig:
     """The config a run was started with (from its checkpoint)."""
-    return from_mapping(ckpt.load(Path(run)).config)
+    return from_mapping(ckpt.load(Path(run)).config, recorded=True)

@@ -87,13 +87,22 @@ def tail_inertia(robot: RobotParameters) -> eu.RigidBodyInertia:
     return inertia.Translated([-back * tail_com_distance(robot), 0, 0])
 
 
+def _torso(robot: RobotParameters) -> eu.RigidBodyInertia:
+    """The torso as a box from ``h_top / 2`` below the hip axes up to ``torso_top``, about the hip
+    centre (its centre of mass sits above the axes when it reaches up to H_T)."""
+    height = robot.torso_top + robot.h_top / 2.0
+    box = _box(robot.m_body, (robot.d_body, height, robot.d_body))
+    rise = (robot.torso_top - robot.h_top / 2.0) / 2.0
+    return box.Translated([0.0, rise, 0.0]) if rise else box
+
+
 def body_inertias(robot: RobotParameters) -> dict[str, eu.RigidBodyInertia]:
     """Inertia of each body kind about its own centre of mass (boxes, the tail a rod)."""
     return {
         "foot": _box(robot.m_foot, (robot.foot_length, robot.h_foot, robot.foot_width)),
         "bar": _box(robot.m_bar, (robot.d_leg, robot.l_bar, robot.d_leg)),
         "top": _box(robot.m_top, (robot.h_bar, robot.h_top, robot.d_leg)),
-        "torso": _box(robot.m_body, (robot.d_body, robot.h_top, robot.d_body)),
+        "torso": _torso(robot),
         "paral": _box(robot.m_paral, (0.01, 0.01, robot.d_body)),
         "tail": tail_inertia(robot),
     }

@@ -7,6 +7,7 @@ import math
 import sys
 from pathlib import Path
 
+from .ankle import ANKLE_REFERENCES
 from .config import load_model
 from .figures import gait_figure
 from .gait import steps_table
@@ -53,6 +54,8 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--variant", choices=VARIANTS, help="joint formulation (default: the config's, else redundant)")
     p.add_argument("--step", type=positive, help="largest solver step [s]")
     p.add_argument("--tail-direction", type=int, choices=(-1, 1), default=1, help="side the tail swings to first")
+    p.add_argument("--ankle-reference", choices=ANKLE_REFERENCES,
+                   help="what eq. 1's q and theta0 are measured from (default: the config's, else gravity's vertical)")
     p.add_argument("--format", choices=("csv", "npz"), default="csv", help="time-series file format")
     p.add_argument("--out", "-o", type=Path, required=True, help="output folder")
     p.set_defaults(func=main)
@@ -80,7 +83,10 @@ def main(args: argparse.Namespace) -> int:
         solver["variant"] = args.variant
     if args.step:
         solver["step_size"] = args.step
-    params = load_model(args.config, overrides={"solver": solver} if solver else None)
+    overrides = {"solver": solver}
+    if args.ankle_reference:
+        overrides["actuator"] = {"ankle_reference": args.ankle_reference}
+    params = load_model(args.config, overrides=overrides)
     plan = schedule(args)
     slope = SlopeProfile(tuple(i * args.slope_period for i in range(len(args.slopes))),
                          tuple(math.radians(d) for d in args.slopes), args.slope_interpolation)

@@ -59,6 +59,7 @@ def _links(robot: RobotParameters, p: Pose) -> list[tuple[np.ndarray, np.ndarray
                  (leg.rear_hip, leg.front_hip, "tab:cyan"), (leg.top_center, leg.paral_joint, "tab:cyan")]
     segs += [(p.legs[-1].top_center, p.legs[1].top_center, "k"),
              (p.legs[-1].paral_joint, p.legs[1].paral_joint, "tab:green"),
+             (p.torso_center - np.array([0, robot.h_top / 2, 0]), p.torso_center + np.array([0, robot.torso_top, 0]), "dimgray"),
              (p.torso_center, p.tail_pivot, "k"),
              (p.tail_pivot, p.tail_pivot + (p.tail_com - p.tail_pivot) * robot.l_tail /
               max(np.linalg.norm(p.tail_com - p.tail_pivot), 1e-9), "tab:red")]

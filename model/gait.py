@@ -93,7 +93,18 @@ def summarize(series: dict[str, np.ndarray], warmup: float = DEFAULT_WARMUP) -> 
         "max_stance_slip_m": max((s.slip for s in found), default=float("nan")),
         "tail_energy_J": float(series["tail_energy"][-1]) if t.size else 0.0,
         "lateral_drift_m": float(series["torso_z"][-1] - series["torso_z"][0]) if t.size else 0.0,
+        **heading_change(series),
     }
+
+
+def heading_change(series: dict[str, np.ndarray]) -> dict[str, float]:
+    """How far the robot turned: the torso's heading at the end and at most, from its start [rad].
+
+    A series recorded before the heading was (no ``heading`` column) gives NaN."""
+    if "heading" not in series or not series["heading"].size:
+        return {"heading_change_rad": float("nan"), "max_heading_change_rad": float("nan")}
+    turn = np.unwrap(series["heading"]) - series["heading"][0]
+    return {"heading_change_rad": float(turn[-1]), "max_heading_change_rad": float(np.abs(turn).max())}
 
 
 def steps_table(series: dict[str, np.ndarray]) -> list[dict[str, float | str]]:

@@ -41,7 +41,9 @@ def leaning_mass_moment(robot: RobotParameters) -> float:
 
 
 def static_lean(robot: RobotParameters, stiffness: float, theta0: float, slope: float = 0.0) -> float:
-    """Ankle angle q [rad] at which both ankle springs balance gravity, both feet flat, tail centred.
+    """Ankle angle q [rad] from the foot at which both ankle springs balance gravity, both feet flat,
+    tail centred; ``stiffness`` and ``theta0`` are each ankle's spring and its rest angle from the
+    foot (:func:`~.ankle.ankle_spring` turns a reading of eq. 1 into them).
 
     Equilibrium of V(q) = g M_lean cos(q - slope) + 2 * K/2 (q - theta0)^2:
     2 K (q - theta0) = g M_lean sin(q - slope). Unique and stable while 2K > g M_lean.
@@ -122,7 +124,7 @@ def pose(robot: RobotParameters, lean: float = 0.0, tail_angle: float = 0.0, x0:
         top_center = 0.5 * (rear_hip + front_hip)
         legs[side] = LegPose(
             side=side, z=z,
-            foot_center=np.array([x0, sole_height + robot.h_foot / 2, foot_center_z(robot, side)]),
+            foot_center=np.array([x0 + robot.foot_offset, sole_height + robot.h_foot / 2, foot_center_z(robot, side)]),
             rear_ankle=rear_ankle, front_ankle=front_ankle, rear_hip=rear_hip, front_hip=front_hip,
             rear_bar_center=0.5 * (rear_ankle + rear_hip), front_bar_center=0.5 * (front_ankle + front_hip),
             top_center=top_center, paral_joint=top_center - np.array([0.0, robot.h_paral, 0.0]))

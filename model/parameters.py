@@ -12,6 +12,8 @@ import math
 from dataclasses import dataclass, field
 from typing import Any, Iterator, Literal
 
+from .ankle import check_reading
+
 Variant = Literal["redundant", "minimal"]
 VARIANTS: tuple[str, ...] = ("redundant", "minimal")
 
@@ -46,17 +48,20 @@ class RobotParameters:
     ankle_height: float = _p(0.010, "m", "Table 1 (L_foot), read as the height of the ankle pivots above the sole", minimum=0.0)
     h_paral: float = _p(0.050, "m", "Table 1 (H_paral): distance of the lower frontal link below the hip roll axes", minimum=0.005)
     l_adv: float = _p(0.000, "m", "Table 1 (L_adv), read as the forward offset of the tail pivot from the hips")
+    h_t: float = _p(0.510, "m", "Table 1 (H_T): total height, soles to the top of the torso (torso_top follows from it)", minimum=0.1)
     # --- open quantities
-    foot_length: float = _p(0.240, "m", "assumed: the bar spacing plus 20 mm of sole beyond each bar pivot", minimum=0.01)
-    foot_width: float = _p(0.100, "m", "assumed: 20 mm feet fall sideways (DESIGN.md §2); 100 mm hold the tail's moment", minimum=0.005)
-    foot_gap: float = _p(0.010, "m", "assumed: lateral gap between the inner edges of the two feet, so they never overlap", minimum=0.0)
-    tail_pivot_height: float = _p(0.030, "m", "assumed: height of the tail pivot above the hip roll axes (negative: below); 30 mm climbed the staircase, 60-90 mm fell on it (geometry sweep, docs/model.md)")
-    tail_tip_mass_fraction: float = _p(0.3, "1", "assumed: share of the tail's mass lumped at its tip (0: uniform rod); 0.3 (a tip weight) gave the fastest gait that also climbs the 0-8 deg staircase in the geometry sweep (docs/model.md)", minimum=0.0, maximum=0.95)
-    tail_backward: bool = field(default=True, metadata={"unit": "-", "source": "assumed: at q_tail = 0 the tail points backward (-x); forward barely walks (DESIGN.md §2)"})
+    foot_length: float = _p(0.256, "m", "calibrated to the paper's gait numbers (docs/model.md)", minimum=0.01)
+    foot_width: float = _p(0.119, "m", "calibrated (docs/model.md); 60 mm and narrower feet fall sideways under the tail's moment", minimum=0.005)
+    foot_offset: float = _p(0.010, "m", "calibrated (docs/model.md): forward offset of the foot's centre from the midpoint of its two bar pivots")
+    foot_gap: float = _p(0.010, "m", "assumed: lateral gap between the inner edges of the two feet, so they never overlap (its sensitivity: docs/model.md)", minimum=0.0)
+    tail_pivot_height: float = _p(0.059, "m", "calibrated (docs/model.md): height of the tail pivot above the hip roll axes, on the torso that reaches to H_T (negative: below)")
+    tail_tip_mass_fraction: float = _p(0.18, "1", "calibrated (docs/model.md): share of the tail's mass lumped at its tip (0: uniform rod)", minimum=0.0, maximum=0.95)
+    tail_backward: bool = field(default=True, metadata={"unit": "-", "source": "assumed: at q_tail = 0 the tail points backward (-x); forward barely walks (docs/model.md)"})
     roll_stop: bool = field(default=True, metadata={"unit": "-", "source": "assumed: a mechanical stop limits the frontal roll, so single support cannot flip about the stance hip (docs/model.md); without it, hang the tail below the roll axes"})
-    roll_stop_angle: float = _p(0.45, "rad", "assumed: frontal roll at which the hip hits its stop; 0.45 lifts the swing foot 22 mm and lengthens the step (geometry sweep, docs/model.md)", minimum=0.01, maximum=1.2)
-    roll_stop_stiffness: float = _p(50.0, "N m/rad", "assumed: stiffness of the roll stop beyond its angle", minimum=0.0)
-    roll_stop_damping: float = _p(0.5, "N m s/rad", "assumed: damping of the roll stop while engaged", minimum=0.0)
+    roll_stop_angle: float = _p(0.48, "rad", "calibrated (docs/model.md): frontal roll at which the hip hits its stop", minimum=0.01, maximum=1.2)
+    roll_stop_stiffness: float = _p(33.0, "N m/rad", "calibrated (docs/model.md): stiffness of the roll stop beyond its angle", minimum=0.0)
+    roll_stop_damping: float = _p(0.75, "N m s/rad", "calibrated (docs/model.md): damping of the roll stop while engaged", minimum=0.0)
+    torso_to_h_t: bool = field(default=True, metadata={"unit": "-", "source": "reading of H_T: the torso reaches from the hip axes up to H_T (true), or is a block h_top high centred on them (false)"})
     roll_damping: float = _p(0.0, "N m s/rad", "assumed: viscous damping of the frontal roll joints (the paper: negligible friction)", minimum=0.0)
 
     @property
@@ -75,19 +80,25 @@ class RobotParameters:
         return self.ankle_height + self.l_bar
 
     @property
+    def torso_top(self) -> float:
+        """Height of the torso's top above the hip axes: the torso (the tail servo's housing) reaches
+        up to H_T; with ``torso_to_h_t`` off it is the hip block, ``h_top`` high, centred on the axes."""
+        return self.h_t - self.hip_height if self.torso_to_h_t else self.h_top / 2.0
+
+    @property
     def total_height(self) -> float:
-        """Height of the top of the robot above the soles, legs upright (compare Table 1: H_T)."""
-        return self.hip_height + max(self.h_top / 2.0, self.tail_pivot_height + self.h_tail / 2.0)
+        """Height of the top of the robot above the soles, legs upright (Table 1: H_T)."""
+        return self.hip_height + max(self.torso_top, self.tail_pivot_height + self.h_tail / 2.0)
 
 
 @dataclass(frozen=True)
 class ContactParameters:
     """Penalty contact of the eight foot corners with the ground."""
 
-    stiffness: float = _p(3.0e4, "N/m", "assumed: gives about 1 mm static penetration per corner (DESIGN.md §3)", minimum=1.0)
-    damping: float = _p(100.0, "N s/m", "assumed: well damped, no bouncing at touch-down (DESIGN.md §3)", minimum=0.0)
-    friction: float = _p(0.8, "1", "assumed: rubber-like sole on a board; 0.5 vs 0.8 changed speed by 2 % (DESIGN.md §2)", minimum=0.0)
-    friction_zone: float = _p(5.0e-3, "m/s", "assumed: regularisation speed of Coulomb friction; 1e-3 made Newton cycle at touch-downs (the slip state is frozen while the foot stops): 1.6x the Jacobians of 5e-3 at 2 ms steps; 5e-3 keeps stance slip under 0.1 mm per step and moves the 10 s distance by -0.8 % (docs/performance.md)", minimum=1e-6)
+    stiffness: float = _p(3.0e4, "N/m", "assumed: about 0.08 mm static penetration per corner, both feet down (its sensitivity: docs/model.md)", minimum=1.0)
+    damping: float = _p(100.0, "N s/m", "assumed: well damped, no bouncing at touch-down", minimum=0.0)
+    friction: float = _p(0.8, "1", "assumed: rubber-like sole on a board (its sensitivity: docs/model.md)", minimum=0.0)
+    friction_zone: float = _p(5.0e-3, "m/s", "assumed: regularisation speed of Coulomb friction; 1e-3 made Newton cycle at touch-downs; 5e-3 keeps stance slip under 0.1 mm per step (docs/performance.md)", minimum=1e-6)
     sphere_radius: float = _p(0.004, "m", "assumed: radius of the contact sphere at each sole corner", minimum=1e-4)
 
 
@@ -95,21 +106,26 @@ class ContactParameters:
 class ActuatorParameters:
     """The tail's PD servo and how the tail starts."""
 
-    tail_kp: float = _p(20.0, "N m/rad", "assumed: stiff enough to track within about 0.02 rad (DESIGN.md §3)", minimum=0.0)
+    tail_kp: float = _p(20.0, "N m/rad", "assumed: tracks within about 0.02 rad (its sensitivity: docs/model.md)", minimum=0.0)
     tail_kd: float = _p(0.5, "N m s/rad", "assumed: about critical damping with the tail's inertia", minimum=0.0)
     tail_feedforward: bool = field(default=True, metadata={"unit": "-", "source": "assumed: add the reference's inertial torque I_tail qddot_ref"})
     tail_amplitude: float = _p(math.pi / 2.0, "rad", "paper eq. 2: amplitude pi/2", minimum=0.0, maximum=math.pi)
     tail_ramp_time: float = _p(1.0, "s", "assumed: the amplitude rises along a smoothstep over this time, so the tail starts from rest without a jerk", minimum=0.0)
+    ankle_reference: str = field(default="gravity", metadata={"unit": "-", "source": "reading of eq. 1: q and theta0 measured from gravity's vertical ('gravity') or from the foot ('foot'); only the first makes Table 2 walk the paper's slopes (docs/model.md)"})
+    ankle_split: str = field(default="each", metadata={"unit": "-", "source": "reading of eq. 1: K and b are each ankle's ('each') or the pair's, half per ankle ('shared'; docs/model.md)"})
+
+    def __post_init__(self) -> None:
+        check_reading(self.ankle_reference, self.ankle_split)
 
 
 @dataclass(frozen=True)
 class SolverParameters:
     """Exudyn formulation and time integration."""
 
-    variant: str = field(default="redundant", metadata={"unit": "-", "source": "design card: redundant joints for the parallel linkages (reference); 'minimal' closes each loop with a planar joint"})
+    variant: Variant = field(default="redundant", metadata={"unit": "-", "source": "design card: redundant joints for the parallel linkages (reference); 'minimal' closes each loop with a planar joint"})
     step_size: float = _p(1.0e-3, "s", "assumed: largest step of the implicit integrator; with the tip-mass tail, halving 1 ms moves the torso by 0.096 mm over 2 s and the 25 s speed by 0.05 %; 2 ms moved it 0.2 mm at touch-downs (docs/performance.md)", minimum=1e-5, maximum=0.01)
     record_step: float = _p(0.01, "s", "assumed: sampling period of the recorded time series", minimum=1e-4, maximum=1.0)
-    newton_relative_tolerance: float = _p(1.0e-3, "1", "assumed: measured as the main lever on speed (DESIGN.md §3)", minimum=1e-12, maximum=1.0)
+    newton_relative_tolerance: float = _p(1.0e-3, "1", "assumed: the main lever on speed (docs/performance.md)", minimum=1e-12, maximum=1.0)
     newton_absolute_tolerance: float = _p(1.0e-5, "1", "assumed: with the relative tolerance above", minimum=1e-14, maximum=1.0)
     spectral_radius: float = _p(0.6, "1", "assumed: generalized-alpha numerical damping; 0.6 damps the contact modes, 12 % fewer Newton iterations than 0.8, 0.95 needs 70 % more (docs/performance.md)", minimum=0.0, maximum=1.0)
     newton_max_iterations: int = field(default=10, metadata={"unit": "-", "source": "assumed: Newton iterations before the step is halved; solves still open after 10 were cycling at contact switches and failed at 25 as well, so halving after 10 saves 23 % of the Jacobians (docs/performance.md)", "min": 2, "max": 100})
@@ -206,6 +222,34 @@ def from_dict(data: dict[str, Any], overrides: dict[str, dict[str, Any]] | None 
         raise ValueError(f"unknown parameter group(s) {', '.join(unknown)}; expected some of {', '.join(groups)}")
     return ModelParameters(**{name: dataclass_from_table(cls, merged.get(name, {}), name)
                               for name, cls in groups.items()})
+
+
+#: keys added after runs were first recorded, with the value every record that lacks them was made
+#: with: :func:`recorded_dict` leaves a key out while it holds that value (so an older record's digest
+#: holds) and :func:`from_record` gives it back to a record that lacks it
+LEGACY: dict[str, dict[str, Any]] = {
+    "robot": {"h_t": 0.510, "foot_offset": 0.0, "torso_to_h_t": False},
+    "actuator": {"ankle_reference": "foot", "ankle_split": "each"},
+}
+
+
+def recorded_dict(params: ModelParameters) -> dict[str, dict[str, Any]]:
+    """:func:`to_dict` as a run records it: the :data:`LEGACY` keys that hold their old value left out."""
+    data = to_dict(params)
+    for group, keys in LEGACY.items():
+        for key, value in keys.items():
+            if data[group][key] == value:
+                del data[group][key]
+    return data
+
+
+def from_record(data: dict[str, Any], base: ModelParameters | None = None) -> ModelParameters:
+    """Parameters from a run's record (``recorded_dict`` of its time): the keys it lacks take their
+    :data:`LEGACY` value, the rest of ``base`` (default: the defaults) stays as it is."""
+    start = to_dict(base or ModelParameters())
+    for group, keys in LEGACY.items():
+        start[group].update(keys)
+    return from_dict(start, overrides=data)
 
 
 def parameter_table(params: ModelParameters | None = None) -> str:

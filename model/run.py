@@ -7,7 +7,7 @@ controller in place of the schedule.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import Callable
 
 import numpy as np
@@ -30,7 +30,6 @@ class RunResult:
     summary: dict[str, object]
     status: str
     message: str = ""
-    steps: list = field(default_factory=list)
 
 
 def constant(command: GaitCommand) -> Schedule:

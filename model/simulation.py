@@ -20,6 +20,7 @@ from dataclasses import dataclass
 import exudyn as exu
 import numpy as np
 
+from .ankle import AnkleSpring, ankle_spring
 from .builder import BipedHandles, build, set_slope
 from .geometry import SIDES, static_lean
 from .parameters import ModelParameters
@@ -107,9 +108,11 @@ class BipedSimulation:
                                   frequency=command.frequency, phase0=tail_phase)
         self.container = exu.SystemContainer()
         self.mbs = self.container.AddSystem()
-        lean = static_lean(params.robot, command.stiffness, command.theta0, slope)
-        self.handles, self.start_pose = build(self.mbs, params, lean, command.theta0, command.stiffness,
-                                              command.damping, self.tail, slope)
+        self._reading = (params.actuator.ankle_reference, params.actuator.ankle_split)
+        spring = self._spring = ankle_spring(*self._reading, command.stiffness, command.theta0, command.damping, slope)
+        lean = static_lean(params.robot, spring.stiffness, spring.offset, slope)
+        self.handles, self.start_pose = build(self.mbs, params, lean, spring.offset, spring.stiffness,
+                                              spring.damping, self.tail, slope)
         self.mbs.Assemble()
         self.settings = solver_settings(params)
         self.solver = exu.MainSolverImplicitSecondOrder()
@@ -154,13 +157,19 @@ class BipedSimulation:
         f, K, t0, b = self._inputs
         if frequency != f:
             self.tail.set_frequency(frequency, self.time)
-        if stiffness != K or theta0 != t0 or damping != b:
-            mbs = self.mbs
-            for spring in self._springs:
-                mbs.SetObjectParameter(spring, "stiffness", stiffness)
-                mbs.SetObjectParameter(spring, "damping", damping)
-                mbs.SetObjectParameter(spring, "offset", theta0)
         self._inputs = (frequency, stiffness, theta0, damping)
+        if stiffness != K or theta0 != t0 or damping != b:
+            self._set_springs()
+
+    def _set_springs(self) -> None:
+        """Pass eq. 1, as :mod:`.ankle` reads it for the inputs and slope in force, to both ankles."""
+        _, K, theta0, b = self._inputs
+        spring = self._spring = ankle_spring(*self._reading, K, theta0, b, self.slope)
+        mbs = self.mbs
+        for handle in self._springs:
+            mbs.SetObjectParameter(handle, "stiffness", spring.stiffness)
+            mbs.SetObjectParameter(handle, "damping", spring.damping)
+            mbs.SetObjectParameter(handle, "offset", spring.offset)
 
     @property
     def command(self) -> GaitCommand:
@@ -172,6 +181,8 @@ class BipedSimulation:
         if slope != self.slope:
             self.slope = slope
             set_slope(self.mbs, self.handles, slope)
+            if self._reading[0] == "gravity":  # the rest angle from the foot follows the slope
+                self._set_springs()
 
     def _fail(self, message: str) -> None:
         self.status, self.message = SOLVER_FAILED, message
@@ -309,12 +320,18 @@ class BipedSimulation:
         return p[1] + corners @ R[1, :]
 
     def ankle(self, side: int) -> tuple[float, float, float]:
-        """(q, qdot, torque) of one ankle, with eq. 1's sign: torque = -K (q - theta0) - b qdot."""
-        spring = self.handles.legs[side].ankle_spring
-        q = self.mbs.GetObjectOutput(spring, _OUT.Rotation)
-        qd = self.mbs.GetObjectOutput(spring, _OUT.AngularVelocityLocal)
-        _, K, theta0, b = self._inputs
-        return q, qd, -K * (q - theta0) - b * qd
+        """(q, qdot, torque) of one ankle: q the joint angle from the foot, the torque eq. 1's as
+        :mod:`.ankle` reads it, -k (q - offset) - d qdot, with the spring's k, offset and d in force."""
+        handle = self.handles.legs[side].ankle_spring
+        q = self.mbs.GetObjectOutput(handle, _OUT.Rotation)
+        qd = self.mbs.GetObjectOutput(handle, _OUT.AngularVelocityLocal)
+        spring = self._spring
+        return q, qd, -spring.stiffness * (q - spring.offset) - spring.damping * qd
+
+    @property
+    def ankle_spring(self) -> AnkleSpring:
+        """What each ankle's spring holds now (stiffness, damping, rest angle from the foot)."""
+        return self._spring
 
     def tail_state(self) -> tuple[float, float, float, float]:
         """(q, qdot, q_ref, servo torque on the tail) of the tail joint."""
@@ -329,6 +346,12 @@ class BipedSimulation:
         """Roll of the torso about x [rad]: positive when its top leans toward +z."""
         up = self.body_rotation("torso")[:, 1]
         return math.atan2(up[2], up[1])
+
+    def heading(self) -> float:
+        """Heading of the torso in the ground plane [rad]: the angle of its forward axis from +x,
+        positive when it turns toward +z (the robot's right)."""
+        forward = self.body_rotation("torso")[:, 0]
+        return math.atan2(forward[2], forward[0])
 
     @property
     def realtime_factor(self) -> float:

@@ -8,6 +8,7 @@ from pathlib import Path
 
 #: study name -> (module, entry point); each module has ``add_arguments(parser)``
 STUDIES: dict[str, tuple[str, str]] = {
+    "calibrate": ("tailwalker.studies.calibrate", "main"),
     "geometry": ("tailwalker.studies.geometry", "main"),
     "parameter-ranges": ("tailwalker.studies.parameter_ranges", "main"),
     "slope-range": ("tailwalker.studies.slopes", "main_slope_range"),

@@ -5,6 +5,7 @@ import exudyn as exu
 import numpy as np
 import pytest
 
+from tailwalker.model.ankle import ankle_spring
 from tailwalker.model.geometry import static_lean
 from tailwalker.model.parameters import ModelParameters
 from tailwalker.model.recording import Recorder
@@ -47,8 +48,10 @@ def test_static_lean_matches_the_analytic_equilibrium(K, theta0, slope_deg):
     2 K (q - theta0) = g M_lean sin(q - gamma). The model starts slightly off that angle and must
     settle onto it (to 2e-4 rad: the feet tilt by ~4e-5 rad on their corner springs)."""
     slope = math.radians(slope_deg)
-    expected = static_lean(ModelParameters().robot, K, theta0, slope)
     params = ModelParameters().replace(solver={"variant": "minimal", "step_size": 2e-3})
+    a = params.actuator
+    spring = ankle_spring(a.ankle_reference, a.ankle_split, K, theta0, 2.0, slope)
+    expected = static_lean(params.robot, spring.stiffness, spring.offset, slope)
     # start 0.02 rad away from the equilibrium: the model must find it by itself
     sim = BipedSimulation(params, GaitCommand(0.0, K, theta0 - 0.02 * (1 + 2 * K / 19), 2.0), slope=slope)
     sim.apply(GaitCommand(0.0, K, theta0, 2.0))

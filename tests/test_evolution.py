@@ -171,12 +171,12 @@ def test_fitness_over_several_scenarios_is_the_mean(tmp_path):
     settings = cfg.trial_settings()
     genes = np.random.default_rng(3).random(24)
     flat, fall = (with_overrides(load_config(None), duration=1.0).scenario(),
-                  get_scenario("constant:30").with_duration(1.0))
+                  get_scenario("constant:45").with_duration(1.0))
     one, other = ev.score(genes, flat, settings), ev.score(genes, fall, settings)
     assert (one.status, other.status) == ("ok", "fell")
     both = ev.score(genes, (flat, fall), settings)
     assert both.fitness == (one.fitness + other.fitness) / 2
-    assert both.status == "fell" and both.message.startswith("constant:30: ")
+    assert both.status == "fell" and both.message.startswith("constant:45: ")
     assert ev.score(genes, (flat,), settings) == one
 
 

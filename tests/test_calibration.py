@@ -1,0 +1,87 @@
+"""The calibration's cost, its search space and its resumable search (with a stand-in walk)."""
+import math
+
+import pytest
+
+from tailwalker.model.config import load_model
+from tailwalker.model.parameters import ModelParameters
+from tailwalker.studies import calibrate, calibration
+from tailwalker.studies.calibration import OPEN_QUANTITIES, SEARCHED, TARGETS, WALKS, candidate, cost, terms
+
+
+def at_targets() -> dict:
+    """Walk statistics that meet every target exactly."""
+    flat = {"status": "ok", "simulated_time_s": 20.0, "steady_speed_mps": 0.17, "step_length_m": 0.12,
+            "distance_m": 3.4, "lateral_drift_m": 0.01, "heading_change_rad": 0.01}
+    up8 = dict(flat, steady_speed_mps=0.08, step_length_m=0.08)
+    low = dict(up8, steady_speed_mps=0.05)
+    return {"flat": flat, "up8": up8, "up8-low": low}
+
+
+def test_the_paper_numbers_cost_nothing():
+    assert cost(at_targets()) == 0.0
+
+
+def test_each_miss_costs_in_units_of_its_tolerance():
+    s = at_targets()
+    s["flat"]["steady_speed_mps"] = 0.17 - 2 * TARGETS["flat_speed"].tolerance
+    assert terms(s)["flat_speed"] == pytest.approx(4.0)
+    s = at_targets()
+    s["up8-low"]["steady_speed_mps"] = 0.08  # as fast as theta0 0.10: Table 2's split does not hold
+    assert terms(s)["split"] == pytest.approx(((1.0 - 0.8) / TARGETS["split"].tolerance) ** 2)
+    s = at_targets()
+    s["flat"]["lateral_drift_m"] = 0.07 * 3.4  # 7 % of the distance
+    assert terms(s)["drift"] == pytest.approx(4.0)
+    s = at_targets()
+    s["flat"]["heading_change_rad"] = -math.radians(7)
+    assert terms(s)["heading"] == pytest.approx(4.0)
+
+
+def test_a_fall_costs_more_than_any_miss_and_more_the_earlier_it_comes():
+    early, late = at_targets(), at_targets()
+    early["up8"].update(status="fell", simulated_time_s=2.0)
+    late["up8"].update(status="fell", simulated_time_s=18.0)
+    assert cost(early) > cost(late) > 100.0
+    low_falls = at_targets()
+    low_falls["up8-low"].update(status="fell", simulated_time_s=3.0, steady_speed_mps=float("nan"))
+    assert cost(low_falls) == 0.0  # the split wants theta0 0.06 on 8 degrees to do worse
+
+
+def test_the_search_space_stays_inside_its_bounds():
+    low = candidate([-1.0] * len(SEARCHED))
+    high = candidate([2.0] * len(SEARCHED))
+    for q in SEARCHED:
+        assert low[q.group][q.name] == q.low and high[q.group][q.name] == q.high
+    for q in OPEN_QUANTITIES:  # the ones held in the search keep their default inside their bounds
+        assert q.low < q.high and q.why
+        assert q.searched or q.low <= getattr(getattr(ModelParameters(), q.group), q.name) <= q.high
+    assert high["actuator"]["ankle_reference"] == "gravity" and high["robot"]["torso_to_h_t"] is True
+
+
+def test_the_chosen_robot_is_a_config_every_command_reads(tmp_path):
+    values = {q.key: q.value(0.25) for q in SEARCHED}
+    calibrate.write_config(values, tmp_path / "chosen.toml", "a test")
+    params = load_model(tmp_path / "chosen.toml")
+    for q in SEARCHED:
+        assert getattr(getattr(params, q.group), q.name) == pytest.approx(values[q.key], rel=1e-15)
+    assert params.actuator.ankle_reference == "gravity" and params.robot.torso_to_h_t
+
+
+def test_the_search_replays_from_its_folder(tmp_path, monkeypatch):
+    """Same seed, same costs: a rerun on the folder asks for the same candidates and finds every walk
+    in results.jsonl, so a killed search resumes where it was (nothing is walked twice)."""
+    calls = []
+
+    def stand_in(overrides, walk_spec, tail_direction=1.0, staircase=()):
+        calls.append(1)
+        r = overrides["robot"]
+        speed = 0.1 + 0.5 * r["tail_tip_mass_fraction"] * r["foot_width"] + 0.01 * walk_spec["slope_deg"] / 8
+        return {"status": "ok", "simulated_time_s": walk_spec["duration"], "steady_speed_mps": speed,
+                "step_length_m": speed * 0.7, "distance_m": 3.0, "lateral_drift_m": 0.0, "heading_change_rad": 0.0}
+
+    monkeypatch.setattr(calibrate, "walk", stand_in)
+    first = calibrate.search(tmp_path, workers=1, budget=8, seed=3, popsize=4, say=lambda s: None)
+    assert len(first) == 8 and len(calls) == 8 * len(WALKS)
+    again = calibrate.search(tmp_path, workers=1, budget=8, seed=3, popsize=4, say=lambda s: None)
+    assert again == first and len(calls) == 8 * len(WALKS)
+    assert (tmp_path / "calibrate.csv").is_file() and (tmp_path / "calibrate.png").is_file()

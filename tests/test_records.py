@@ -1,0 +1,61 @@
+"""Runs recorded before a default changed keep their robot: records, digests and the committed runs."""
+import json
+from pathlib import Path
+
+import pytest
+
+from tailwalker.evolve.config import from_mapping
+from tailwalker.model.parameters import LEGACY, ModelParameters, from_record, recorded_dict, to_dict
+
+RESULTS = Path(__file__).resolve().parents[1] / "docs" / "figures" / "results"
+#: the committed best.json files that record their run's config (the oldest ones record none)
+RECORDED = [p for p in sorted(RESULTS.glob("**/best.json")) if "config" in json.loads(p.read_text())]
+
+
+def test_a_record_without_the_new_keys_gets_their_old_values():
+    old = recorded_dict(ModelParameters())
+    for group, keys in LEGACY.items():
+        for key in keys:
+            old[group].pop(key, None)
+    params = from_record(old)
+    for group, keys in LEGACY.items():
+        for key, value in keys.items():
+            assert getattr(getattr(params, group), key) == value
+
+
+def test_a_new_value_is_recorded_and_read_back():
+    params = ModelParameters().replace(actuator={"ankle_reference": "gravity"}, robot={"torso_to_h_t": True})
+    data = recorded_dict(params)
+    assert data["actuator"]["ankle_reference"] == "gravity" and data["robot"]["torso_to_h_t"] is True
+    assert from_record(json.loads(json.dumps(data))) == params
+    legacy = ModelParameters().replace(**LEGACY)
+    assert not any(k in recorded_dict(legacy)[g] for g, keys in LEGACY.items() for k in keys)
+    assert to_dict(from_record(recorded_dict(legacy))) == to_dict(legacy)
+
+
+@pytest.mark.parametrize("path", RECORDED, ids=lambda p: p.parent.name)
+def test_committed_runs_read_back_as_recorded(path):
+    """Every committed best.json reads back to the config it records, key for key, so its digest
+    and its robot are the ones it was evolved with (the keys added since take their old values)."""
+    recorded = json.loads(path.read_text())["config"]
+    cfg = from_mapping(recorded, recorded=True)
+    assert cfg.to_dict() == json.loads(json.dumps(recorded))
+    assert cfg.model.actuator.ankle_reference == "foot" and not cfg.model.robot.torso_to_h_t
+
+
+def test_several_committed_runs_record_a_config():
+    assert len(RECORDED) >= 7
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("run, fitness", [("three-profiles-deg-fast", 2.5195375744072375),
+                                          ("four-profiles-deg-fast", 2.388152524569476)])
+def test_committed_runs_replay_to_the_bit(run, fitness, tmp_path):
+    """Two committed controllers, evolved on the robot before its calibration, replay on flat-steep
+    with today's code exactly as docs/results.md reports (their best.json records that robot)."""
+    from tailwalker.studies.cli import main
+
+    root = RESULTS.parents[2]
+    assert main(["trial", "--genome", str(RESULTS / run / "best.json"), "--scenario",
+                 str(root / "studies" / "configs" / "flat-steep.toml"), "--out", str(tmp_path)]) == 0
+    assert json.loads((tmp_path / "summary.json").read_text())["fitness_m"] == fitness
