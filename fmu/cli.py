@@ -4,12 +4,16 @@ from __future__ import annotations
 import argparse
 import dataclasses
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from tailwalker.controller.genome import load_genome
 from tailwalker.controller.interface import ControllerSettings
 from tailwalker.controller.network import Integrator
 
 from .export import export_fmu
+
+if TYPE_CHECKING:
+    from tailwalker.evolve.config import EvolutionConfig
 
 
 def _positive_float(text: str) -> float:
@@ -44,24 +48,32 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     export.set_defaults(func=run_export)
 
 
+def genome_settings(genome: Path | None, integrator: str | None = None, internal_step: float | None = None
+                    ) -> tuple[tuple[float, ...] | None, ControllerSettings, "EvolutionConfig | None", str]:
+    """Genes, controller settings, run config and where the settings came from, for a genome file.
+
+    A genome file that records its run's config (an evolution's ``best.json``) gives the controller
+    settings the genome was evolved with (output ranges, integrator, internal step, slope unit,
+    time-constant map); ``integrator`` and ``internal_step`` override their part."""
+    genes = load_genome(genome) if genome else None
+    settings, run_cfg, source = ControllerSettings(), None, "the defaults"
+    if genome:
+        from tailwalker.evolve.config import config_of_genome_file
+
+        run_cfg = config_of_genome_file(genome)
+        if run_cfg is not None:
+            settings, source = run_cfg.trial_settings().controller_settings, "the genome file's run config"
+    overrides = {k: v for k, v in (("integrator", Integrator[integrator.upper()] if integrator else None),
+                                   ("internal_step", internal_step)) if v is not None}
+    return genes, dataclasses.replace(settings, **overrides), run_cfg, source
+
+
 def run_export(args: argparse.Namespace) -> int:
     """Export the FMU as the parsed arguments say; returns the exit status.
 
-    A genome file that records its run's config (an evolution's ``best.json``) also gives the
-    controller settings the genome was evolved with (output ranges, integrator, internal step, slope
-    unit, time-constant map) as the FMU's start values, so the FMU behaves in another tool as in the evolution; the
-    options override their part."""
-    genes = load_genome(args.genome) if args.genome else None
-    settings, source = ControllerSettings(), "the defaults"
-    if args.genome:
-        from tailwalker.evolve.config import config_of_genome_file
-
-        run_cfg = config_of_genome_file(args.genome)
-        if run_cfg is not None:
-            settings, source = run_cfg.trial_settings().controller_settings, "the genome file's run config"
-    overrides = {k: v for k, v in (("integrator", Integrator[args.integrator.upper()] if args.integrator else None),
-                                   ("internal_step", args.internal_step)) if v is not None}
-    settings = dataclasses.replace(settings, **overrides)
+    From a genome file that records its run's config, the FMU's start values are the settings the
+    genome was evolved with, so the FMU behaves in another tool as in the evolution."""
+    genes, settings, _, source = genome_settings(args.genome, args.integrator, args.internal_step)
     path = export_fmu(args.output, args.fmi_version, genes, settings)
     print(f"wrote {path} (FMI {args.fmi_version}.0 co-simulation; settings from {source})")
     return 0

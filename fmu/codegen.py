@@ -11,7 +11,7 @@ from typing import Sequence
 
 from tailwalker.controller.genome import GENE_COUNT, GENES
 
-from .variables import MODEL_IDENTIFIER, Variable, groups
+from .variables import MODEL_IDENTIFIER, TIME_TOLERANCE, Variable, groups
 
 
 def _c_double(value: float | None, missing: str) -> str:
@@ -38,6 +38,7 @@ def generate_header(variables: Sequence[Variable], token: str) -> str:
         f"#define TW_INSTANTIATION_TOKEN {_c_string(token)}",
         f"#define TW_NUM_VARIABLES {len(variables)}",
         f"#define TW_NUM_GENES {GENE_COUNT}",
+        f"#define TW_STEP_TOLERANCE {_c_double(TIME_TOLERANCE, '')} /* s */",
         "",
         "/* value references: first of each group and its size */",
     ]

@@ -1,10 +1,7 @@
 """Export the CTRNN controller as an FMI 2.0 or 3.0 co-simulation FMU (zip with sources and binary)."""
 from __future__ import annotations
 
-import os
-import shutil
 import tempfile
-import zipfile
 from pathlib import Path
 from typing import Sequence
 
@@ -12,7 +9,8 @@ from tailwalker.controller.interface import ControllerSettings
 
 from .build import compile_library, library_extension, platform_folder
 from .codegen import generate_header
-from .model_description import build_description, model_description_fmi2, model_description_fmi3
+from .model_description import build_description, generation_time, model_description_fmi2, model_description_fmi3
+from .packaging import check_output_path, write_zip
 from .sources import (C_DIR, COMMON_HEADERS, GENERATED_HEADER, check_fmi_version, instantiation_token,
                       source_files)
 from .variables import MODEL_IDENTIFIER, model_variables
@@ -21,8 +19,10 @@ GENERATION_TOOL = "tailwalker.fmu.export"
 
 
 def fmu_files(fmi_version: int, genes: Sequence[float] | None = None,
-              settings: ControllerSettings | None = None) -> dict[str, str]:
-    """Every text file of the FMU (path inside the zip -> content): XML and sources, not the binary."""
+              settings: ControllerSettings | None = None, generated: str | None = None) -> dict[str, str]:
+    """Every text file of the FMU (path inside the zip -> content): XML and sources, not the binary.
+
+    ``generated`` is the generationDateAndTime to write (none when the files only identify a build)."""
     version = check_fmi_version(fmi_version)
     variables = model_variables(genes, settings)
     token = instantiation_token(version, variables)
@@ -30,9 +30,9 @@ def fmu_files(fmi_version: int, genes: Sequence[float] | None = None,
     files = {f"sources/{name}": (C_DIR / name).read_text() for name in sources + COMMON_HEADERS}
     files[f"sources/{GENERATED_HEADER}"] = generate_header(variables, token)
     if version == 2:
-        files["modelDescription.xml"] = model_description_fmi2(variables, token, sources, GENERATION_TOOL)
+        files["modelDescription.xml"] = model_description_fmi2(variables, token, sources, GENERATION_TOOL, generated)
     else:
-        files["modelDescription.xml"] = model_description_fmi3(variables, token, GENERATION_TOOL)
+        files["modelDescription.xml"] = model_description_fmi3(variables, token, GENERATION_TOOL, generated)
         files["sources/buildDescription.xml"] = build_description(sources)
     return files
 
@@ -49,12 +49,8 @@ def export_fmu(path: str | Path, fmi_version: int = 2, genes: Sequence[float] | 
     ``genes`` (checked, GenomeError if invalid) become the start values of gene[1]..gene[24];
     ``settings`` give the start values of the integrator, time-constant map, internal step, output ranges and slope scale.
     """
-    path = Path(path)
-    if path.suffix.lower() != ".fmu":
-        raise ValueError(f"FMU path {str(path)!r} must end in .fmu")
-    if not path.parent.is_dir():
-        raise FileNotFoundError(f"folder {str(path.parent)!r} of the FMU path does not exist")
-    files = fmu_files(fmi_version, genes, settings)
+    path = check_output_path(path, ".fmu", "FMU")
+    files = fmu_files(fmi_version, genes, settings, generated=generation_time())
     with tempfile.TemporaryDirectory(prefix="tailwalker-fmu-") as tmp:
         root = Path(tmp)
         for name, text in files.items():
@@ -62,9 +58,5 @@ def export_fmu(path: str | Path, fmi_version: int = 2, genes: Sequence[float] | 
             (root / name).write_text(text)
         sources = source_files(fmi_version)
         compile_library(root / "sources", sources, root / binary_path(fmi_version))
-        partial = path.with_name(f"{path.name}.{os.getpid()}.part")
-        with zipfile.ZipFile(partial, "w", zipfile.ZIP_DEFLATED) as zf:
-            for file in sorted(p for p in root.rglob("*") if p.is_file()):
-                zf.write(file, file.relative_to(root).as_posix())
-        shutil.move(partial, path)  # atomic on one file system: readers never see half an FMU
-    return path
+        members = {file.relative_to(root).as_posix(): file.read_bytes() for file in root.rglob("*") if file.is_file()}
+    return write_zip(path, members)

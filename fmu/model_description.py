@@ -1,6 +1,7 @@
 """modelDescription.xml (FMI 2.0 and 3.0) and buildDescription.xml, generated from the variable table."""
 from __future__ import annotations
 
+import datetime
 import xml.etree.ElementTree as ET
 from typing import Sequence
 
@@ -19,11 +20,13 @@ def _number(value: float | int) -> str:
     return repr(value) if isinstance(value, float) else str(value)
 
 
-def _units(parent: ET.Element) -> None:
-    units = ET.SubElement(parent, "UnitDefinitions")
-    for name, exponents in UNITS.items():
-        unit = ET.SubElement(units, "Unit", name=name)
+def unit_definitions(units: dict[str, dict[str, int]] = UNITS) -> ET.Element:
+    """The UnitDefinitions element of ``units`` (name -> SI base-unit exponents)."""
+    element = ET.Element("UnitDefinitions")
+    for name, exponents in units.items():
+        unit = ET.SubElement(element, "Unit", name=name)
         ET.SubElement(unit, "BaseUnit", {k: str(v) for k, v in exponents.items()})
+    return element
 
 
 def _attributes(v: Variable) -> dict[str, str]:
@@ -46,7 +49,12 @@ def _variable_attributes(v: Variable) -> dict[str, str]:
     return attrs
 
 
-def _root(fmi_version: int, token: str, generation_tool: str) -> ET.Element:
+def generation_time() -> str:
+    """Now in UTC as the generationDateAndTime attribute wants it (xs:dateTime, to the second)."""
+    return datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%dT%H:%M:%SZ")
+
+
+def _root(fmi_version: int, token: str, generation_tool: str, generated: str | None) -> ET.Element:
     token_key = "guid" if fmi_version == 2 else "instantiationToken"
     return ET.Element("fmiModelDescription", {
         "fmiVersion": "2.0" if fmi_version == 2 else "3.0",
@@ -54,12 +62,14 @@ def _root(fmi_version: int, token: str, generation_tool: str) -> ET.Element:
         token_key: token,
         "description": DESCRIPTION,
         "generationTool": generation_tool,
+        **({"generationDateAndTime": generated} if generated else {}),
         "variableNamingConvention": "structured",
         **({"numberOfEventIndicators": "0"} if fmi_version == 2 else {}),
     })
 
 
-def _text(root: ET.Element) -> str:
+def xml_text(root: ET.Element) -> str:
+    """The document's text, indented, with its XML declaration."""
     ET.indent(root, space="  ")
     return '<?xml version="1.0" encoding="UTF-8"?>\n' + ET.tostring(root, encoding="unicode") + "\n"
 
@@ -69,20 +79,24 @@ def _outputs(variables: Sequence[Variable]) -> list[Variable]:
 
 
 def model_description_fmi2(variables: Sequence[Variable], token: str, sources: Sequence[str],
-                           generation_tool: str) -> str:
-    """FMI 2.0 co-simulation modelDescription.xml (sources listed for rebuilding)."""
-    root = _root(2, token, generation_tool)
+                           generation_tool: str, generated: str | None = None) -> str:
+    """FMI 2.0 co-simulation modelDescription.xml (sources listed for rebuilding).
+
+    The independent variable ``time`` is left out: FMI 2 makes it optional, and the FMI Library
+    (libcosim's importer) rejects an independent variable without a start value, which FMI 2 in turn
+    forbids it to have. The other variables keep their value references."""
+    root = _root(2, token, generation_tool, generated)
     cs = ET.SubElement(root, "CoSimulation", modelIdentifier=MODEL_IDENTIFIER,
                        canHandleVariableCommunicationStepSize="true",
                        canNotUseMemoryManagementFunctions="true")
     files = ET.SubElement(cs, "SourceFiles")
     for name in sources:
         ET.SubElement(files, "File", name=name)
-    _units(root)
+    root.append(unit_definitions())
     ET.SubElement(root, "DefaultExperiment", DEFAULT_EXPERIMENT)
     mv = ET.SubElement(root, "ModelVariables")
     index = {}
-    for i, v in enumerate(variables, start=1):
+    for i, v in enumerate((v for v in variables if v.causality != "independent"), start=1):
         index[v.vr] = i
         sv = ET.SubElement(mv, "ScalarVariable", _variable_attributes(v))
         ET.SubElement(sv, v.type, _attributes(v))
@@ -93,16 +107,17 @@ def model_description_fmi2(variables: Sequence[Variable], token: str, sources: S
         # No direct feed-through: outputs depend on the (undeclared) network state only.
         ET.SubElement(outputs, "Unknown", index=str(index[v.vr]), dependencies="")
         ET.SubElement(initial, "Unknown", index=str(index[v.vr]))
-    return _text(root)
+    return xml_text(root)
 
 
-def model_description_fmi3(variables: Sequence[Variable], token: str, generation_tool: str) -> str:
+def model_description_fmi3(variables: Sequence[Variable], token: str, generation_tool: str,
+                           generated: str | None = None) -> str:
     """FMI 3.0 co-simulation modelDescription.xml (sources are in sources/buildDescription.xml)."""
-    root = _root(3, token, generation_tool)
+    root = _root(3, token, generation_tool, generated)
     ET.SubElement(root, "CoSimulation", modelIdentifier=MODEL_IDENTIFIER,
                   canHandleVariableCommunicationStepSize="true", canGetAndSetFMUState="false",
                   canSerializeFMUState="false", hasEventMode="false")
-    _units(root)
+    root.append(unit_definitions())
     ET.SubElement(root, "DefaultExperiment", DEFAULT_EXPERIMENT)
     mv = ET.SubElement(root, "ModelVariables")
     for v in variables:
@@ -112,7 +127,7 @@ def model_description_fmi3(variables: Sequence[Variable], token: str, generation
         ET.SubElement(ms, "Output", valueReference=str(v.vr), dependencies="")
     for v in _outputs(variables):
         ET.SubElement(ms, "InitialUnknown", valueReference=str(v.vr))
-    return _text(root)
+    return xml_text(root)
 
 
 def build_description(sources: Sequence[str]) -> str:
@@ -122,4 +137,4 @@ def build_description(sources: Sequence[str]) -> str:
     files = ET.SubElement(config, "SourceFileSet", language="C99")
     for name in sources:
         ET.SubElement(files, "SourceFile", name=name)
-    return _text(root)
+    return xml_text(root)

@@ -43,10 +43,11 @@ def fmi_header_dir() -> Path:
 
 
 def instantiation_token(fmi_version: int, variables: Sequence[Variable]) -> str:
-    """A GUID that changes whenever the C sources or the variable layout change (not start values)."""
+    """A GUID that changes whenever the C sources, the variable layout or a start value changes: each
+    genome's (and each setting's) FMU has its own, so a tool never mistakes one for another."""
     h = hashlib.sha256(f"fmi{fmi_version}".encode())
     for name in source_files(fmi_version) + COMMON_HEADERS:
         h.update((C_DIR / name).read_bytes())
     for v in variables:
-        h.update(f"{v.name}|{v.vr}|{v.type}|{v.causality}|{v.variability}\n".encode())
+        h.update(f"{v.name}|{v.vr}|{v.type}|{v.causality}|{v.variability}|{v.start!r}\n".encode())
     return "{" + str(uuid.UUID(bytes=h.digest()[:16])) + "}"

@@ -17,6 +17,11 @@ from tailwalker.controller.outputs import OUTPUT_SPECS
 #: Model identifier: the binary's file name and the FMU's name.
 MODEL_IDENTIFIER = "tailwalker_ctrnn"
 
+#: Communication steps and points this close [s] to the master's first step, or to a multiple of it,
+#: count as that step or multiple (both FMUs): a master's floating-point time grid then gives the
+#: same steps as tailwalker's own master.
+TIME_TOLERANCE = 1e-9
+
 #: SI base-unit exponents of every unit the variables use (FMI UnitDefinitions).
 UNITS: dict[str, dict[str, int]] = {
     "1": {},

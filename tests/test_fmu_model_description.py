@@ -26,7 +26,8 @@ def test_fmpy_validation_finds_no_problem(fmu):
 def test_every_variable_has_description_and_unit(fmu):
     version, path = fmu
     md = read_model_description(str(path))
-    table = {v.name: v for v in model_variables()}
+    # FMI 2 leaves the independent variable out (the FMI Library rejects it without a start value)
+    table = {v.name: v for v in model_variables() if version == 3 or v.causality != "independent"}
     assert {v.name for v in md.modelVariables} == set(table)
     for v in md.modelVariables:
         assert v.description, v.name

@@ -37,6 +37,7 @@ static void load_start_values(TwInstance *inst) {
     for (int vr = 0; vr < TW_NUM_VARIABLES; vr++) inst->values[vr] = VARIABLES[vr].start;
     ctrnn_decode(&inst->values[TW_VR_GENE], (int)inst->values[TW_VR_TAU_MAP], &inst->net);
     inst->state = TW_STATE_INSTANTIATED;
+    inst->first_step = 0.0;
 }
 
 TwInstance *tw_instantiate(const char *instance_name, const char *token, TwLogFn log, void *log_env,
@@ -225,6 +226,15 @@ TwStatus tw_do_step(TwInstance *inst, double t, double dt, const char *function)
         tw_log(inst, TW_ERROR, "%s: step size %g needs more than %.0f internal steps of %g s", function, dt,
                TW_MAX_SUBSTEPS, v[TW_VR_H]);
         return TW_ERROR;
+    }
+    /* A master that forms each step as the difference of two points of its time grid (fmpy, libcosim)
+     * passes 0.01, then 0.009999999999999998, 0.010000000000000002, ...: a step within
+     * TW_STEP_TOLERANCE of the first one is taken as the first, so the network takes the same internal
+     * steps, to the bit, as under a master with one fixed step (tailwalker's own). */
+    if (inst->first_step == 0.0) {
+        inst->first_step = dt;
+    } else if (fabs(dt - inst->first_step) <= TW_STEP_TOLERANCE) {
+        dt = inst->first_step;
     }
     double y[CTRNN_HIDDEN] = {v[TW_VR_Y], v[TW_VR_Y + 1]};
     ctrnn_advance(&inst->net, y, v[TW_VR_SLOPE_SCALE] * v[TW_VR_SLOPE], dt, v[TW_VR_H], (int)v[TW_VR_INTEGRATOR]);

@@ -38,6 +38,7 @@ typedef struct {
     double values[TW_NUM_VARIABLES]; /* indexed by value reference; integers stored as doubles */
     CtrnnNet net;                    /* decoded from the gene values, kept up to date */
     TwState state;
+    double first_step;               /* the first communication step since (re)initialisation; 0 before */
     int logging_on;
     TwLogFn log;
     void *log_env;
@@ -77,7 +78,8 @@ TwStatus tw_set_integers(TwInstance *inst, const unsigned int vr[], size_t n, co
 TwStatus tw_no_variables_of_type(TwInstance *inst, const unsigned int vr[], size_t n, const char *type,
                                  const char *function);
 
-/* Advance from t to t + dt with the current slope held. */
+/* Advance from t to t + dt with the current slope held. A step within TW_STEP_TOLERANCE of the first
+ * one is taken as the first (see tw_do_step). */
 TwStatus tw_do_step(TwInstance *inst, double t, double dt, const char *function);
 
 /* Log and return TW_ERROR for a function this FMU does not implement. */
