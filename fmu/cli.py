@@ -28,11 +28,12 @@ def _positive_float(text: str) -> float:
 
 def register(subparsers: argparse._SubParsersAction) -> None:
     """Add the ``fmu`` command and its subcommands to the tailwalker command line."""
-    fmu = subparsers.add_parser("fmu", help="the CTRNN controller as an FMU",
-                                description="The CTRNN controller as an FMI co-simulation FMU.")
+    fmu = subparsers.add_parser("fmu", help="the controller and the biped as FMUs, the loop as an SSP package",
+                                description="The CTRNN controller (C) and the Exudyn biped (Python) as FMI "
+                                            "co-simulation FMUs, and the closed loop of both as an SSP package.")
     sub = fmu.add_subparsers(dest="fmu_command", metavar="SUBCOMMAND")
     sub.required = True
-    export = sub.add_parser("export", help="build and write the FMU",
+    export = sub.add_parser("export", help="build and write the controller FMU",
                             description="Compile the controller with the system C compiler and write an FMU "
                                         "(sources included, so other platforms can rebuild it).")
     export.add_argument("--fmi-version", type=int, choices=(2, 3), default=2, help="FMI version (default 2)")
@@ -46,6 +47,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                              "else 0.001 s)")
     export.add_argument("-o", "--output", type=Path, required=True, metavar="PATH.fmu", help="FMU to write")
     export.set_defaults(func=run_export)
+    from .plant_cli import register as register_plant
+
+    register_plant(sub)
 
 
 def genome_settings(genome: Path | None, integrator: str | None = None, internal_step: float | None = None

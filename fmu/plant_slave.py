@@ -17,16 +17,21 @@ scenario, an input that is not finite or a negative K) is logged and the call re
 from __future__ import annotations
 
 import math
+import sys
 from pathlib import Path
 
 from pythonfmu import Fmi2Causality, Fmi2Slave, Fmi2Variability, Integer, Real, String
 from pythonfmu.enums import Fmi2Status
 
-from tailwalker.fmu.plant_setup import (RESOURCE_NAME, PlantSetup, communication_time, finite,
-                                        parse_scenario)
-from tailwalker.fmu.plant_variables import (COMMAND_INPUTS, PLANT_IDENTIFIER, PLANT_VARIABLES,
-                                            SLOPE_FROM_INPUT, STATUS_CODES)
-from tailwalker.model.simulation import OK, SOLVER_FAILED, BipedSimulation, GaitCommand
+try:
+    from tailwalker.fmu.plant_setup import (RESOURCE_NAME, PlantSetup, communication_time, finite,
+                                            parse_scenario)
+    from tailwalker.fmu.plant_variables import (COMMAND_INPUTS, PLANT_IDENTIFIER, PLANT_VARIABLES,
+                                                SLOPE_FROM_INPUT, STATUS_CODES)
+    from tailwalker.model.simulation import OK, SOLVER_FAILED, BipedSimulation, GaitCommand
+except ImportError as exc:  # the host's Python lacks tailwalker or Exudyn: say so in the FMU's log
+    raise ImportError(f"the tailwalker plant FMU runs in the host's Python ({sys.executable}), which needs "
+                      f"tailwalker and Exudyn installed: {exc}") from None
 
 _TYPES = {"Real": Real, "Integer": Integer, "String": String}
 

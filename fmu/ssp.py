@@ -24,7 +24,7 @@ from .model_description import generation_time, xml_text
 from .packaging import check_output_path, write_zip
 from .plant_export import export_plant_fmu
 from .plant_setup import PlantSetup
-from .plant_variables import PLANT_VARIABLES
+from .plant_variables import COMMAND_INPUTS, PLANT_VARIABLES
 
 SSD_NAME = "SystemStructure.ssd"
 CONTROLLER, PLANT = "controller", "plant"
@@ -102,8 +102,11 @@ def system_structure(loop: Loop, controller_source: str, plant_source: str) -> s
                             [("slope", "input")] + [(o.name, "output") for o in OUTPUT_SPECS]
                             + [(f"gene[{i}]", "parameter") for i in range(1, len(loop.genes) + 1)])
     _genome_binding(controller, loop.genes)
-    types = {"Real": "Real", "Integer": "Integer", "String": "String"}
-    _component(elements, PLANT, plant_source, [(v.name, v.causality, types[v.type]) for v in PLANT_VARIABLES])
+    # the plant's connected inputs and all its outputs; slope_in and the parameters keep their start values
+    # (a master that sets every declared input at every step, as fmpy's simulate_ssp does, would set them)
+    _component(elements, PLANT, plant_source,
+               [(v.name, v.causality, v.type) for v in PLANT_VARIABLES
+                if v.causality == "output" or v.name in COMMAND_INPUTS])
     wires = ET.SubElement(system, _tag("ssd", "Connections"))
     for a, ac, b, bc in connections():
         ET.SubElement(wires, _tag("ssd", "Connection"), startElement=a, startConnector=ac, endElement=b, endConnector=bc)

@@ -1,0 +1,117 @@
+"""``tailwalker fmu export-plant`` (the biped as an FMU) and ``tailwalker fmu export-loop`` (the closed
+loop as an SSP package): what each is built from, resolved as ``fmu export`` and ``trial`` do."""
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+from typing import Any, Sequence
+
+from tailwalker.controller.interface import ControllerSettings
+from tailwalker.controller.reference import ReferenceController
+from tailwalker.evolve.scenarios import BUILT_IN, recorded_spec
+from tailwalker.model.cli import positive
+from tailwalker.model.config import load_model
+from tailwalker.model.parameters import VARIANTS, ModelParameters
+from tailwalker.model.simulation import GaitCommand
+
+from .plant_setup import FLAT_GROUND_COMMAND, PlantSetup, scenario_text
+from .plant_variables import SLOPE_FROM_INPUT, SLOPE_FROM_SCENARIO
+
+SLOPE_SOURCES = {"scenario": SLOPE_FROM_SCENARIO, "input": SLOPE_FROM_INPUT}
+
+
+def _common(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--config", type=Path, metavar="FILE",
+                        help="TOML model configuration (replaces the genome file's model)")
+    parser.add_argument("--variant", choices=VARIANTS, help="default: the genome file's, else redundant")
+    parser.add_argument("--scenario", help=f"{', '.join(BUILT_IN)}, or a .toml/.csv profile (default: the "
+                                           "genome file's first scoring scenario, else paper)")
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    """Add ``export-plant`` and ``export-loop`` to the ``fmu`` command."""
+    plant = sub.add_parser("export-plant", help="the Exudyn biped as an FMI 2.0 co-simulation FMU",
+                           description="Write the biped as an FMI 2.0 co-simulation FMU (pythonfmu): inputs f, "
+                                       "K, theta0, b and optionally the slope; outputs torso position, distance, "
+                                       "tail power, status. It runs in Python-based masters with tailwalker and "
+                                       "Exudyn installed.")
+    plant.add_argument("--genome", type=Path, metavar="FILE",
+                       help="a genome file: the inputs' start values are its controller's outputs at t = 0 (a "
+                            "run's best.json also brings its model and scenario); default: the paper's "
+                            "flat-ground gait f 0.6, K 9.5, theta0 0.06, b 0.5")
+    _common(plant)
+    plant.add_argument("--slope-source", choices=tuple(SLOPE_SOURCES), default="scenario",
+                       help="start value of slope_source: the scenario parameter (default) or the slope_in input")
+    plant.add_argument("-o", "--output", type=Path, required=True, metavar="PATH.fmu", help="FMU to write")
+    plant.set_defaults(func=run_export_plant)
+
+    loop = sub.add_parser("export-loop", help="controller and biped in closed loop as an SSP 1.0 package",
+                          description="Write the closed loop of `tailwalker trial` as an SSP 1.0 package: the "
+                                      "controller FMU (FMI 2.0), the plant FMU, their five connections, the "
+                                      "genome as parameter values and the trial's duration and communication "
+                                      "step.")
+    loop.add_argument("--genome", type=Path, required=True, metavar="FILE",
+                      help="the genome file (a run's best.json also brings its settings, as for trial)")
+    _common(loop)
+    loop.add_argument("--duration", type=positive, help="override the scenario's duration [s]")
+    loop.add_argument("-o", "--output", type=Path, required=True, metavar="PATH.ssp", help="SSP package to write")
+    loop.set_defaults(func=run_export_loop, controller=None, fmi_version=None, communication_step=None)
+
+
+def scenario_spec(scenario: str | None, run_cfg: Any) -> str | dict:
+    """The scenario as the plant's parameter records it: the option's (a profile file read now), else
+    the genome file's run's first scenario, else ``paper``."""
+    if scenario:
+        return recorded_spec(scenario)
+    return run_cfg.trial.scenario if run_cfg is not None else "paper"
+
+
+def start_command(genes: Sequence[float] | None, settings: ControllerSettings) -> GaitCommand:
+    """The inputs' start values: the controller's outputs at t = 0 for a genome, else the paper's
+    flat-ground gait."""
+    if genes is None:
+        return FLAT_GROUND_COMMAND
+    return GaitCommand(*ReferenceController(settings).reset(genes))
+
+
+def plant_setup(args: argparse.Namespace) -> tuple[PlantSetup, str]:
+    """The plant FMU's setup from ``export-plant``'s options, and where the settings came from."""
+    from .cli import genome_settings
+
+    genes, settings, run_cfg, source = genome_settings(args.genome)
+    model = load_model(args.config) if args.config else run_cfg.model if run_cfg is not None else ModelParameters()
+    if args.variant:
+        model = model.replace(solver={"variant": args.variant})
+    return PlantSetup(model=model, command=start_command(genes, settings),
+                      scenario=scenario_text(scenario_spec(args.scenario, run_cfg)),
+                      slope_source=SLOPE_SOURCES[args.slope_source]), source
+
+
+def run_export_plant(args: argparse.Namespace) -> int:
+    from .plant_export import export_plant_fmu
+
+    setup, source = plant_setup(args)
+    path = export_plant_fmu(args.output, setup)
+    print(f"wrote {path} (FMI 2.0 co-simulation, {setup.model.solver.variant} variant, scenario "
+          f"{setup.scenario[:40]}; settings from {source})")
+    return 0
+
+
+def run_export_loop(args: argparse.Namespace) -> int:
+    """The package runs what ``tailwalker trial`` runs for the same options: the same genome, model,
+    controller settings, scenario, duration and communication step (:func:`~tailwalker.evolve.cli.trial_inputs`)."""
+    from tailwalker.evolve.cli import trial_inputs
+    from tailwalker.evolve.config import config_of_genome_file
+
+    from .ssp import Loop, export_loop_ssp
+
+    genes, scenario, settings, source = trial_inputs(args)
+    spec = scenario_spec(args.scenario, config_of_genome_file(args.genome))
+    cs = settings.controller_settings
+    setup = PlantSetup(model=settings.model, command=start_command(genes, cs), scenario=scenario_text(spec))
+    loop = Loop(genes=genes, controller_settings=cs, plant=setup, duration=scenario.duration,
+                communication_step=settings.communication_step)
+    path = export_loop_ssp(args.output, loop)
+    print(f"wrote {path} (SSP 1.0: controller FMI 2.0 + plant, {scenario.name}, {scenario.duration:g} s at "
+          f"{settings.communication_step:g} s; settings from {source})")
+    return 0
