@@ -83,3 +83,18 @@ def test_fmpy_rebuilds_the_binary_from_the_sources(tmp_path, version):
         for _ in range(100):
             a, b = ctrl.step(0.05, 0.01), ref.step(0.05, 0.01)
         assert np.abs(np.subtract(a, b)).max() <= 1e-12
+
+
+def test_each_genome_and_setting_gets_its_own_guid_and_a_generation_time(tmp_path):
+    """The GUID (FMI 3: instantiation token) follows every start value, so no two controllers share one;
+    generationDateAndTime is written at export (not into the build cache's key)."""
+    from tailwalker.fmu.cache import cache_key
+
+    guids = set()
+    for name, genes, settings in (("a", [0.25] * 24, None), ("b", [0.26] + [0.25] * 23, None),
+                                  ("c", [0.25] * 24, ControllerSettings(slope_unit="deg"))):
+        md = read_model_description(str(export_fmu(tmp_path / f"{name}.fmu", 2, genes, settings)))
+        guids.add(md.guid)
+        assert md.generationDateAndTime and md.generationDateAndTime.endswith("Z")
+    assert len(guids) == 3
+    assert cache_key(2, [0.25] * 24) == cache_key(2, [0.25] * 24)

@@ -8,6 +8,7 @@ import zipfile
 
 import numpy as np
 import pytest
+from fmi_helpers import started_slave
 from fmpy import read_model_description, simulate_fmu
 from fmpy.validation import validate_fmu
 
@@ -105,18 +106,8 @@ def test_communication_points_snap_to_the_step_grid():
 def test_a_master_that_sums_its_steps_sees_the_slope_change_on_time(tmp_path):
     """30 steps of 0.01 s summed in floating point end at 0.29999999999999993 s: the slope of the
     table that changes at 0.3 s is still in force from the 31st step on."""
-    from fmpy import extract
-    from fmpy.fmi2 import FMU2Slave
-
     path = export_plant_fmu(tmp_path / "p.fmu", PlantSetup(model=MINIMAL, scenario=scenario_text(STEP_TABLE)))
-    md = read_model_description(str(path))
-    vr = {v.name: v.valueReference for v in md.modelVariables}
-    fmu = FMU2Slave(guid=md.guid, unzipDirectory=extract(str(path)), modelIdentifier=md.coSimulation.modelIdentifier,
-                    instanceName="p")
-    fmu.instantiate()
-    fmu.setupExperiment(startTime=0.0)
-    fmu.enterInitializationMode()
-    fmu.exitInitializationMode()
+    fmu, vr = started_slave(path)
     t, slopes = 0.0, []
     for _ in range(31):
         fmu.doStep(t, 0.01)
