@@ -20,14 +20,18 @@ import numpy as np
 NANOSECONDS = 1_000_000_000
 
 
-def _libcosimpy():
+def _libcosimpy(log_level: str):
+    """libcosimpy's classes, with libcosim's console log set to ``log_level`` (its default writes
+    every FMI Library parsing step to standard output)."""
     try:
         from libcosimpy.CosimExecution import CosimExecution
+        from libcosimpy.CosimLogging import CosimLogLevel, log_output_level
         from libcosimpy.CosimManipulator import CosimManipulator
         from libcosimpy.CosimObserver import CosimObserver
         from libcosimpy.CosimSlave import CosimLocalSlave
     except ImportError:
         raise ImportError("running in libcosim needs libcosimpy: pip install 'tailwalker[cosim]'") from None
+    log_output_level(CosimLogLevel[log_level.upper()])
     return CosimExecution, CosimManipulator, CosimObserver, CosimLocalSlave
 
 
@@ -104,10 +108,12 @@ def _run(execution, observer, names: Sequence[str], step: float, duration: float
     return observed.result(step)
 
 
-def run_ssp(path: str | Path, step: float, duration: float, names: Sequence[str]) -> CosimRun:
+def run_ssp(path: str | Path, step: float, duration: float, names: Sequence[str],
+            log_level: str = "warning") -> CosimRun:
     """Run an SSP package ``duration`` seconds at its own step (``step``: the one it declares, for
-    the sample times) and sample ``names`` (``element.variable``) after each step."""
-    CosimExecution, _, CosimObserver, _ = _libcosimpy()
+    the sample times) and sample ``names`` (``element.variable``) after each step; ``log_level``:
+    libcosim's console log (trace, debug, info, warning, error, fatal)."""
+    CosimExecution, _, CosimObserver, _ = _libcosimpy(log_level)
     path = Path(path)
     if not path.is_file():
         raise FileNotFoundError(f"SSP package {str(path)!r} does not exist")
@@ -122,10 +128,11 @@ def run_ssp(path: str | Path, step: float, duration: float, names: Sequence[str]
 
 
 def run_fmu(path: str | Path, step: float, duration: float, names: Sequence[str],
-            inputs: Callable[[float], Mapping[str, float]] | None = None, instance: str = "fmu") -> CosimRun:
+            inputs: Callable[[float], Mapping[str, float]] | None = None, instance: str = "fmu",
+            log_level: str = "warning") -> CosimRun:
     """Run one FMU alone in libcosim at a fixed ``step``; ``inputs(t)`` gives Real inputs (by name) to
     override before the step from t; ``names`` are the FMU's variables to sample after each step."""
-    CosimExecution, CosimManipulator, CosimObserver, CosimLocalSlave = _libcosimpy()
+    CosimExecution, CosimManipulator, CosimObserver, CosimLocalSlave = _libcosimpy(log_level)
     require_fmi2(path)
     execution = CosimExecution.from_step_size(int(round(step * NANOSECONDS)))
     slave = CosimLocalSlave(str(path), instance)

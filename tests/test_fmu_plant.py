@@ -182,3 +182,12 @@ def test_bad_setup_is_refused_at_export(tmp_path):
         PlantSetup(slope_source=3)
     with pytest.raises(ValueError, match="must end in .fmu"):
         export_plant_fmu(tmp_path / "p.zip")
+
+
+def test_docs_list_every_plant_variable():
+    from pathlib import Path
+
+    text = (Path(__file__).resolve().parents[1] / "docs" / "fmu.md").read_text()
+    section = text[text.index("### The plant FMU"):text.index("### The loop as SSP 1.0")]
+    for v in PLANT_VARIABLES:
+        assert f"`{v.name}`" in section, v.name

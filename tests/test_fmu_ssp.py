@@ -81,14 +81,14 @@ def test_fmpy_simulate_ssp_runs_it_with_its_own_scheme(package):
     as the fixed-step loop (docs/fmu.md gives the difference)."""
     from fmpy.ssp.simulation import simulate_ssp
 
-    result = simulate_ssp(str(package), stop_time=0.3, step_size=0.01)
-    assert len(result) == 30 and set(result["plant.status"]) == {0}
+    result = simulate_ssp(str(package), stop_time=DURATION, step_size=0.01)
+    assert len(result) == 100 and set(result["plant.status"]) == {0}
     cfg = config_of_genome_file(READER)
     settings = cfg.trial_settings()
     genes = json.loads(READER.read_text())["genes"]
     own = cosimulate(FmuController(settings=settings.controller_settings), genes, settings.model,
-                     get_scenario("paper").slope, 0.3, dt=0.01)
-    assert np.abs(result["plant.torso_x"] - own.series["torso_x"][1:]).max() > 1e-6
+                     get_scenario("paper").slope, DURATION, dt=0.01)
+    assert np.abs(result["plant.torso_x"] - own.series["torso_x"][1:]).max() > 1e-3  # measured: 7.7 mm
 
 
 @pytest.mark.parametrize("args, message", [

@@ -45,7 +45,9 @@ def test_start_values_come_from_genes_and_settings():
 
 def test_docs_variable_table_matches():
     rows = {}
-    for line in DOCS.read_text().splitlines():
+    text = DOCS.read_text()
+    section = text[text.index("## Variables"):text.index("## Timing")]  # the plant FMU has a table of its own
+    for line in section.splitlines():
         m = re.match(r"\| `([^`]+)` \| (\d+) \| (\w+) \| (\w+) \| ([^|]+) \|", line)
         if m:
             rows[m.group(1)] = (int(m.group(2)), m.group(3), m.group(4), m.group(5).strip())
