@@ -84,3 +84,44 @@ def test_export_of_a_log_tau_run_keeps_its_map(tmp_path):
         theta0[tau_map] = [ref.outputs.theta0] + [ref.step(0.0, 0.01).theta0 for _ in range(300)]
     assert np.abs(result["theta0"] - theta0["log"]).max() <= 1e-12
     assert np.abs(result["theta0"] - theta0["linear"]).max() > 1e-4
+
+
+def test_export_plant_of_a_run_genome_starts_at_its_controller_outputs(tmp_path, capsys):
+    """From the slope reader's file: its run's model (minimal variant) and scenario, and the inputs'
+    start values its controller's outputs at t = 0 with its run's settings (theta0 range, degrees)."""
+    import zipfile
+    from pathlib import Path
+
+    from tailwalker.controller import ReferenceController
+    from tailwalker.evolve.config import config_of_genome_file
+
+    genome = Path(__file__).resolve().parents[1] / "studies" / "configs" / "slope-reader.json"
+    out = tmp_path / "biped.fmu"
+    assert main(["fmu", "export-plant", "--genome", str(genome), "-o", str(out)]) == 0
+    assert "minimal variant" in capsys.readouterr().out
+    starts = {v.name: v.start for v in read_model_description(str(out)).modelVariables}
+    settings = config_of_genome_file(genome).trial_settings().controller_settings
+    expected = ReferenceController(settings).reset(json.loads(genome.read_text())["genes"])
+    assert [float(starts[n]) for n in ("f", "K", "theta0", "b")] == list(expected)
+    with zipfile.ZipFile(out) as zf:
+        assert json.loads(zf.read("resources/plant.json"))["model"]["solver"]["variant"] == "minimal"
+    profile = tmp_path / "ramp.csv"
+    profile.write_text("time_s,slope_deg\n0,0\n2,3\n")
+    assert main(["fmu", "export-plant", "--scenario", str(profile), "--variant", "minimal", "--slope-source", "input",
+                 "-o", str(out)]) == 0
+    starts = {v.name: v.start for v in read_model_description(str(out)).modelVariables}
+    assert json.loads(starts["scenario"])["slopes_deg"] == [0.0, 3.0] and int(starts["slope_source"]) == 1
+    assert float(starts["K"]) == 9.5  # no genome: the paper's flat-ground gait
+
+
+@pytest.mark.parametrize("args, message", [
+    (["--genome", "{tmp}/missing.json"], "does not exist"),
+    (["--scenario", "nowhere"], "unknown scenario 'nowhere'"),
+    (["--config", "{tmp}/missing.toml"], "does not exist"),
+    (["-o", "{tmp}/x.zip"], "must end in .fmu"),
+])
+def test_export_plant_user_errors_exit_2_with_one_line(tmp_path, capsys, args, message):
+    argv = ["fmu", "export-plant", "-o", str(tmp_path / "p.fmu")] + [a.format(tmp=tmp_path) for a in args]
+    assert main(argv) == 2
+    err = capsys.readouterr().err
+    assert message in err and err.count("\n") == 1

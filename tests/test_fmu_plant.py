@@ -191,3 +191,24 @@ def test_docs_list_every_plant_variable():
     section = text[text.index("### The plant FMU"):text.index("### The loop as SSP 1.0")]
     for v in PLANT_VARIABLES:
         assert f"`{v.name}`" in section, v.name
+
+
+def test_a_solver_failure_sets_status_2_and_keeps_the_last_solved_outputs(tmp_path, monkeypatch):
+    """The slave itself (as pythonfmu runs it) with Exudyn's solve made to fail from 0.2 s on."""
+    from tailwalker.fmu.plant_setup import RESOURCE_NAME
+    from tailwalker.fmu.plant_slave import TailwalkerPlant
+    from tailwalker.model.simulation import BipedSimulation
+
+    (tmp_path / RESOURCE_NAME).write_text(PlantSetup(model=MINIMAL).to_json())
+    slave = TailwalkerPlant(instance_name="p", resources=str(tmp_path))
+    slave.setup_experiment(0.0)
+    slave.enter_initialization_mode()
+    slave.exit_initialization_mode()
+    solve = BipedSimulation._solve
+    monkeypatch.setattr(BipedSimulation, "_solve", lambda sim: None if sim.time >= 0.2 - 1e-12 else solve(sim))
+    rows = []
+    for k in range(30):
+        assert slave.do_step(k * 0.01, 0.01) is True
+        rows.append((slave.status, slave.plant_time, slave.torso_x, slave.distance))
+    assert [r[0] for r in rows[:20]] == [0] * 20 and {r[0] for r in rows[20:]} == {2}
+    assert {r[1:] for r in rows[19:]} == {rows[19][1:]} and rows[19][1] == pytest.approx(0.2)
