@@ -1,4 +1,5 @@
-"""``tailwalker fmu export``: write the CTRNN controller as an FMU for use in other tools."""
+"""``tailwalker fmu export`` (the CTRNN controller as an FMU for other tools), and the registration of
+``fmu export-plant`` and ``fmu export-loop`` (:mod:`.plant_cli`)."""
 from __future__ import annotations
 
 import argparse

@@ -7,7 +7,6 @@ exported FMU runs the robot it was exported with whatever the installed defaults
 from __future__ import annotations
 
 import json
-import math
 from dataclasses import dataclass, field
 from typing import Any, Mapping
 
@@ -93,10 +92,3 @@ class PlantSetup:
         return cls(model=from_dict(data["model"]), command=GaitCommand(c["f"], c["K"], c["theta0"], c["b"]),
                    scenario=data["scenario"], slope_source=int(data["slope_source"]))
 
-
-def finite(value: float, name: str) -> float:
-    """``value`` as a float if finite, else ValueError naming the variable."""
-    v = float(value)
-    if not math.isfinite(v):
-        raise ValueError(f"{name} = {value!r}: expected a finite number")
-    return v

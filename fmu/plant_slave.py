@@ -24,8 +24,8 @@ from pythonfmu import Fmi2Causality, Fmi2Slave, Fmi2Variability, Integer, Real, 
 from pythonfmu.enums import Fmi2Status
 
 try:
-    from tailwalker.fmu.plant_setup import (RESOURCE_NAME, PlantSetup, communication_time, finite,
-                                            parse_scenario)
+    from tailwalker.controller.interface import check_finite
+    from tailwalker.fmu.plant_setup import RESOURCE_NAME, PlantSetup, communication_time, parse_scenario
     from tailwalker.fmu.plant_variables import (COMMAND_INPUTS, PLANT_IDENTIFIER, PLANT_VARIABLES,
                                                 SLOPE_FROM_INPUT, STATUS_CODES)
     from tailwalker.model.simulation import OK, SOLVER_FAILED, BipedSimulation, GaitCommand
@@ -66,7 +66,7 @@ class TailwalkerPlant(Fmi2Slave):
     def _slope_at(self, t: float) -> float:
         """The ground slope [rad] at master time ``t``: the scenario's or the slope_in input's."""
         if self.slope_source == SLOPE_FROM_INPUT:
-            return finite(self.slope_in, "slope_in")
+            return check_finite("slope_in", self.slope_in)
         if self._profile is None or self._profile[0] != self.scenario:
             self._profile = (self.scenario, parse_scenario(self.scenario).slope)
         return self._profile[1](t)
@@ -119,7 +119,7 @@ class TailwalkerPlant(Fmi2Slave):
             sim.set_slope(self._slope_at(end))  # the slope output is the one in force from t + dt on
         return True
 
-    # ---- helpers --------------------------------------------------------------------------------
+    # ---- the command and the outputs ----------------------------------------------------------
     def _command_values(self) -> tuple[float, float, float, float]:
         return tuple(float(getattr(self, name)) for name in COMMAND_INPUTS)  # type: ignore[return-value]
 
