@@ -16,12 +16,18 @@ from tailwalker.model.recording import finite_or_none, save_series
 
 from .config import config_of_genome_file
 from .figures import ankle_figure, hidden_figure, outputs_figure
+from .progress import ConsoleProgress
+from .runlog import logged
 from .scenarios import BUILT_IN, Scenario, get_scenario
 from .trial import TrialSettings, run_trial
 
 
 def register(sub: argparse._SubParsersAction) -> None:
-    p = sub.add_parser("trial", help="one genome on one scenario (closed loop, FMU controller)", description=__doc__)
+    p = sub.add_parser("trial", help="one genome on one scenario (closed loop, FMU controller)",
+                       description="tailwalker trial: one genome on one scenario, closed loop through the FMU "
+                                   "controller (paper Fig. 9). Writes summary.json (fitness, how it ended, gait "
+                                   "statistics), series.csv and the figures outputs.png (Fig. 12), hidden.png "
+                                   "(Fig. 11) and ankles.png (Fig. 13).")
     p.add_argument("--genome", type=Path, required=True,
                    help='JSON file {"genes": [24 numbers in [0, 1]]}; a run\'s best.json also brings the '
                         "settings it was scored with (scenario, model, output ranges, controller), which the "
@@ -34,26 +40,42 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--communication-step", type=positive, help="co-simulation step [s] (default: the genome file's, else 0.01)")
     p.add_argument("--variant", choices=VARIANTS, help="default: the genome file's, else redundant")
     p.add_argument("--config", type=Path, help="TOML model configuration (replaces the genome file's model)")
-    p.add_argument("--format", choices=("csv", "npz"), default="csv")
-    p.add_argument("--out", "-o", type=Path, required=True)
+    p.add_argument("--format", choices=("csv", "npz"), default="csv", help="time-series file format")
+    p.add_argument("--out", "-o", type=Path, required=True, help="output folder")
     p.set_defaults(func=main)
 
     e = sub.add_parser("evolve", help="the paper's genetic algorithm (resumable, parallel)",
                        description="Evolve the CTRNN's 24 genes with the paper's GA. With no config the paper's "
-                                   "settings: population 20, 5 elites, 70 generations, 25 s on 0-8 degrees.")
-    e.add_argument("--config", type=Path, help="TOML with [evolution], [trial], [ranges], [model.*] tables")
+                                   "settings: population 20, 5 elites, 70 generations (numbered 0-69; 0 is the "
+                                   "random initial population), 25 s on 0-8 degrees. Progress goes to standard "
+                                   "error: a header, the trials within each generation (a bar on a terminal, "
+                                   "a line per quarter in a log) and a line per generation. A checkpoint is "
+                                   "written from the start and after every generation: after Ctrl-C or a kill, "
+                                   "--resume RUN continues with the same result as a run never stopped.")
+    e.add_argument("--config", type=Path, help="TOML with [evolution], [trial], [ranges], [model.*] tables "
+                                               "(default: the paper's settings)")
     e.add_argument("--out", "-o", type=Path, help="run folder to create")
     e.add_argument("--resume", type=Path, metavar="RUN", help="continue the run in this folder")
     e.add_argument("--force", action="store_true", help="resume despite a changed config, or overwrite a run")
-    e.add_argument("--generations", type=int)
-    e.add_argument("--population", type=int)
-    e.add_argument("--seed", type=int)
+    e.add_argument("--generations", type=int, help="number of generations (default: the config's, else 70)")
+    e.add_argument("--population", type=int, help="genomes per generation (default: the config's, else 20)")
+    e.add_argument("--seed", type=int, help="random seed (default: the config's, else 1)")
     e.add_argument("--duration", type=positive, help="trial duration [s] (quick runs)")
     e.add_argument("--workers", type=int, default=None, help="local worker processes (default: all cores)")
     e.add_argument("--dask", metavar="ADDRESS", help="run trials on this Dask scheduler")
     e.add_argument("--dask-local", type=int, metavar="N", help="run trials on a local Dask cluster of N workers")
     e.add_argument("--no-fmu-export", action="store_true", help="do not export best.fmu at the end")
-    e.set_defaults(func=evolve_main)
+    e.set_defaults(func=evolve_main, resume_hint=resume_hint)
+
+
+def resume_hint(args: argparse.Namespace) -> str:
+    """How to go on after Ctrl-C: the resume command, once the run's checkpoint exists."""
+    from .checkpoint import CHECKPOINT
+
+    run = args.resume or args.out
+    if run is not None and (run / CHECKPOINT).is_file():
+        return f"continue with: tailwalker evolve --resume {run}"
+    return f"nothing was saved yet; start again with: {getattr(args, 'command_line', 'the same command')}"
 
 
 def evolve_main(args: argparse.Namespace) -> int:
@@ -74,11 +96,13 @@ def evolve_main(args: argparse.Namespace) -> int:
     workers = args.workers if args.workers is not None else (os.cpu_count() or 1)
     if workers < 1:
         raise ValueError(f"--workers {workers}: expected at least 1")
+    run = args.resume or args.out
+    console = ConsoleProgress()
     evaluator = make_evaluator(workers, args.dask, args.dask_local)
     try:
-        result = evolve(cfg, args.resume or args.out, evaluator, resume=args.resume is not None, force=args.force,
-                        progress=lambda line: print(line, file=sys.stderr, flush=True),
-                        export_best=not args.no_fmu_export)
+        with logged(run, getattr(args, "command_line", "tailwalker evolve")):
+            result = evolve(cfg, run, evaluator, resume=args.resume is not None, force=args.force,
+                            progress=console.line, trials=console.trials, export_best=not args.no_fmu_export)
     finally:
         evaluator.close()
     print(f"best fitness {result.best_fitness:.3f} m; wrote {result.run}")

@@ -7,7 +7,8 @@ scenarios, settings) that never raises; a trial that fails for any reason scores
 one FMU instance) and, should a worker die, starts a new pool and runs the lost trials again.
 :class:`DaskEvaluator` does the same on a Dask cluster (``dask.distributed``, the ``dask`` extra),
 with Dask's retries for lost workers. Results come back in input order, so the GA's outcome does not
-depend on which worker ran what.
+depend on which worker ran what; ``done(n)``, if given, is told each time another genome is scored
+(``n`` so far), for progress reports.
 """
 from __future__ import annotations
 
@@ -15,7 +16,7 @@ import concurrent.futures as cf
 import multiprocessing
 import traceback
 from dataclasses import dataclass
-from typing import Protocol, Sequence
+from typing import Callable, Protocol, Sequence
 
 from .scenarios import Scenario
 from .trial import TrialSettings, run_trial
@@ -51,9 +52,20 @@ def _score_one(genes: Sequence[float], scenario: Scenario, settings: TrialSettin
         return Score(0.0, "error", last)
 
 
+#: told the number of genomes scored so far, after each one
+Done = Callable[[int], None]
+
+
+def _ignore(n: int) -> None:
+    pass
+
+
 class Evaluator(Protocol):
+    #: how the trials run, for the evolution's header, e.g. "2 worker processes"
+    description: str
+
     def evaluate(self, genomes: Sequence[Sequence[float]], scenario: Scenario | Sequence[Scenario],
-                 settings: TrialSettings) -> list[Score]: ...
+                 settings: TrialSettings, done: Done | None = None) -> list[Score]: ...
 
     def close(self) -> None: ...
 
@@ -61,8 +73,15 @@ class Evaluator(Protocol):
 class SerialEvaluator:
     """In this process, one trial after another (1 worker)."""
 
-    def evaluate(self, genomes, scenario, settings) -> list[Score]:
-        return [score(g, scenario, settings) for g in genomes]
+    description = "1 process (serial)"
+
+    def evaluate(self, genomes, scenario, settings, done: Done | None = None) -> list[Score]:
+        done = done or _ignore
+        scores = []
+        for g in genomes:
+            scores.append(score(g, scenario, settings))
+            done(len(scores))
+        return scores
 
     def close(self) -> None:
         pass
@@ -79,12 +98,17 @@ class PoolEvaluator:
         self.max_restarts = max_restarts
         self._pool: cf.ProcessPoolExecutor | None = None
 
+    @property
+    def description(self) -> str:
+        return f"{self.workers} worker processes"
+
     def _executor(self) -> cf.ProcessPoolExecutor:
         if self._pool is None:
             self._pool = cf.ProcessPoolExecutor(self.workers, mp_context=multiprocessing.get_context("spawn"))
         return self._pool
 
-    def evaluate(self, genomes, scenario, settings) -> list[Score]:
+    def evaluate(self, genomes, scenario, settings, done: Done | None = None) -> list[Score]:
+        done = done or _ignore
         results: dict[int, Score] = {}
         for attempt in range(self.max_restarts + 1):
             pending = [i for i in range(len(genomes)) if i not in results]
@@ -95,6 +119,7 @@ class PoolEvaluator:
             try:
                 for fut in cf.as_completed(futures):
                     results[futures[fut]] = fut.result()
+                    done(len(results))
             except cf.process.BrokenProcessPool:
                 # a worker died (killed, out of memory): new pool, rerun what was lost
                 self._pool.shutdown(wait=False, cancel_futures=True)
@@ -120,15 +145,21 @@ class DaskEvaluator:
         self._cluster = None
         if address:
             self.client = Client(address)
+            self.description = f"the Dask scheduler at {address}"
         else:
+            self.description = f"a local Dask cluster of {local or 1} workers"
             self._cluster = LocalCluster(n_workers=local or 1, threads_per_worker=1, processes=True,
                                          dashboard_address=None)
             self.client = Client(self._cluster)
         self.retries = retries
 
-    def evaluate(self, genomes, scenario, settings) -> list[Score]:
+    def evaluate(self, genomes, scenario, settings, done: Done | None = None) -> list[Score]:
+        from dask.distributed import as_completed
+
         futures = self.client.map(score, [list(g) for g in genomes], scenario=scenario, settings=settings,
                                   pure=False, retries=self.retries)
+        for n, _ in enumerate(as_completed(futures), 1):
+            (done or _ignore)(n)
         return list(self.client.gather(futures))
 
     def close(self) -> None:

@@ -8,8 +8,11 @@ that ``tailwalker trial --genome RUN/best.json`` replays it as it was scored) an
 (the controller exported for the best genome).
 
 Generation 0 is the random initial population; ``generations`` counts every evaluated population,
-so the paper's 70 generations are 0..69. Elites are not re-evaluated: a trial is a pure function of
-its genome, so their fitness is already known.
+so the paper's 70 generations are 0..69, and the log, ``generations.csv``, ``fitness.png``, the
+checkpoint and the report all number them so. Generation 0 is checkpointed as soon as it is drawn
+(``generation`` -1 in the checkpoint: drawn, not yet evaluated), so a run interrupted at any point
+after it started can be resumed. Elites are not re-evaluated: a trial is a pure function of its
+genome, so their fitness is already known.
 """
 from __future__ import annotations
 
@@ -27,6 +30,8 @@ from tailwalker.controller.genome import GENES, decode
 from . import checkpoint as ckpt
 from .config import EvolutionConfig, from_mapping
 from .evaluate import Evaluator, Score
+from tailwalker.studies import paper_numbers
+
 from .figures import fitness_figure
 from .ga import initial_population, next_generation, ranking
 
@@ -47,7 +52,23 @@ def _stats(generation: int, population: np.ndarray, fitness: np.ndarray, status:
             "best_genes": [float(x) for x in population[b]]}
 
 
-def _write_tables(run: Path, history: list[dict]) -> None:
+def fitness_label(cfg: EvolutionConfig) -> str:
+    """The fitness axis' label, from the run's own trials, e.g. ``eq. 15 distance in 10 s [m]``."""
+    scenarios = cfg.scenarios()
+    durations = sorted({s.duration for s in scenarios})
+    length = " or ".join(f"{d:g}" for d in durations) + " s"
+    if len(scenarios) == 1:
+        return f"fitness: eq. 15 distance in {length} [m]"
+    return f"fitness: mean eq. 15 distance over {len(scenarios)} profiles, {length} each [m]"
+
+
+def paper_plateau(cfg: EvolutionConfig) -> float | None:
+    """The paper's plateau (Fig. 10) for a run on the paper's trial, else None: other trials give
+    other distances, and the paper's line would mislead."""
+    return paper_numbers.PLATEAU.value if paper_numbers.is_paper_trial(cfg.to_dict()["trial"]) else None
+
+
+def _write_tables(run: Path, history: list[dict], cfg: EvolutionConfig) -> None:
     with open(run / "generations.csv", "w", newline="") as fh:
         w = csv.writer(fh)
         w.writerow(["generation", "best_m", "mean_m", "worst_m", "ok_trials", "evaluated_trials"]
@@ -56,7 +77,8 @@ def _write_tables(run: Path, history: list[dict]) -> None:
             w.writerow([h["generation"], f"{h['best']:.6f}", f"{h['mean']:.6f}", f"{h['worst']:.6f}", h["ok"],
                         h["trials"]] + [f"{x:.9f}" for x in h["best_genes"]])
     fitness_figure([h["generation"] for h in history], [h["best"] for h in history],
-                   [h["mean"] for h in history], run / "fitness.png")
+                   [h["mean"] for h in history], run / "fitness.png", fitness_label(cfg), paper_plateau(cfg),
+                   total=cfg.ga.generations)
 
 
 def _log_failures(run: Path, generation: int, genomes: np.ndarray, scores: list[Score]) -> None:
@@ -68,9 +90,32 @@ def _log_failures(run: Path, generation: int, genomes: np.ndarray, scores: list[
                                      "fitness": s.fitness, "genes": [float(x) for x in g]}) + "\n")
 
 
+def _checkpoint(run: Path, generation: int, population: np.ndarray, fitness: np.ndarray, status: list[str],
+                rng: np.random.Generator, cfg: EvolutionConfig, history: list[dict], version: dict) -> None:
+    ckpt.save(run, ckpt.Checkpoint(generation=generation, population=population.tolist(), fitness=fitness.tolist(),
+                                   status=status, rng_state=rng.bit_generator.state, config=cfg.to_dict(),
+                                   config_digest=cfg.digest(), history=history, code_version=version))
+
+
+def header(cfg: EvolutionConfig, run: Path, evaluator: Evaluator, generation: int) -> str:
+    """What the run does: generations, population, the trials each genome gets, how many trials
+    are left, where they run."""
+    scenarios, ga = cfg.scenarios(), cfg.ga
+    per_genome = ", ".join(f"{s.name} ({s.duration:g} s)" for s in scenarios)
+    new = ga.population - ga.elites
+    left = sum(ga.population if g == 0 else new for g in range(generation + 1, ga.generations)) * len(scenarios)
+    where = getattr(evaluator, "description", type(evaluator).__name__)
+    start = "from generation 0" if generation < 0 else f"continuing with generation {generation + 1}"
+    return (f"evolve {run}: generations 0-{ga.generations - 1} of {ga.population} genomes ({ga.elites} elites kept, "
+            f"not scored again), each genome scored on {per_genome}; {start}: {left} trials to run on {where}")
+
+
 def evolve(cfg: EvolutionConfig, run: Path, evaluator: Evaluator, resume: bool = False, force: bool = False,
-           progress: Callable[[str], None] = print, export_best: bool = True) -> EvolutionResult:
-    """Run (or continue) an evolution in folder ``run``."""
+           progress: Callable[[str], None] = print, export_best: bool = True,
+           trials: Callable[[int, int, int], None] | None = None) -> EvolutionResult:
+    """Run (or continue) an evolution in folder ``run``. ``progress`` gets whole lines (the header,
+    one per generation); ``trials(generation, done, total)``, if given, the trials done within a
+    generation (0 when it starts)."""
     run = Path(run)
     scenarios, settings = cfg.scenarios(), cfg.trial_settings()  # each genome is scored on all of them
     if resume:
@@ -98,7 +143,8 @@ def evolve(cfg: EvolutionConfig, run: Path, evaluator: Evaluator, resume: bool =
             # if nothing is left to run (e.g. fewer generations: stop a run early and keep its result);
             # or an older run's profile file, from now on recorded as its table
             ckpt.save(run, dataclasses.replace(cp, config=cfg.to_dict(), config_digest=cfg.digest()))
-        progress(f"resuming {run} after generation {generation}")
+        progress(f"resuming {run}: generation 0 was drawn but not evaluated, it starts again" if generation < 0 else
+                 f"resuming {run}: generations 0-{generation} are done")
     else:
         run.mkdir(parents=True, exist_ok=True)
         if (run / ckpt.CHECKPOINT).exists() and not force:
@@ -107,9 +153,13 @@ def evolve(cfg: EvolutionConfig, run: Path, evaluator: Evaluator, resume: bool =
         rng = np.random.default_rng(cfg.ga.seed)
         population = initial_population(cfg.ga, rng, cfg.trial.tau_map)
         generation, history = -1, []
+        fitness, status = np.zeros(len(population)), [""] * len(population)
     (run / "config.json").write_text(json.dumps(cfg.to_dict(), indent=1) + "\n")
     version = ckpt.code_version()
+    if generation < 0:  # generation 0, drawn and not yet evaluated: resumable from the first trial on
+        _checkpoint(run, generation, population, fitness, status, rng, cfg, history, version)
     total = cfg.ga.generations
+    progress(header(cfg, run, evaluator, generation))
     session_genomes, t_start = 0, time.perf_counter()
 
     while generation + 1 < total:
@@ -122,22 +172,24 @@ def evolve(cfg: EvolutionConfig, run: Path, evaluator: Evaluator, resume: bool =
             fitness = np.array([fitness[o] if o >= 0 else 0.0 for o in origin])
             status = [status[o] if o >= 0 else "" for o in origin]
         new = np.flatnonzero(origin < 0)
-        scores = evaluator.evaluate([population[i] for i in new], scenarios, settings)
+        per_genome, this_generation = len(scenarios), generation
+        if trials is not None:
+            trials(this_generation, 0, len(new) * per_genome)
+        scores = evaluator.evaluate([population[i] for i in new], scenarios, settings,
+                                    done=None if trials is None else
+                                    lambda n: trials(this_generation, n * per_genome, len(new) * per_genome))
         for i, s in zip(new, scores):
             fitness[i], status[i] = s.fitness, s.status
         _log_failures(run, generation, population[new], scores)
         session_genomes += len(new)
         history.append(_stats(generation, population, fitness, status, len(new)))
-        ckpt.save(run, ckpt.Checkpoint(generation=generation, population=population.tolist(),
-                                       fitness=fitness.tolist(), status=status, rng_state=rng.bit_generator.state,
-                                       config=cfg.to_dict(), config_digest=cfg.digest(), history=history,
-                                       code_version=version))
-        _write_tables(run, history)
+        _checkpoint(run, generation, population, fitness, status, rng, cfg, history, version)
+        _write_tables(run, history, cfg)
         elapsed = time.perf_counter() - t_start
         rate = session_genomes / elapsed * 60 if elapsed > 0 else float("nan")  # genomes per minute
         left = (total - generation - 1) * (cfg.ga.population - cfg.ga.elites) / rate if rate > 0 else float("nan")
         h = history[-1]
-        progress(f"generation {generation + 1}/{total}: best {h['best']:.3f} m, mean {h['mean']:.3f} m, "
+        progress(f"generation {generation} (of 0-{total - 1}): best {h['best']:.3f} m, mean {h['mean']:.3f} m, "
                  f"{h['ok']}/{len(population)} ok, {rate * len(scenarios):.1f} trials/min "
                  f"({len(scenarios)} per genome), about {left:.1f} min left")
 

@@ -70,15 +70,24 @@ def ankle_figure(series: dict[str, np.ndarray], path: Path, title: str = "") -> 
 
 
 def fitness_figure(generations: Sequence[int], best: Sequence[float], mean: Sequence[float], path: Path,
-                   reference: float | None = 3.0, title: str = "") -> None:
-    """Paper Fig. 10: best and mean fitness per generation (dashed: the paper's plateau)."""
-    fig, ax = plt.subplots(figsize=(7, 4))
+                   ylabel: str, reference: float | None = None, title: str = "", total: int | None = None) -> None:
+    """Paper Fig. 10: best and mean fitness per generation (0: the random initial population).
+
+    ``ylabel`` names the run's own fitness (its trials' length); ``reference``, the paper's plateau,
+    is drawn dashed only when given (for a run on the paper's trial); ``total`` generations set the
+    axis, so an unfinished run shows how far it got."""
+    fig, ax = plt.subplots(figsize=(7, 4), layout="constrained")
     ax.plot(generations, best, "o-", ms=3, label="best")
     ax.plot(generations, mean, "s-", ms=3, label="mean")
     if reference is not None:
-        ax.axhline(reference, color="k", ls="--", lw=0.8, label=f"paper plateau ({reference} m)")
-    ax.set_xlabel("generation")
-    ax.set_ylabel("fitness: distance in 25 s [m]")
+        ax.axhline(reference, color="k", ls="--", lw=0.8, label=f"paper's plateau ({reference:g} m, Fig. 10)")
+    last = (total - 1) if total else max(generations, default=0)
+    ax.set_xlim(-0.5, last + 0.5)
+    ax.xaxis.get_major_locator().set_params(integer=True)
+    ax.set_xlabel("generation (0: the random initial population)")
+    ax.set_ylabel(ylabel)
     ax.grid(alpha=0.3)
-    ax.legend()
-    _finish(fig, path, title or "fitness (paper Fig. 10)")
+    ax.legend(loc="lower right")
+    ax.set_title(title or "best and mean fitness per generation (paper Fig. 10)")
+    fig.savefig(path, dpi=110)
+    plt.close(fig)

@@ -106,15 +106,24 @@ def profile_table(path: Path) -> dict[str, Any]:
             rows = list(csv.DictReader(fh))
         if not rows or "time_s" not in rows[0] or "slope_deg" not in rows[0]:
             raise ValueError(f"scenario file {path}: expected a header time_s,slope_deg[,duration_s] and rows")
-        try:
-            times = [float(r["time_s"]) for r in rows]
-            slopes = [float(r["slope_deg"]) for r in rows]
-            duration = float(rows[0].get("duration_s") or (times[-1] + 5.0))
-        except (TypeError, ValueError) as exc:
-            raise ValueError(f"scenario file {path}: {exc}") from None
+        times = [_cell(path, n, r, "time_s") for n, r in enumerate(rows, 1)]
+        slopes = [_cell(path, n, r, "slope_deg") for n, r in enumerate(rows, 1)]
+        duration = _cell(path, 1, rows[0], "duration_s") if rows[0].get("duration_s") else times[-1] + 5.0
         interpolation = "constant"
     return normalized_table({"name": path.stem, "duration": duration, "times": times, "slopes_deg": slopes,
                              "interpolation": interpolation}, f"scenario file {path}")
+
+
+def _cell(path: Path, row: int, values: Mapping[str, Any], column: str) -> float:
+    """One number of a profile CSV; a missing or non-numeric cell is named by its data row (1 is
+    the first row under the header) and column."""
+    text = values.get(column)
+    try:
+        return float(text)
+    except (TypeError, ValueError):
+        shown = "missing" if text in (None, "") else repr(text)
+        raise ValueError(f"scenario file {path}: row {row} (line {row + 1}), {column} {shown}: "
+                         "expected a number") from None
 
 
 def normalized_table(table: Mapping[str, Any], where: str) -> dict[str, Any]:

@@ -42,13 +42,15 @@ def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("simulate", help="one run of the biped with constant or scheduled gait parameters",
                        description=__doc__)
     p.add_argument("--config", type=Path, help="TOML file with [robot], [contact], [actuator], [solver], [fall] tables")
-    p.add_argument("--f", type=float_list, default=[0.6], help="tail frequency [Hz]; a list gives one value per slope period")
+    p.add_argument("--f", type=float_list, default=[0.6], help="tail frequency [Hz]; a list gives one value per "
+                                                             "slope of --slopes (as many values as slopes)")
     p.add_argument("--K", type=float_list, default=[9.5], help="ankle stiffness [N m/rad]; list as for --f")
     p.add_argument("--b", type=float_list, default=[0.5], help="ankle damping [N m s/rad]; list as for --f")
     p.add_argument("--theta0", type=float_list, default=[0.06], help="ankle rest angle [rad]; list as for --f")
-    p.add_argument("--slopes", type=float_list, default=[0.0], help="slope [deg] per period, e.g. 0,2,4,6,8")
+    p.add_argument("--slopes", type=float_list, default=[0.0], help="slopes [deg], one per period of --slope-period, e.g. 0,2,4,6,8")
     p.add_argument("--slope-period", type=positive, default=5.0, help="seconds per slope value [s]")
-    p.add_argument("--slope-interpolation", choices=("constant", "linear"), default="constant")
+    p.add_argument("--slope-interpolation", choices=("constant", "linear"), default="constant",
+                   help="between the slope values: steps, or a ramp over each period")
     p.add_argument("--duration", type=positive, default=25.0, help="simulated time [s]")
     p.add_argument("--variant", choices=VARIANTS, help="joint formulation (default: the config's, else redundant)")
     p.add_argument("--step", type=positive, help="largest solver step [s]")
@@ -58,9 +60,21 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.set_defaults(func=main)
 
 
+#: the schedulable options: gait command field -> command-line option
+SCHEDULED = {"frequency": "f", "stiffness": "K", "theta0": "theta0", "damping": "b"}
+
+
 def schedule(args: argparse.Namespace):
-    """The gait command as a function of time: list values change every slope period."""
-    lists = {"frequency": args.f, "stiffness": args.K, "theta0": args.theta0, "damping": args.b}
+    """The gait command as a function of time: list values change every slope period. A list must
+    have one value, or one per slope of ``--slopes``: any other length is refused, since the values
+    past the last slope, or the slopes past the last value, would apply silently."""
+    lists = {field: getattr(args, option) for field, option in SCHEDULED.items()}
+    for field, values in lists.items():
+        if len(values) not in (1, len(args.slopes)):
+            option = SCHEDULED[field]
+            raise ValueError(f"--{option} {','.join(f'{v:g}' for v in values)}: {len(values)} values for "
+                             f"{len(args.slopes)} slopes (--slopes {','.join(f'{v:g}' for v in args.slopes)}); "
+                             "expected one value, or one per slope")
     period = args.slope_period
 
     def at(t: float) -> GaitCommand:

@@ -16,34 +16,51 @@ from .geometry import SIDES, SIDE_NAMES, Pose, pose  # noqa: E402
 from .parameters import RobotParameters  # noqa: E402
 
 
+def slope_limits(slopes_deg: np.ndarray, margin: float = 1.0) -> tuple[float, float]:
+    """Limits of a slope axis [deg]: the profile's range plus ``margin`` on each side, so a constant
+    slope is a line inside the plot, not an axis autoscaled around one value."""
+    lo, hi = (float(np.min(slopes_deg)), float(np.max(slopes_deg))) if np.size(slopes_deg) else (0.0, 0.0)
+    return lo - margin, hi + margin
+
+
+def _legend(ax, *twins) -> None:
+    """One legend for an axis and its twins, outside the plot on the right, so it hides no curve."""
+    lines = [ln for a in (ax, *twins) for ln in a.get_lines() if not ln.get_label().startswith("_")]
+    ax.legend(lines, [ln.get_label() for ln in lines], loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=7,
+              borderaxespad=0.0)
+
+
 def gait_figure(series: dict[str, np.ndarray], path: Path, title: str = "") -> None:
-    """Ankle angles, foot heights and torso position over time (and the slope)."""
+    """Ankle angles, foot heights, torso position, tail and roll over time, and the slope."""
     t = series["t"]
-    fig, axes = plt.subplots(4, 1, figsize=(9, 9), sharex=True)
+    fig, axes = plt.subplots(4, 1, figsize=(10, 9), sharex=True, layout="constrained")
     for side in SIDES:
         name = SIDE_NAMES[side]
         axes[0].plot(t, series[f"ankle_{name}_q"], label=f"ankle q, {name}")
         axes[1].plot(t, 1000 * series[f"foot_{name}_height"], label=f"{name} foot")
-    axes[0].plot(t, series["theta0"], "k--", lw=0.8, label="theta0")
+    axes[0].plot(t, series["theta0"], "k--", lw=0.8, label="theta0 (rest angle)")
     axes[0].set_ylabel("ankle angle [rad]")
     axes[1].set_ylabel("lowest sole corner [mm]")
-    axes[2].plot(t, series["torso_x"], label="torso x")
+    axes[2].plot(t, series["torso_x"], label="torso x (forward)")
     axes[2].set_ylabel("torso x [m]")
-    ax = axes[2].twinx()
-    ax.plot(t, series["torso_z"], color="tab:gray", lw=0.8, label="torso z")
-    ax.set_ylabel("torso z [m]")
+    height = axes[2].twinx()
+    height.plot(t, series["torso_z"], color="tab:gray", lw=0.8, label="torso z (lateral, right axis)")
+    height.set_ylabel("torso z [m]")
     axes[3].plot(t, series["tail_q"], label="tail q")
     axes[3].plot(t, series["tail_q_ref"], "--", lw=0.8, label="tail q_ref")
     axes[3].plot(t, series["roll"], label="torso roll")
-    axes[3].plot(t, np.degrees(series["slope"]) / 10, "k:", label="slope [10 deg]")
-    axes[3].set_ylabel("[rad]")
+    axes[3].set_ylabel("angle [rad]")
     axes[3].set_xlabel("time [s]")
-    for a in axes:
+    ground = axes[3].twinx()
+    slope = np.degrees(series["slope"])
+    ground.plot(t, slope, "k:", label="slope (right axis)")
+    ground.set_ylim(*slope_limits(slope))
+    ground.set_ylabel("slope [deg]")
+    for a, twins in zip(axes, ((), (), (height,), (ground,))):
         a.grid(alpha=0.3)
-        a.legend(loc="upper right", fontsize=7)
+        _legend(a, *twins)
     if title:
         fig.suptitle(title)
-    fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)
 

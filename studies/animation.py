@@ -97,9 +97,9 @@ def animate(series: dict[str, np.ndarray], robot: RobotParameters, path: Path, f
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
     controller_source.add_arguments(p)
-    p.add_argument("--scenario", default="paper")
+    p.add_argument("--scenario", default="paper", help="scenario to walk (a name or a .toml/.csv profile)")
     p.add_argument("--duration", type=float, default=10.0, help="seconds to animate")
-    p.add_argument("--fps", type=int, default=20)
+    p.add_argument("--fps", type=int, default=20, help="frames per second of the GIF")
 
 
 def main(args: argparse.Namespace) -> int:

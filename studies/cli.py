@@ -11,7 +11,10 @@ from __future__ import annotations
 
 import argparse
 import importlib
+import re
+import shlex
 import sys
+import textwrap
 from typing import Sequence
 
 #: Modules that contribute subcommands, in the order ``--help`` lists them.
@@ -24,11 +27,70 @@ SUBCOMMAND_MODULES: tuple[str, ...] = (
 )
 
 
+def plain(text: str | None) -> str | None:
+    """A docstring as help text: reStructuredText roles and double backticks removed
+    (``:func:`~.x.name``` -> ``name``, ````RUN/best.json```` -> ``RUN/best.json``)."""
+    if not text:
+        return text
+    text = re.sub(r":\w+:`~?\.?([^`]+)`", lambda m: m.group(1).rsplit(".", 1)[-1], text)
+    lines = text.replace("``", "").splitlines()
+    return "\n".join(textwrap.fill(line, WIDTH, subsequent_indent=" " * (len(line) - len(line.lstrip(" -"))))
+                     if len(line) > WIDTH else line for line in lines)
+
+
+WIDTH = 100  #: descriptions' longest line
+
+
+class HelpFormatter(argparse.RawDescriptionHelpFormatter):
+    """Descriptions keep their line breaks (lists stay lists); every option with a default shows it,
+    unless its help already says what the default is."""
+
+    def _get_help_string(self, action: argparse.Action) -> str:
+        text = action.help or ""
+        default = action.default
+        if (default in (None, False, [], argparse.SUPPRESS) or not action.option_strings or action.const is not None
+                or "default" in text):
+            return text
+        shown = ",".join(f"{v:g}" for v in default) if isinstance(default, list) else "%(default)s"
+        return f"{text} (default: {shown})"
+
+
+#: argparse errors about the command line's shape rather than a value: they show the usage
+USAGE_ERRORS = ("unrecognized arguments", "the following arguments are required", "one of the arguments",
+                "invalid choice", "not allowed with argument")
+
+
 class _Parser(argparse.ArgumentParser):
-    """argparse that reports errors on one line with exit status 2."""
+    """argparse that reports errors on one line with exit status 2 (after the usage of the command
+    concerned, when the error is about which options were given), shows defaults in ``--help`` and
+    no markup in descriptions."""
+
+    def __init__(self, *args, **kwargs) -> None:
+        kwargs.setdefault("formatter_class", HelpFormatter)
+        if "description" in kwargs:
+            kwargs["description"] = plain(kwargs["description"])
+        super().__init__(*args, **kwargs)
 
     def error(self, message: str) -> None:  # noqa: D401 - argparse API
+        if message.startswith(USAGE_ERRORS):
+            self.print_usage(sys.stderr)
         self.exit(2, f"{self.prog}: error: {message}\n")
+
+
+def _mark_commands(parser: argparse.ArgumentParser) -> None:
+    """Let every (sub)command's namespace carry its own parser, so that an unknown option is
+    reported by the command it was given to, with that command's usage."""
+    subs = [a for a in parser._actions if isinstance(a, argparse._SubParsersAction)]
+    if not subs:
+        parser.set_defaults(command_parser=parser)
+    for action in subs:
+        for sub in action.choices.values():
+            _mark_commands(sub)
+
+
+def rerun_hint(args: argparse.Namespace) -> str:
+    """For commands that continue where they stopped when run again (``reproduce``, ``study``)."""
+    return f"to continue, run the same command again ({args.command_line}): finished work is not redone"
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -38,20 +100,26 @@ def build_parser() -> argparse.ArgumentParser:
     sub.required = True
     for name in SUBCOMMAND_MODULES:
         importlib.import_module(name).register(sub)
+    _mark_commands(parser)
     return parser
 
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of the console script; returns the process exit status."""
+    argv = list(sys.argv[1:] if argv is None else argv)
     parser = build_parser()
-    args = parser.parse_args(argv)
+    args, unknown = parser.parse_known_args(argv)
+    if unknown:
+        getattr(args, "command_parser", parser).error(f"unrecognized arguments: {' '.join(unknown)}")
+    args.command_line = "tailwalker " + shlex.join(argv)
     try:
         return int(args.func(args) or 0)
     except (ValueError, FileNotFoundError) as exc:
         print(f"tailwalker {args.command}: error: {exc}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:
-        print("tailwalker: interrupted", file=sys.stderr)
+        hint = getattr(args, "resume_hint", None)
+        print(f"tailwalker {args.command}: interrupted" + (f"; {hint(args)}" if hint else ""), file=sys.stderr)
         return 130
 
 

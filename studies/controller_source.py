@@ -45,6 +45,9 @@ def best_of_run(run: Path) -> tuple[float, ...]:
     if not cp.is_file():
         raise FileNotFoundError(f"{run} holds neither best.json nor checkpoint.json: is it an evolution run?")
     data = json.loads(cp.read_text())
+    if data.get("generation", 0) < 0:
+        raise ValueError(f"{run}: generation 0 is not evaluated yet, so the run has no best genome "
+                         f"(continue it with: tailwalker evolve --resume {run})")
     i = max(range(len(data["fitness"])), key=lambda k: data["fitness"][k])
     return check_genome(data["population"][i])
 

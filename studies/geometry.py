@@ -101,7 +101,7 @@ def _figure(rows: list[dict[str, Any]], path: Path) -> None:
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--quick", action="store_true", help="a 2-point grid (seconds, for tests)")
-    p.add_argument("--flat-duration", type=float, default=15.0)
+    p.add_argument("--flat-duration", type=float, default=15.0, help="duration of the flat-ground walk [s]")
 
 
 def main(args: argparse.Namespace) -> int:

@@ -13,6 +13,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+from tailwalker.model.figures import slope_limits  # noqa: E402
 from tailwalker.model.gait import steps  # noqa: E402
 
 
@@ -130,15 +131,22 @@ def slope_trial_figure(series: dict[str, np.ndarray], path: Path, title: str) ->
     set (its answer to the slope, if it has one)."""
     t = series["t"]
     fig, (a1, a2, a3) = plt.subplots(3, 1, figsize=(8, 7.5), sharex=True)
-    a1.plot(t, series["torso_x"], label="torso x")
+    a1.plot(t, series["torso_x"] - series["torso_x"][0], label="forward progress (torso x)")
+    a1.plot(t, series["torso_z"] - series["torso_z"][0], color="tab:orange", lw=0.9, label="lateral drift (torso z)")
+    a1.axhline(0, color="k", lw=0.5)
     ax = a1.twinx()
-    ax.plot(t, np.degrees(series["slope"]), "k:", label="slope")
+    slope = np.degrees(series["slope"])
+    ax.plot(t, slope, "k:", label="slope (right axis)")
+    ax.set_ylim(*slope_limits(slope))
     ax.set_ylabel("slope [deg]")
-    a1.set_ylabel("distance [m]")
+    a1.set_ylabel("from the start [m]")
+    lines = a1.get_lines()[:2] + ax.get_lines()
+    a1.legend(lines, [ln.get_label() for ln in lines], fontsize=8, loc="upper left")
     a2.plot(t, smoothed(t, series["torso_vx"], stride_period(series)))
-    a2.set_ylabel("velocity, stride average [m/s]")
+    a2.axhline(0, color="k", lw=0.5)
+    a2.set_ylabel("forward velocity,\nstride average [m/s]")
     a3.plot(t, series["theta0"], color="tab:green")
-    a3.set_ylabel("ankle rest angle theta0 [rad]")
+    a3.set_ylabel("ankle rest angle\ntheta0 [rad]")
     a3.set_xlabel("time [s]")
     for a in (a1, a2, a3):
         a.grid(alpha=0.3)

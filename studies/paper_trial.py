@@ -26,6 +26,7 @@ from . import controller_source
 from .paper_figures import (limit_cycle_figure, power_figure, segments, segments_figure,
                             velocity_steps_figure)
 from .tables import write_rows
+from .walking import Progress, trial_title
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
@@ -47,7 +48,11 @@ def analyse(series: dict, out: Path, title: str, base: dict[str, Any]) -> dict[s
     found = steps(series)
     first = [s.length for s in found[:3]]
     last = [s.length for s in found[-3:]]
+    moved = Progress.of(series)
     summary = {**base,
+               "end_time_s": float(series["t"][-1]),
+               "end_slope_deg": math.degrees(float(series["slope"][-1])),
+               "forward_m": moved.forward, "lateral_m": moved.lateral,
                "speed_first_segment_mps": rows[0]["mean_velocity_mps"],
                "speed_last_segment_mps": rows[-1]["mean_velocity_mps"],
                "last_segment_slope_deg": rows[-1]["slope_deg"],
@@ -73,7 +78,7 @@ def study(source: controller_source.ControllerSource, out: Path, scenario_name: 
                 "controller": source.origin, "genes": list(source.genes),
                 "realtime_factor": r.summary["realtime_factor"], "steady_speed_mps": r.summary["steady_speed_mps"],
                 "step_length_m": r.summary["step_length_m"]}
-    return analyse(series, out, f"{scenario.name}: {base['status']}, {base['fitness_m']:.2f} m", base)
+    return analyse(series, out, trial_title(scenario.name, base["status"], series, base["fitness_m"]), base)
 
 
 def main(args: argparse.Namespace) -> int:

@@ -27,10 +27,9 @@ from tailwalker.model.simulation import GaitCommand  # noqa: E402
 from tailwalker.model.slope import SlopeProfile  # noqa: E402
 
 from . import walking  # noqa: E402
+from .paper_numbers import TABLE_2  # noqa: E402
 from .jobs import Job, run_jobs  # noqa: E402
 
-#: Table 2 of the paper: f, K, b, and theta0 for 0-6 and 6-8 degrees
-TABLE_2 = {"f": (0.5, 0.7), "K": (9.0, 10.0), "b": (0.4, 0.6), "theta0_0_6": (0.05, 0.07), "theta0_6_8": (0.07, 0.12)}
 
 
 def constant_run(f: float, K: float, b: float, theta0: float, slope_deg: float, duration: float,
@@ -49,7 +48,7 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--theta0", default="0.05,0.07,0.09,0.12", help="ankle rest angles [rad]")
     p.add_argument("--slopes", default="0,2,4,6,8", help="slopes [deg]")
     p.add_argument("--duration", type=float, default=15.0, help="run duration [s]")
-    p.add_argument("--variant", default="minimal", choices=("minimal", "redundant"))
+    p.add_argument("--variant", default="minimal", choices=("minimal", "redundant"), help="joint formulation")
 
 
 def _floats(name: str, text: str) -> list[float]:

@@ -1,17 +1,17 @@
-"""``tailwalker reproduce --out RUN``: the evolution, every study and the report, in one command;
-and ``tailwalker report RUN``.
+"""``tailwalker reproduce --out RUN``: the evolution, every study and the report, in one command.
 
 Presets: ``paper`` (the default: the paper's GA, 25 s trials, slopes -6 to 14 degrees in 1-degree
-steps), ``quick`` (the same pipeline, small: population 10, 5 generations of 10 s trials, 5 slopes;
-a few minutes on 2 cores, the README's main job) and ``smoke`` (about a minute: the tests run it). Rerunning on an existing folder
-continues: a finished evolution is not repeated, studies skip their finished trials.
+steps; about an hour for the evolution on 2 cores, a few minutes for the studies), ``quick`` (the
+same pipeline, small: population 10, 5 generations of 10 s trials, 5 slopes; about 5 minutes on 2
+cores) and ``smoke`` (about a minute: the tests run it). The report of a quick or smoke run says at
+its top that its trials are shortened and the paper's claims are not expected to hold. Rerunning on
+an existing folder continues: a finished evolution is not repeated, studies skip their finished trials.
 """
 from __future__ import annotations
 
 import argparse
 import dataclasses
 import os
-import sys
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -19,10 +19,14 @@ from tailwalker.evolve.checkpoint import CHECKPOINT
 from tailwalker.evolve.config import load_config, with_overrides
 from tailwalker.evolve.evaluate import make_evaluator
 from tailwalker.evolve.evolution import config_of_run, evolve
+from tailwalker.evolve.progress import ConsoleProgress
+from tailwalker.evolve.runlog import logged
 
 from . import animation, paper_trial, parameter_ranges, scenarios, slopes
 from .controller_source import ControllerSource, best_of_run
+from .cli import rerun_hint
 from .report import STUDIES, write_report
+from .report import __doc__ as report_doc
 
 
 @dataclass(frozen=True)
@@ -56,17 +60,18 @@ PRESETS: dict[str, Preset] = {
 def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--out", "-o", type=Path, required=True, help="run folder (rerun to continue)")
     g = p.add_mutually_exclusive_group()
-    g.add_argument("--quick", action="store_const", const="quick", dest="preset", help="the small preset (~10 min)")
-    g.add_argument("--preset", choices=tuple(PRESETS))
+    g.add_argument("--quick", action="store_const", const="quick", dest="preset",
+                   help="the quick preset (about 5 min on 2 cores)")
+    g.add_argument("--preset", choices=tuple(PRESETS), help="paper (about an hour on 2 cores), quick or smoke")
     p.set_defaults(preset="paper")
-    p.add_argument("--config", type=Path, help="evolution config (TOML); default: the paper's")
-    p.add_argument("--seed", type=int)
+    p.add_argument("--config", type=Path, help="evolution config (TOML) (default: the paper's)")
+    p.add_argument("--seed", type=int, help="random seed (default: the config's, else 1)")
     p.add_argument("--generations", type=int, help="override the preset's (and the config's) number of generations")
-    p.add_argument("--workers", type=int, default=os.cpu_count() or 1)
+    p.add_argument("--workers", type=int, default=os.cpu_count() or 1, help="worker processes")
 
 
 def reproduce(out: Path, preset: Preset, config: Path | None = None, seed: int | None = None, workers: int = 1,
-              say=lambda s: print(s, file=sys.stderr, flush=True)) -> tuple[Path, Path]:
+              console: ConsoleProgress | None = None) -> tuple[Path, Path]:
     out = Path(out)
     cfg = with_overrides(load_config(config), population=preset.population, generations=preset.generations,
                          seed=seed, duration=preset.trial_duration)
@@ -75,10 +80,13 @@ def reproduce(out: Path, preset: Preset, config: Path | None = None, seed: int |
         done = config_of_run(out)
         if done.digest() != cfg.digest():
             raise ValueError(f"{out} holds a run with another config: use another --out")
+    console = console or ConsoleProgress()
+    say = console.line
     evaluator = make_evaluator(workers)
     try:
-        say(f"reproduce: evolution ({cfg.ga.generations} generations of {cfg.ga.population})")
-        evolve(cfg, out, evaluator, resume=resume, progress=say)
+        say(f"reproduce: evolution ({cfg.ga.generations} generations of {cfg.ga.population}), then the studies "
+            "paper-trial, slope-range, initial-conditions, scenarios, parameter-ranges, animation and the report")
+        evolve(cfg, out, evaluator, resume=resume, progress=say, trials=console.trials)
     finally:
         evaluator.close()
     source = ControllerSource(best_of_run(out), config_of_run(out), str(out))
@@ -110,7 +118,8 @@ def main(args: argparse.Namespace) -> int:
     preset = PRESETS[args.preset]
     if args.generations is not None:
         preset = dataclasses.replace(preset, generations=args.generations)
-    md, page = reproduce(args.out, preset, args.config, args.seed, args.workers)
+    with logged(args.out, getattr(args, "command_line", "tailwalker reproduce")):
+        md, page = reproduce(args.out, preset, args.config, args.seed, args.workers)
     print(f"reproduce: wrote {page} and {md}")
     return 0
 
@@ -124,7 +133,8 @@ def report_main(args: argparse.Namespace) -> int:
 def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("reproduce", help="evolution, every study and the report", description=__doc__)
     add_arguments(p)
-    p.set_defaults(func=main)
-    r = sub.add_parser("report", help="write RUN/report.html and RUN/report.md from a run's results")
+    p.set_defaults(func=main, resume_hint=rerun_hint)
+    r = sub.add_parser("report", help="write RUN/report.html and RUN/report.md from a run's results",
+                       description=report_doc)
     r.add_argument("run", type=Path, help="run folder")
     r.set_defaults(func=report_main)

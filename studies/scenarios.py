@@ -1,15 +1,19 @@
 """``scenarios``: the controller on changing slopes it never saw (paper Fig. 18).
 
 Runs ``scenario-a`` (35 s from 10 degrees down to -2), ``scenario-b`` (40 s from -2 up to 12) and any
-profile given with ``--profile`` (a .toml or .csv file, see evolve/scenarios.py). Per scenario it
+profile given with ``--profile`` (a .toml file with duration, times and slopes_deg, or a CSV file with
+columns time_s,slope_deg). Per scenario it
 writes ``<name>.csv`` (time series), ``<name>.png`` and ``<name>_segments.csv`` (per constant-slope
 segment: distance, speed, steps and the mean f, K, theta0 and b the controller set, so whether it
-answers the slope can be read off); ``scenarios.csv`` holds one row each.
+answers the slope can be read off); ``scenarios.csv`` holds one row each: how it ended, eq. 15's
+distance, the signed forward progress and lateral drift, and whether it walked the scenario through
+(ended ``ok`` and went forward).
 """
 from __future__ import annotations
 
 import argparse
 import csv
+import math
 from pathlib import Path
 from typing import Any
 
@@ -21,6 +25,7 @@ from . import controller_source
 from .jobs import Job, run_jobs
 from .paper_figures import segments, slope_trial_figure
 from .tables import write_rows
+from .walking import Progress, trial_title, walks
 
 
 def scenario_trial(genes: list[float], settings: TrialSettings, spec: str, out: str,
@@ -34,6 +39,21 @@ def scenario_trial(genes: list[float], settings: TrialSettings, spec: str, out: 
     return {"scenario": scenario.name, "status": r.status, "fitness_m": r.fitness, "duration_s": scenario.duration,
             "time_s": float(r.series["t"][-1]), "steady_speed_mps": r.summary["steady_speed_mps"],
             "step_length_m": r.summary["step_length_m"]}
+
+
+def where_it_went(series: dict[str, Any]) -> dict[str, float]:
+    """The signed progress and the slope it ended on, from a scenario's series (so results recorded
+    before these columns existed get them too)."""
+    moved = Progress.of(series)
+    return {"forward_m": moved.forward, "lateral_m": moved.lateral,
+            "end_slope_deg": math.degrees(float(series["slope"][-1]))}
+
+
+def walked_through(row: dict[str, Any]) -> bool:
+    """The scenario ended ``ok`` and the torso went forward (:data:`~.walking.MIN_SPEED` on average)."""
+    if row.get("forward_m") is None or not row.get("time_s"):
+        return False
+    return walks(row.get("status"), float(row["forward_m"]) / float(row["time_s"]))
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
@@ -52,14 +72,18 @@ def study(source: controller_source.ControllerSource, out: Path, specs: list[str
     rows = run_jobs(jobs, out, workers, "scenarios")
     for row in rows:
         if row.get("status") == "error":
+            row["walks"] = False
             continue
         series = load_csv(out / f"{row['scenario']}.csv")
+        row.update(where_it_went(series))
         slope_trial_figure(series, out / f"{row['scenario']}.png",
-                           f"{row['scenario']}: {row['status']}, {row['fitness_m']:.2f} m (paper Fig. 18)")
+                           trial_title(row["scenario"], row["status"], series, row["fitness_m"]))
         write_rows(segments(series), out / f"{row['scenario']}_segments.csv")
+        row["walks"] = walked_through(row)
     with open(out / "scenarios.csv", "w", newline="") as fh:
-        w = csv.DictWriter(fh, fieldnames=["scenario", "status", "fitness_m", "duration_s", "time_s",
-                                           "steady_speed_mps", "step_length_m"], extrasaction="ignore")
+        w = csv.DictWriter(fh, fieldnames=["scenario", "walks", "status", "fitness_m", "forward_m", "lateral_m",
+                                           "duration_s", "time_s", "end_slope_deg", "steady_speed_mps",
+                                           "step_length_m"], extrasaction="ignore")
         w.writeheader()
         w.writerows(rows)
     return rows
@@ -69,5 +93,9 @@ def main(args: argparse.Namespace) -> int:
     source = controller_source.from_args(args)
     rows = study(source, args.out, ["scenario-a", "scenario-b", *args.profile], args.workers, args.duration)
     for r in rows:
-        print(f"{r.get('scenario', r['key'])}: {r['status']}, {r.get('fitness_m', 0):.3f} m")
+        if r.get("status") == "error":
+            print(f"{r['key']}: error, {r.get('message', '')}")
+            continue
+        print(f"{r['scenario']}: {r['status']}, forward {r['forward_m']:+.3f} m, lateral {r['lateral_m']:+.3f} m "
+              f"(eq. 15 distance {r['fitness_m']:.3f} m); {'walks it through' if r['walks'] else 'does not walk it'}")
     return 0

@@ -1,9 +1,11 @@
-"""``seeds``: several evolution runs side by side (the issue's "at least 3 seeds").
+"""``seeds``: several evolution runs side by side, e.g. the same config with different seeds.
 
-Reads each run folder's ``generations.csv``, ``config.json`` and ``best.json`` (nothing is
-simulated) and writes ``seeds.csv`` (per run: seed, best fitness, the first generation that reached
-it, generations, trials, status of the run) and ``seeds.png`` (best and mean fitness per generation
-of every run, the paper's Fig. 10 for all seeds at once, with the paper's plateau dashed).
+Reads each run folder's ``generations.csv``, checkpoint and ``best.json`` (nothing is simulated)
+and writes ``seeds.csv`` (per run: seed, best fitness, the first generation that reached it,
+generations, trials, whether the run finished), ``seeds.json`` and ``seeds.png`` (best and mean
+fitness per generation of every run, the paper's Fig. 10 for all runs at once; the paper's plateau
+is dashed when every run is on the paper's trial). Generations are numbered from 0, the random
+initial population.
 """
 from __future__ import annotations
 
@@ -18,9 +20,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-from tailwalker.evolve.evolution import config_of_run  # noqa: E402
-
-PAPER_PLATEAU = 3.0  #: m, the paper's Fig. 10
+from tailwalker.evolve.evolution import config_of_run, fitness_label, paper_plateau  # noqa: E402
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
@@ -40,7 +40,9 @@ def run_row(run: Path) -> dict[str, Any]:
     best = [float(g["best_m"]) for g in gens]
     top = max(best)
     finished = (run / "best.json").is_file()
-    return {"run": run.name, "seed": cfg.ga.seed, "best_m": top, "reached_in_generation": best.index(top),
+    return {"run": run.name, "seed": cfg.ga.seed, "best_m": top,
+            "reached_in_generation": int(gens[best.index(top)]["generation"]),
+            "fitness_label": fitness_label(cfg), "paper_plateau_m": paper_plateau(cfg),
             "generations": len(gens), "of_generations": cfg.ga.generations,
             "trials": sum(int(g["evaluated_trials"]) for g in gens), "finished": finished,
             "best_per_generation": best, "mean_per_generation": [float(g["mean_m"]) for g in gens]}
@@ -50,12 +52,16 @@ def figure(rows: list[dict[str, Any]], path: Path) -> None:
     fig, ax = plt.subplots(figsize=(8, 4.5), layout="constrained")
     for k, r in enumerate(rows):
         color = f"C{k}"
-        g = range(len(r["best_per_generation"]))
+        g = range(len(r["best_per_generation"]))  # generation 0 first
         ax.plot(g, r["best_per_generation"], "-", color=color, label=f"{r['run']} (seed {r['seed']}): best {r['best_m']:.3f} m")
         ax.plot(g, r["mean_per_generation"], ":", color=color, lw=0.9)
-    ax.axhline(PAPER_PLATEAU, color="k", ls="--", lw=0.8, label=f"paper plateau ({PAPER_PLATEAU} m)")
-    ax.set_xlabel("generation")
-    ax.set_ylabel("fitness: distance in 25 s [m]")
+    plateaus = {r["paper_plateau_m"] for r in rows}
+    if len(plateaus) == 1 and None not in plateaus:
+        plateau = plateaus.pop()
+        ax.axhline(plateau, color="k", ls="--", lw=0.8, label=f"paper's plateau ({plateau:g} m, Fig. 10)")
+    labels = {r["fitness_label"] for r in rows}
+    ax.set_xlabel("generation (0: the random initial population)")
+    ax.set_ylabel(labels.pop() if len(labels) == 1 else "fitness: eq. 15 distance (the runs' trials differ) [m]")
     ax.set_title("best (solid) and mean (dotted) fitness per generation, per seed (paper Fig. 10)", fontsize=10)
     ax.grid(alpha=0.3)
     ax.legend(fontsize=8, loc="lower right")
@@ -78,6 +84,6 @@ def study(runs: list[Path], out: Path) -> list[dict[str, Any]]:
 
 def main(args: argparse.Namespace) -> int:
     for r in study(args.runs, args.out):
-        print(f"{r['run']} (seed {r['seed']}): best {r['best_m']:.3f} m in generation {r['reached_in_generation']} "
-              f"of {r['generations']}{'' if r['finished'] else ' (unfinished)'}")
+        print(f"{r['run']} (seed {r['seed']}): best {r['best_m']:.3f} m, first in generation "
+              f"{r['reached_in_generation']} of 0-{r['generations'] - 1}{'' if r['finished'] else ' (unfinished)'}")
     return 0

@@ -1,15 +1,5 @@
-"""``slope-range`` and ``initial-conditions``: one controller on a range of constant slopes.
-
-- ``slope-range``: the robot starts at rest on flat ground, walks ``settle`` seconds (5 s), then the
-  ground tilts to the test slope for the rest of the trial: can it keep walking on it? (Paper
-  section 6: the best controller walked up slopes up to 12 degrees and down to -2, not beyond.)
-- ``initial-conditions``: the robot starts at rest *on* the test slope: can it start walking?
-  (Paper: it starts on slopes up to 10 degrees, not 12, and on -2.)
-
-A slope counts as walked when the trial ends ``ok`` and the robot made forward progress on the test
-slope of at least ``min_speed`` (0.01 m/s) on average. Writes ``<study>.csv``, ``<study>.png``,
-``results.jsonl`` (raw, resumable).
-"""
+"""``slope-range`` and ``initial-conditions``: one controller on a range of constant slopes
+(paper section 6); each study's description is :data:`SLOPE_RANGE_DOC` and :data:`INITIAL_CONDITIONS_DOC`."""
 from __future__ import annotations
 
 import argparse
@@ -30,7 +20,29 @@ from tailwalker.model.slope import SlopeProfile  # noqa: E402
 
 from . import controller_source  # noqa: E402
 from .jobs import Job, run_jobs  # noqa: E402
-from .walking import MIN_SPEED, contiguous_limits, walks  # noqa: E402
+from .walking import MIN_SPEED, Progress, contiguous_limits, walks  # noqa: E402
+
+_COMMON = """
+A slope counts as walked when the trial ends ok, the torso ends ahead of where it started, and it
+made forward progress on the test slope of at least 0.01 m/s on average. Writes <study>.csv (per
+slope: walks, how it ended, eq. 15's distance, the signed forward progress and lateral drift, the
+speed on the slope), <study>.png and results.jsonl (raw, resumable).
+"""
+SLOPE_RANGE_DOC = """slope-range: can the controller keep walking when the ground tilts to a constant slope?
+
+The robot starts at rest on level ground, walks --settle seconds, then the ground tilts to the test
+slope for the rest of the trial. The paper's best controller walked up slopes up to 12 degrees and
+down to -2, not beyond (section 6).
+""" + _COMMON
+INITIAL_CONDITIONS_DOC = """initial-conditions: can the controller start walking at rest on a constant slope?
+
+The robot starts at rest on the test slope; its speed is measured after the first 5 s (or half the
+trial). The paper's best controller started on slopes up to 10 degrees, not 12, and on -2 (section 6).
+""" + _COMMON
+
+#: what each study asks, for figure titles
+TITLES = {"slope-range": "walking onto a constant slope after {settle:g} s on level ground",
+          "initial-conditions": "starting at rest on a constant slope"}
 
 
 
@@ -50,13 +62,17 @@ def slope_trial(genes: list[float], settings: TrialSettings, study: str, slope_d
     start = settle if study == "slope-range" else min(5.0, duration / 2)
     i = int(np.searchsorted(t, start))
     on_slope = float((x[-1] - x[i]) / (t[-1] - t[i])) if i < t.size - 1 else float("nan")
-    return {"status": r.status, "fitness_m": r.fitness, "time_s": float(t[-1]), "speed_on_slope_mps": on_slope,
+    moved = Progress.of(r.series)
+    return {"status": r.status, "fitness_m": r.fitness, "forward_m": moved.forward, "lateral_m": moved.lateral,
+            "duration_s": duration, "time_s": float(t[-1]), "speed_on_slope_mps": on_slope,
             "step_length_m": r.summary["step_length_m"]}
 
 
 def walked(row: dict[str, Any]) -> bool:
-    """The trial walked on its test slope (speed measured on that slope only)."""
-    return walks(row.get("status"), row.get("speed_on_slope_mps"))
+    """The trial ended ``ok``, went forward on its test slope (speed measured on that slope only)
+    and did not end behind its start."""
+    forward = row.get("forward_m")
+    return walks(row.get("status"), row.get("speed_on_slope_mps")) and (forward is None or forward > 0)
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
@@ -77,11 +93,12 @@ def study(study_name: str, source: controller_source.ControllerSource, out: Path
                                         "slope_deg": s, "duration": duration, "settle": settle}) for s in slopes]
     rows = [{"slope_deg": s, **r, "walks": walked(r)} for s, r in zip(slopes, run_jobs(jobs, out, workers, study_name))]
     with open(out / f"{study_name}.csv", "w", newline="") as fh:
-        fields = ["slope_deg", "walks", "status", "fitness_m", "speed_on_slope_mps", "step_length_m", "time_s"]
+        fields = ["slope_deg", "walks", "status", "fitness_m", "forward_m", "lateral_m", "speed_on_slope_mps",
+                  "step_length_m", "duration_s", "time_s"]
         w = csv.DictWriter(fh, fieldnames=fields, extrasaction="ignore")
         w.writeheader()
         w.writerows(rows)
-    _figure(study_name, rows, out / f"{study_name}.png", source.origin)
+    _figure(study_name, rows, out / f"{study_name}.png", source.origin, settle)
     return rows
 
 
@@ -90,27 +107,52 @@ def walk_limits(rows: list[dict[str, Any]]) -> tuple[float | None, float | None]
     return contiguous_limits({r["slope_deg"]: walked(r) for r in rows})
 
 
-def _figure(study_name: str, rows: list[dict[str, Any]], path: Path, origin: str) -> None:
-    s = [r["slope_deg"] for r in rows]
-    fig, (a1, a2) = plt.subplots(2, 1, figsize=(8, 6), sharex=True)
-    a1.bar(s, [r.get("fitness_m") or 0 for r in rows], color=["tab:green" if walked(r) else "tab:red" for r in rows])
-    a1.set_ylabel("distance [m]")
-    a2.plot(s, [r.get("speed_on_slope_mps") for r in rows], "o-")
-    for r in rows:
-        if r.get("status") != "ok":
-            a2.annotate(r.get("status", "?"), (r["slope_deg"], r.get("speed_on_slope_mps") or 0), fontsize=6,
-                        rotation=60)
+#: how each way a trial ends is drawn in the speed panel (marker, colour)
+STATUS_MARKERS = {"ok": ("o", "tab:blue"), "fell": ("X", "tab:red"), "solver-failed": ("s", "tab:purple"),
+                  "error": ("D", "k")}
+
+
+def _figure(study_name: str, rows: list[dict[str, Any]], path: Path, origin: str, settle: float) -> None:
+    """Forward progress per slope (bars; eq. 15's unsigned distance as dots) and the speed on the
+    test slope, one marker per way the trial ended; a trial that never reached its test slope has
+    no speed and is drawn on the axis as such."""
+    s = np.array([r["slope_deg"] for r in rows], dtype=float)
+    fig, (a1, a2) = plt.subplots(2, 1, figsize=(8, 6.5), sharex=True, layout="constrained")
+    forward = [r.get("forward_m", r.get("fitness_m")) for r in rows]
+    a1.bar(s, [v if v is not None else 0.0 for v in forward],
+           color=["tab:green" if walked(r) else "tab:red" for r in rows], width=0.7 * _spacing(s))
+    a1.plot(s, [r.get("fitness_m") for r in rows], "k.", label="eq. 15 distance (unsigned)")
+    a1.axhline(0, color="k", lw=0.6)
+    a1.set_ylabel("forward progress [m]")
+    a1.legend(fontsize=8, loc="best")
+    speed = np.array([r.get("speed_on_slope_mps") if r.get("speed_on_slope_mps") is not None else np.nan
+                      for r in rows], dtype=float)
+    a2.plot(s, speed, "-", color="tab:gray", lw=0.8)
+    for status, (marker, colour) in STATUS_MARKERS.items():
+        m = np.array([r.get("status") == status for r in rows]) & np.isfinite(speed)
+        if m.any():
+            a2.plot(s[m], speed[m], marker, color=colour, ls="none", label=status)
+    missing = ~np.isfinite(speed)
+    if missing.any():
+        a2.plot(s[missing], np.zeros(missing.sum()), "|", color="tab:red", ms=14, mew=2,
+                label="no speed (ended before the test slope)")
     a2.axhline(MIN_SPEED, color="k", ls="--", lw=0.8, label=f"walking threshold {MIN_SPEED} m/s")
-    a2.set_ylabel("speed on the test slope [m/s]")
+    a2.set_ylabel("speed on the test slope\n[m/s]")
     a2.set_xlabel("slope [deg]")
-    a2.legend(fontsize=8)
+    a2.legend(fontsize=8, loc="best")
     up, down = walk_limits(rows)
-    a1.set_title(f"{study_name}: green walks, red does not; walks from {down} to {up} deg\n({origin})", fontsize=9)
+    reach = f"walks from {down:g} to {up:g} deg" if up is not None and down is not None else "walks on no slope around 0"
+    a1.set_title(f"{TITLES[study_name].format(settle=settle)}: green walks, red does not; {reach}\n({origin})", fontsize=9)
     for a in (a1, a2):
         a.grid(alpha=0.3)
-    fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)
+
+
+def _spacing(s: np.ndarray) -> float:
+    """The smallest gap between the tested slopes (the bars' width unit)."""
+    gaps = np.diff(np.unique(s))
+    return float(gaps.min()) if gaps.size else 1.0
 
 
 def _main(study_name: str, args: argparse.Namespace) -> int:

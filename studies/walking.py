@@ -1,4 +1,10 @@
-"""What the studies count as walking, and the slope limits that follow from it.
+"""What the studies count as walking, the signed progress it is measured by, and the slope limits
+that follow from it.
+
+Eq. 15's distance (the GA's fitness) has no sign: a torso that slid backwards or drifted sideways
+scores as much as one that walked forward. Beside it the studies report the forward progress (along
++x, the walking direction, signed) and the lateral drift (along z, signed); a run walks only when it
+ends ``ok`` and went forward.
 
 Shared by the slope studies (studies/slopes.py), the parameter-ranges study and the report, which
 reads the studies' CSV files; light on purpose (no simulation imports), so the report stays quick.
@@ -6,9 +12,29 @@ reads the studies' CSV files; light on purpose (no simulation imports), so the r
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 from typing import Any
 
 MIN_SPEED = 0.01  #: m/s forward to count as walking (less is standing or sliding back)
+
+
+@dataclass(frozen=True)
+class Progress:
+    """Where the torso went between the first and the last sample of a run [m]."""
+
+    forward: float   #: along +x, the walking direction (negative: it went backwards)
+    lateral: float   #: along z (sideways drift, signed)
+
+    @classmethod
+    def of(cls, series: dict[str, Any]) -> "Progress":
+        x, z = series["torso_x"], series["torso_z"]
+        if len(x) == 0:
+            return cls(math.nan, math.nan)
+        return cls(float(x[-1] - x[0]), float(z[-1] - z[0]))
+
+    def text(self) -> str:
+        """E.g. ``forward -0.45 m, lateral 0.37 m``."""
+        return f"forward {self.forward:+.2f} m, lateral {self.lateral:+.2f} m"
 
 
 def walks(status: Any, speed: Any) -> bool:
@@ -26,3 +52,16 @@ def contiguous_limits(walked: dict[float, bool]) -> tuple[float | None, float | 
                 break
             limit[sign] = s
     return limit[1], limit[-1]
+
+
+def ending(status: str, series: dict[str, Any]) -> str:
+    """How a trial ended: ``ok``, or e.g. ``fell at 13.2 s on 6 deg``."""
+    if status == "ok" or len(series["t"]) == 0:
+        return status
+    return f"{status} at {float(series['t'][-1]):.1f} s on {math.degrees(float(series['slope'][-1])):g} deg"
+
+
+def trial_title(name: str, status: str, series: dict[str, Any], distance: float) -> str:
+    """A figure title that says how the trial ended and where the torso went, e.g.
+    ``scenario-a: ok, forward -0.45 m, lateral +0.37 m (eq. 15 distance 0.58 m)``."""
+    return f"{name}: {ending(status, series)}, {Progress.of(series).text()} (eq. 15 distance {distance:.2f} m)"

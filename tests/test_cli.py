@@ -38,6 +38,8 @@ def test_simulate_writes_its_outputs(tmp_path):
     (["study", "slope-range", "--genome", "GENOME", "--from", "5", "--to", "1"], "--from"),
     (["study", "paper-trial", "--run", "no-such-run"], "no-such-run"),
     (["evolve", "--generations", "0"], "generations"),
+    (["simulate", "--slopes", "0,2", "--theta0", "0.06,0.06,0.07"], "--theta0 0.06,0.06,0.07: 3 values for 2 slopes"),
+    (["simulate", "--slopes", "0,2,4", "--f", "0.6,0.7"], "--f 0.6,0.7: 2 values for 3 slopes"),
 
 ])
 def test_bad_input_exits_2_with_one_line(argv, word, tmp_path, capsys):
@@ -88,3 +90,57 @@ def test_trial_writes_its_outputs(tmp_path):
     assert {"fitness_m", "status", "realtime_factor", "scenario", "genes", "exudyn", "exudyn_module"} <= set(summary)
     for name in ("series.csv", "outputs.png", "hidden.png", "ankles.png"):
         assert (out / name).stat().st_size > 0
+
+
+def test_an_unknown_option_names_its_command_and_shows_its_usage(capsys):
+    with pytest.raises(SystemExit) as exc:
+        main(["study", "slope-range", "--genome", "g.json", "--out", "o", "--slopes", "0,2"])
+    assert exc.value.code == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert err[0].startswith("usage: tailwalker study slope-range")
+    assert err[-1] == "tailwalker study slope-range: error: unrecognized arguments: --slopes 0,2"
+
+
+def help_of(argv, capsys):
+    with pytest.raises(SystemExit):
+        main([*argv, "--help"])
+    return capsys.readouterr().out
+
+
+@pytest.mark.parametrize("argv", [["simulate"], ["trial"], ["evolve"], ["reproduce"], ["report"],
+                                  *[["study", name] for name in ("geometry", "parameter-ranges", "slope-range",
+                                                                 "initial-conditions", "scenarios", "paper-trial",
+                                                                 "animation", "seeds")]])
+def test_help_has_no_markup_and_shows_defaults(argv, capsys):
+    text = help_of(argv, capsys)
+    assert "`" not in text and " issue" not in text and ".py" not in text
+    assert "\n\n" in text.split("options:")[0]  # a description, beyond the usage
+    for line in text.splitlines():
+        assert len(line) <= 100, line
+    flat = " ".join(text.split())
+    if argv == ["simulate"]:
+        text = flat
+        assert "(default: 25.0)" in text and "(default: 0.06)" in text and "(default: constant)" in text
+
+
+def test_each_study_describes_itself_and_only_parallel_ones_take_workers(capsys):
+    ranges, starts = help_of(["study", "slope-range"], capsys), help_of(["study", "initial-conditions"], capsys)
+    assert ranges.split("options:")[0].split("\n\n", 1)[1] != starts.split("options:")[0].split("\n\n", 1)[1]
+    assert "--workers" in ranges and "--workers" not in help_of(["study", "seeds"], capsys)
+    assert "--workers" not in help_of(["study", "paper-trial"], capsys)
+
+
+def test_ctrl_c_in_evolve_says_how_to_resume(tmp_path, monkeypatch, capsys):
+    """Interrupted once the run's checkpoint exists, evolve names the resume command."""
+    from tailwalker.evolve import evolution
+
+    def interrupted(cfg, run, *a, **k):
+        run.mkdir(parents=True)
+        (run / "checkpoint.json").write_text("{}")
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(evolution, "evolve", interrupted)
+    run = tmp_path / "run"
+    assert main(["evolve", "--out", str(run), "--workers", "1"]) == 130
+    assert capsys.readouterr().err.strip() == f"tailwalker evolve: interrupted; continue with: tailwalker evolve --resume {run}"
+    assert json.loads((run / "commands.jsonl").read_text())["ended"] == "interrupted"

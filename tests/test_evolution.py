@@ -103,7 +103,7 @@ def test_a_run_stopped_early_keeps_its_result_under_the_shorter_config(serial_ru
         pass
 
     def stop_after_three(line):
-        if line.startswith("generation 3/"):
+        if line.startswith("generation 2 "):  # generations 0, 1, 2 are done
             raise Stop
 
     with pytest.raises(Stop):
@@ -252,3 +252,64 @@ def test_a_log_tau_run_records_its_map(tmp_path):
     assert best["network"]["tau"] == decode(best["genes"], "log").tau.tolist() != decode(best["genes"]).tau.tolist()
     assert main(["trial", "--genome", str(tmp_path / "run" / "best.json"), "--out", str(tmp_path / "t")]) == 0
     assert json.loads((tmp_path / "t" / "summary.json").read_text())["fitness_m"] == best["fitness_m"]
+
+
+def test_generations_are_numbered_from_0_everywhere(serial_run, tmp_path, monkeypatch):
+    """Generation 0 is the random initial population: the log, the trials' progress, the table, the
+    figure and the checkpoint count from it, and a resumed run says which generations are done."""
+    from tailwalker.evolve import evolution
+
+    drawn = []
+    monkeypatch.setattr(evolution, "fitness_figure", lambda generations, *a, **k: drawn.append(list(generations)))
+    lines, trials = [], []
+    evolve(tiny(generations=2), tmp_path, SerialEvaluator(), progress=lines.append,
+           trials=lambda *a: trials.append(a), export_best=False)
+    assert lines[0].startswith(f"evolve {tmp_path}: generations 0-1 of 4 genomes (1 elites kept")
+    assert "7 trials to run on 1 process (serial)" in lines[0]        # 4, then 3 besides the elite
+    assert [ln.split(":")[0] for ln in lines[1:]] == ["generation 0 (of 0-1)", "generation 1 (of 0-1)"]
+    assert trials == [(0, 0, 4), (0, 1, 4), (0, 2, 4), (0, 3, 4), (0, 4, 4), (1, 0, 3), (1, 1, 3), (1, 2, 3), (1, 3, 3)]
+    rows = (tmp_path / "generations.csv").read_text().splitlines()[1:]
+    assert [r.split(",")[0] for r in rows] == ["0", "1"] and drawn[-1] == [0, 1]
+    assert json.loads((tmp_path / "checkpoint.json").read_text())["generation"] == 1
+    said = []
+    evolve(tiny(generations=3), tmp_path, SerialEvaluator(), resume=True, force=True, progress=said.append,
+           export_best=False)
+    assert f"resuming {tmp_path}: generations 0-1 are done" in said
+    assert any(s.startswith("generation 2 (of 0-2)") for s in said)
+    assert outcome(tmp_path) == outcome(serial_run)
+
+
+def test_a_run_interrupted_in_generation_0_resumes_bit_identically(serial_run, tmp_path):
+    """Generation 0 is checkpointed when drawn, before its trials: Ctrl-C in its first trials
+    leaves a run that resumes to the result of one never stopped."""
+    class Interrupting(SerialEvaluator):
+        def evaluate(self, genomes, scenario, settings, done=None):
+            def count(n):
+                if n == 2:
+                    raise KeyboardInterrupt
+            return super().evaluate(genomes, scenario, settings, count)
+
+    with pytest.raises(KeyboardInterrupt):
+        evolve(tiny(), tmp_path, Interrupting(), progress=lambda s: None, export_best=False)
+    cp = json.loads((tmp_path / "checkpoint.json").read_text())
+    assert cp["generation"] == -1 and cp["history"] == [] and len(cp["population"]) == 4
+    said = []
+    evolve(tiny(), tmp_path, SerialEvaluator(), resume=True, progress=said.append, export_best=False)
+    assert any("generation 0 was drawn but not evaluated" in s for s in said)
+    assert outcome(tmp_path) == outcome(serial_run)
+
+
+def test_the_fitness_figure_is_labelled_with_the_runs_own_trial(monkeypatch, tmp_path):
+    """A 0.3 s run's figure says 0.3 s and has no paper plateau; the paper's trial gets the plateau."""
+    from tailwalker.evolve import evolution
+
+    drawn = {}
+    monkeypatch.setattr(evolution, "fitness_figure",
+                        lambda g, b, m, path, ylabel, reference, **k: drawn.update(ylabel=ylabel, reference=reference))
+    evolve(tiny(generations=1), tmp_path, SerialEvaluator(), progress=lambda s: None, export_best=False)
+    assert drawn == {"ylabel": "fitness: eq. 15 distance in 0.3 s [m]", "reference": None}
+    assert evolution.fitness_label(with_overrides(load_config(None), duration=10.0)) == \
+        "fitness: eq. 15 distance in 10 s [m]"
+    assert evolution.paper_plateau(with_overrides(load_config(None), duration=10.0)) is None
+    assert evolution.fitness_label(load_config(None)) == "fitness: eq. 15 distance in 25 s [m]"
+    assert evolution.paper_plateau(load_config(None)) == 3.0

@@ -1,49 +1,174 @@
+"""The report: the paper's claims beside a run's numbers (each row measured on its own slope, a fall
+shown as a fall), the figures in the paper's order, the note on shortened runs."""
 import json
 
-from tailwalker.studies.report import claims, limits, walked_ranges, write_report
+import pytest
+
+from tailwalker.studies import paper_numbers as paper
+from tailwalker.studies.claims import claims, limits, walked_ranges
+from tailwalker.studies.report import config_rows, figures, scale_notes, write_report
 
 
 def slope_csv(path, walks: dict[float, bool]):
     path.parent.mkdir(parents=True, exist_ok=True)
-    lines = ["slope_deg,walks,status,fitness_m,speed_on_slope_mps,step_length_m,time_s"]
-    lines += [f"{s},{w},{'ok' if w else 'fell'},1.0,0.05,0.08,25" for s, w in walks.items()]
+    lines = ["slope_deg,walks,status,fitness_m,forward_m,lateral_m,speed_on_slope_mps,step_length_m,duration_s,time_s"]
+    lines += [f"{s},{w},{'ok' if w else 'fell'},1.0,0.9,0.01,0.05,0.08,25,25" for s, w in walks.items()]
     path.write_text("\n".join(lines) + "\n")
 
 
-def test_limits_count_outward_from_zero_without_gaps(tmp_path):
+def segment(slope, t0, t1, speed, step):
+    return {"slope_deg": slope, "t_start_s": t0, "t_end_s": t1, "mean_velocity_mps": speed, "step_length_m": step}
+
+
+def paper_trial(run, status, segments, end_time, end_slope, start_step=0.11, forward=1.0):
+    (run / "studies" / "paper-trial").mkdir(parents=True, exist_ok=True)
+    (run / "studies" / "paper-trial" / "summary.json").write_text(json.dumps(
+        {"status": status, "fitness_m": 1.5, "forward_m": forward, "lateral_m": 0.02, "end_time_s": end_time,
+         "end_slope_deg": end_slope, "step_length_start_m": start_step, "segments": segments,
+         # the keys of the first summaries, which the report no longer trusts
+         "speed_last_segment_mps": segments[-1]["mean_velocity_mps"], "last_segment_slope_deg": end_slope}))
+
+
+def by_what(run):
+    return {c.what.split(",")[0]: c for c in claims(run)}
+
+
+def test_limits_count_outward_from_zero_without_gaps():
     rows = [{"slope_deg": str(s), "walks": str(w)} for s, w in
             [(-4, False), (-2, True), (0, True), (2, True), (4, False), (6, True)]]
     assert limits(rows) == (2.0, -2.0)
     assert walked_ranges(rows) == "-2 to 2 deg, 6 deg"
 
 
-def test_claims_against_the_paper(tmp_path):
+def test_a_paper_trial_that_walked_through(tmp_path):
+    paper_trial(tmp_path, "ok", [segment(0, 0, 4.99, 0.16, 0.11), segment(2, 5, 9.99, 0.1, 0.1),
+                                 segment(8, 20, 24.99, 0.05, 0.07)], 25.0, 8.0)
+    got = by_what(tmp_path)
+    assert got["paper trial: 25 s on 0-8 deg"].holds == "yes"
+    assert got["mean speed on the 0 deg step"].holds == "yes"           # 0.16 is within 20 % of 0.17
+    assert got["mean speed on the 8 deg step"].holds == "no"            # 0.05 is far below 0.08
+    assert got["mean step length on the 8 deg step"].holds == "yes"     # 0.07 is within 20 % of 0.08
+    assert "20-25.0 s" in next(c.what for c in claims(tmp_path) if c.what.startswith("mean speed on the 8"))
+
+
+def test_a_paper_trial_that_fell_on_the_6_degree_step_shows_the_fall(tmp_path):
+    """It never reached 8 degrees: no row may say "at 8 deg" with the 6-degree step's number, and
+    the step length "at the end" is not measured during the fall."""
+    paper_trial(tmp_path, "fell", [segment(0, 0, 4.99, 0.17, 0.12), segment(2, 5, 9.99, 0.12, 0.1),
+                                   segment(4, 10, 14.99, 0.1, 0.09), segment(6, 15, 16.4, 0.09, 0.08)], 16.4, 6.0)
+    got = by_what(tmp_path)
+    assert got["paper trial: 25 s on 0-8 deg"].holds == "no (fell at 16.4 s on 6 deg)"
+    for name in ("mean speed on the 8 deg step", "mean step length on the 8 deg step"):
+        assert got[name].holds == "no (fell at 16.4 s on 6 deg)", name
+        assert got[name].ours.startswith("never on 8 deg") and "0.09" not in got[name].ours
+    assert got["mean speed on the 0 deg step"].holds == "yes"
+
+
+def test_a_fall_on_the_last_step_is_a_fall_there(tmp_path):
+    paper_trial(tmp_path, "fell", [segment(0, 0, 4.99, 0.17, 0.12), segment(8, 20, 22.0, 0.09, 0.09)], 22.0, 8.0)
+    speed = by_what(tmp_path)["mean speed on the 8 deg step"]
+    assert speed.holds == "no (fell at 22.0 s on 8 deg)" and "until it fell" in speed.ours
+
+
+def test_a_backwards_paper_trial_does_not_walk(tmp_path):
+    paper_trial(tmp_path, "ok", [segment(0, 0, 24.99, -0.02, 0.05)], 25.0, 0.0, forward=-0.4)
+    trial = by_what(tmp_path)["paper trial: 25 s on 0-8 deg"]
+    assert trial.holds == "no (went backwards)" and "forward -0.40 m" in trial.ours
+
+
+def test_slope_studies_against_the_paper(tmp_path):
     st = tmp_path / "studies"
     slope_csv(st / "slope-range" / "slope-range.csv", {s: -2 <= s <= 12 for s in range(-6, 15)})
     slope_csv(st / "initial-conditions" / "initial-conditions.csv", {s: 0 <= s <= 6 for s in range(-6, 15)})
-    (st / "paper-trial").mkdir(parents=True)
-    (st / "paper-trial" / "summary.json").write_text(json.dumps(
-        {"speed_first_segment_mps": 0.16, "speed_last_segment_mps": 0.05, "step_length_start_m": 0.11,
-         "step_length_end_m": 0.07}))
-    got = {c.what: c.holds for c in claims(tmp_path)}
-    assert got["constant slopes walked"] == "yes"
-    assert got["slopes it can start on"] == "no"
-    assert got["speed on flat ground / at 8 deg"] == "no"           # 0.05 is far below 0.08
-    assert got["step length at start / end of the trial"] == "yes"  # within 20 %
+    got = by_what(tmp_path)
+    assert got["constant slopes walked onto after level ground (-6 to 14 deg tested"].holds == "yes"
+    assert got["constant slopes started on at rest (-6 to 14 deg tested"].holds == "no"
     md, page = write_report(tmp_path)
-    assert "| constant slopes walked |" in md.read_text() and page.read_text().startswith("<!doctype html>")
+    assert "| constant slopes walked onto" in md.read_text() and page.read_text().startswith("<!doctype html>")
 
 
-def test_fitness_claim_over_several_profiles_is_not_held_against_the_papers(tmp_path):
-    """A run scored on more profiles than the paper's gives a mean distance, not the paper's fitness."""
+def scenarios_csv(run, rows):
+    (run / "studies" / "scenarios").mkdir(parents=True, exist_ok=True)
+    head = "scenario,walks,status,fitness_m,forward_m,lateral_m,duration_s,time_s,end_slope_deg,steady_speed_mps,step_length_m"
+    (run / "studies" / "scenarios" / "scenarios.csv").write_text("\n".join([head, *rows]) + "\n")
+
+
+def test_a_scenario_that_slid_backwards_does_not_walk_it_through(tmp_path):
+    """Eq. 15's distance is unsigned: 0.58 m for a torso that went 0.45 m back and 0.37 m sideways."""
+    scenarios_csv(tmp_path, ["scenario-a,False,ok,0.58,-0.45,0.37,35,35,-2,-0.01,0.05",
+                             "scenario-b,False,fell,1.1,1.0,0.1,40,18.7,4,0.1,0.08"])
+    got = by_what(tmp_path)
+    a, b = got["scenario-a: 35 s"], got["scenario-b: 40 s"]
+    assert a.holds == "no (went backwards)" and "forward -0.45 m, lateral +0.37 m" in a.ours and "0.58" in a.ours
+    assert b.holds == "no (fell at 18.7 s on 4 deg)"
+
+
+def test_fitness_is_compared_only_for_the_papers_trial(tmp_path):
     (tmp_path / "best.json").write_text(json.dumps({"fitness_m": 3.2}))
     (tmp_path / "generations.csv").write_text("generation,best_m\n" + "".join(f"{g},3.2\n" for g in range(70)))
     config = {"trial": {"scenario": "paper"}}
     (tmp_path / "config.json").write_text(json.dumps(config))
     (single,) = claims(tmp_path)
-    assert single.holds == "yes" and "scenario paper" in single.what
-    config["trial"]["extra_scenarios"] = ["paper-reversed"]
+    assert single.holds == "yes" and "25 s on paper" in single.what and "generation 0 (generations 0-69)" in single.ours
+    config["trial"]["duration"] = 10.0
+    (tmp_path / "config.json").write_text(json.dumps(config))
+    (short,) = claims(tmp_path)
+    assert "10 s on paper" in short.what and short.holds.startswith("not measured (10 s trials")
+    config["trial"] = {"scenario": "paper", "extra_scenarios": ["paper-reversed"]}
     (tmp_path / "config.json").write_text(json.dumps(config))
     (mean,) = claims(tmp_path)
-    assert "mean distance" in mean.what and "paper-reversed" in mean.what
+    assert "mean eq. 15 distance" in mean.what and "paper-reversed" in mean.what
     assert mean.holds.startswith("not comparable")
+
+
+def test_a_shortened_run_says_so_and_a_paper_scale_run_does_not(tmp_path):
+    (tmp_path / "config.json").write_text(json.dumps({"evolution": {"generations": 5, "population": 10},
+                                                      "trial": {"duration": 10.0}}))
+    notes = scale_notes(tmp_path)
+    assert "5 generations of 10 genomes (the paper: 70 of 20)" in notes[0] and "10 s evolution trials" in notes[1]
+    (tmp_path / "studies").mkdir()
+    assert "A shortened run" in write_report(tmp_path)[1].read_text()
+    (tmp_path / "config.json").write_text(json.dumps({"evolution": {"generations": 70, "population": 20},
+                                                      "trial": {}}))
+    assert scale_notes(tmp_path) == []
+    assert "A shortened run" not in write_report(tmp_path)[1].read_text()
+
+
+def test_figures_follow_the_papers_argument(tmp_path):
+    names = ["studies/scenarios/scenario-a.png", "studies/slope-range/slope-range.png", "fitness.png",
+             "studies/paper-trial/outputs.png", "studies/initial-conditions/initial-conditions.png",
+             "studies/paper-trial/hidden.png", "studies/scenarios/my-hill.png"]
+    for name in names:
+        (tmp_path / name).parent.mkdir(parents=True, exist_ok=True)
+        (tmp_path / name).write_bytes(b"png")
+    found = figures(tmp_path)
+    assert [f.path.relative_to(tmp_path).as_posix() for f in found] == [
+        "fitness.png", "studies/paper-trial/hidden.png", "studies/paper-trial/outputs.png",
+        "studies/slope-range/slope-range.png", "studies/initial-conditions/initial-conditions.png",
+        "studies/scenarios/scenario-a.png", "studies/scenarios/my-hill.png"]
+    assert all(f.caption for f in found) and found[1].caption.endswith("(Fig. 11).")
+
+
+def test_config_is_a_table_of_dotted_keys():
+    rows = dict(config_rows({"evolution": {"population": 20, "initial_ranges": {"tau_1": [0.1, 2.0]}},
+                             "trial": {"scenario": {"name": "hill", "times": [0.0, 5.0], "slopes_deg": [0, 4]},
+                                       "duration": 10.0}, "model": {"solver": {"variant": "minimal"}}}))
+    assert rows == {"evolution.population": "20", "evolution.initial_ranges": "tau_1 = [0.1, 2]",
+                    "trial.scenario": "name = hill, times = [0, 5], slopes_deg = [0, 4]", "trial.duration": "10",
+                    "model.solver.variant": "minimal"}
+
+
+def test_the_papers_numbers_are_the_scenarios_the_code_runs():
+    from tailwalker.evolve.scenarios import get_scenario
+
+    assert get_scenario("paper").duration == paper.TRIAL_DURATION.value
+    assert get_scenario("scenario-a").duration == paper.SCENARIO_A_DURATION.value
+    assert get_scenario("scenario-b").duration == paper.SCENARIO_B_DURATION.value
+    assert all(n.where for n in paper.NUMBERS)
+    assert paper.is_paper_trial({"scenario": "paper"}) and not paper.is_paper_trial({"duration": 10.0})
+    assert not paper.is_paper_trial({"scenario": "paper", "extra_scenarios": ["paper-reversed"]})
+
+
+@pytest.mark.parametrize("measured, holds", [(0.136, True), (0.135, False), (None, False), (float("nan"), False)])
+def test_within_the_tolerance(measured, holds):
+    assert paper.within(measured, paper.SPEED_LEVEL) is holds

@@ -1,4 +1,5 @@
 import math
+import re
 
 import pytest
 
@@ -50,4 +51,14 @@ def test_bad_profile_file(tmp_path):
     bad = tmp_path / "bad.toml"
     bad.write_text("duration = 10\ntimes = [0, 0]\nslopes_deg = [0, 1]\n")
     with pytest.raises(ValueError, match="increasing"):
+        get_scenario(str(bad))
+
+
+@pytest.mark.parametrize("rows, where", [("0,1\n4,x\n", "row 2 (line 3), slope_deg 'x'"),
+                                         ("0,1\n,3\n", "row 2 (line 3), time_s missing"),
+                                         ("0\n", "row 1 (line 2), slope_deg missing")])
+def test_a_bad_csv_row_is_named(tmp_path, rows, where):
+    bad = tmp_path / "bad.csv"
+    bad.write_text("time_s,slope_deg\n" + rows)
+    with pytest.raises(ValueError, match=re.escape(f"scenario file {bad}: {where}: expected a number")):
         get_scenario(str(bad))

@@ -26,3 +26,26 @@ def test_slope_range_walks_onto_the_slope_and_initial_conditions_start_on_it():
     assert walk_on.slope(4.99) == 0.0 and walk_on.slope(5.0) == pytest.approx(math.radians(6))
     start_on = scenario_for("initial-conditions", 6.0, 25.0, 5.0)
     assert start_on.slope(0.0) == pytest.approx(math.radians(6)) and start_on.duration == 25.0
+
+
+def test_progress_is_signed_and_a_backwards_run_does_not_walk():
+    """Eq. 15 gives 0.58 m for a torso that went from +0.02 to -0.43 m and 0.37 m sideways; the
+    forward progress is -0.45 m, the lateral drift +0.37 m, and neither study counts it as walking."""
+    import numpy as np
+
+    from tailwalker.model.gait import distance
+    from tailwalker.studies.scenarios import walked_through
+    from tailwalker.studies.walking import Progress, trial_title
+
+    series = {"t": np.array([0.0, 35.0]), "torso_x": np.array([0.02, -0.43]), "torso_z": np.array([0.0, 0.37]),
+              "slope": np.radians([10.0, -2.0])}
+    moved = Progress.of(series)
+    assert moved.forward == pytest.approx(-0.45) and moved.lateral == pytest.approx(0.37)
+    assert distance(series) == pytest.approx(0.58, abs=0.005)
+    assert walked_through({"status": "ok", "forward_m": moved.forward, "time_s": 35.0}) is False
+    assert walked_through({"status": "ok", "forward_m": 0.45, "time_s": 35.0}) is True
+    assert walked_through({"status": "fell", "forward_m": 0.45, "time_s": 35.0}) is False
+    assert not walked({"status": "ok", "speed_on_slope_mps": 0.05, "forward_m": -0.1})  # forward on the slope, behind its start
+    title = trial_title("scenario-a", "ok", series, distance(series))
+    assert title == "scenario-a: ok, forward -0.45 m, lateral +0.37 m (eq. 15 distance 0.58 m)"
+    assert trial_title("b", "fell", series, 1.0).startswith("b: fell at 35.0 s on -2 deg, forward -0.45 m")

@@ -1,0 +1,223 @@
+"""The paper's claims beside a run's results: one :class:`Claim` per claim, read from the files the
+evolution and the studies wrote (nothing is simulated here).
+
+Each row says what was measured, over which part of which trial (slope and time), the paper's
+number with where it is stated (studies/paper_numbers.py), this run's number, and whether the
+claim holds. A trial that fell shows as a fall, with the time and slope it fell on; a number
+measured on a slope the trial never reached is not measured; a run that went backwards does not walk.
+"""
+from __future__ import annotations
+
+import csv
+import json
+import math
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from tailwalker.evolve.scenarios import get_scenario, spec_name
+
+from . import paper_numbers as paper
+from .walking import contiguous_limits
+
+STUDIES = "studies"
+
+
+@dataclass(frozen=True)
+class Claim:
+    what: str    #: what was measured, on which slope and part of the trial
+    paper: str   #: the paper's number and where it is stated
+    ours: str    #: this run's number
+    holds: str   #: "yes", "no", "no (...)" or "not measured (...)"
+
+
+def read_json(path: Path) -> dict[str, Any] | None:
+    return json.loads(path.read_text()) if path.is_file() else None
+
+
+def read_csv(path: Path) -> list[dict[str, str]]:
+    if not path.is_file():
+        return []
+    with open(path, newline="") as fh:
+        return list(csv.DictReader(fh))
+
+
+def fmt(x: Any, digits: int = 3) -> str:
+    if x is None or (isinstance(x, float) and not math.isfinite(x)):
+        return "n/a"
+    return f"{x:.{digits}f}" if isinstance(x, float) else str(x)
+
+
+def cited(number: paper.PaperNumber, text: str | None = None) -> str:
+    """The paper's number as the table shows it: ``0.17 m/s (section 6, Fig. 14a)``."""
+    return f"{text or number.text()} ({number.where})"
+
+
+def limits(rows: list[dict[str, str]]) -> tuple[float | None, float | None]:
+    """Steepest up and down slope walked without a gap from 0 (from a slope study's CSV)."""
+    return contiguous_limits({float(r["slope_deg"]): r["walks"] == "True" for r in rows})
+
+
+def walked_ranges(rows: list[dict[str, str]]) -> str:
+    """The walked slopes as contiguous ranges, e.g. "2 to 3 deg, 5 deg", or "none"."""
+    ok = sorted(float(r["slope_deg"]) for r in rows if r["walks"] == "True")
+    tested = sorted(float(r["slope_deg"]) for r in rows)
+    runs: list[list[float]] = []
+    for s in ok:
+        if runs and tested.index(s) == tested.index(runs[-1][-1]) + 1:
+            runs[-1].append(s)
+        else:
+            runs.append([s])
+    return ", ".join(f"{r[0]:g} to {r[-1]:g} deg" if len(r) > 1 else f"{r[0]:g} deg" for r in runs) or "none"
+
+
+def fitness_claims(run: Path) -> list[Claim]:
+    """The best fitness and when it was reached (Fig. 10), compared only for the paper's trial."""
+    best, gens = read_json(run / "best.json"), read_csv(run / "generations.csv")
+    if not (best and gens):
+        return []
+    # generations.csv holds 6 decimals; generation 0 is the random initial population
+    reached = next((int(g["generation"]) for g in gens if float(g["best_m"]) >= float(best["fitness_m"]) - 1e-6), None)
+    last = int(gens[-1]["generation"])
+    trial = (read_json(run / "config.json") or {}).get("trial", {})
+    names = [spec_name(x) for x in (trial.get("scenario", "paper"), *trial.get("extra_scenarios", []))]
+    duration = trial.get("duration") or get_scenario(trial.get("scenario", "paper")).duration
+    if len(names) > 1:
+        what = f"best fitness: mean eq. 15 distance over {len(names)} profiles ({', '.join(names)}), {duration:g} s each"
+        verdict = "not comparable (the paper scores one profile)"
+    else:
+        what = f"best fitness: eq. 15 distance in {duration:g} s on {names[0]}"
+        if not paper.is_paper_trial(trial):
+            verdict = f"not measured ({duration:g} s trials, not the paper's {paper.TRIAL_DURATION.text()})"
+        elif len(gens) < paper.GENERATIONS.value:
+            verdict = f"not measured ({len(gens)} generations, not the paper's {paper.GENERATIONS.value:g})"
+        else:
+            verdict = "yes" if best["fitness_m"] >= paper.PLATEAU.value * (1 - paper.TOLERANCE) else "no"
+    return [Claim(what, cited(paper.PLATEAU, f"about {paper.PLATEAU.text()} in {paper.TRIAL_DURATION.text()}, "
+                                              f"plateau after generation {paper.PLATEAU_GENERATION.value:g} "
+                                              f"of {paper.GENERATIONS.value:g}"),
+                  f"{best['fitness_m']:.3f} m, first reached in generation {reached} (generations 0-{last})", verdict)]
+
+
+def _segment(summary: dict[str, Any], slope_deg: float, which: int = 0) -> dict[str, Any] | None:
+    """The paper trial's segment on this slope (``which``: 0 the first such segment, -1 the last)."""
+    found = [r for r in summary.get("segments", []) if abs(r["slope_deg"] - slope_deg) < 1e-6]
+    return found[which] if found else None
+
+
+def _fall(summary: dict[str, Any]) -> str:
+    """``fell at 13.2 s on 6 deg``, or "" for a trial that ended ok."""
+    if summary.get("status", "ok") == "ok":
+        return ""
+    end, slope = summary.get("end_time_s"), summary.get("end_slope_deg")
+    if end is None and summary.get("segments"):
+        end, slope = summary["segments"][-1]["t_end_s"], summary["segments"][-1]["slope_deg"]
+    where = f" at {end:.1f} s on {slope:g} deg" if end is not None else ""
+    return f"{summary['status']}{where}"
+
+
+def _on_segment(summary: dict[str, Any], slope_deg: float, key: str, number: paper.PaperNumber, label: str,
+                which: int = 0) -> Claim:
+    """A claim measured on one slope of the paper trial: a fall in that segment, or before it, is a fall."""
+    seg = _segment(summary, slope_deg, which)
+    fall = _fall(summary)
+    what = f"{label} on the {slope_deg:g} deg step"
+    if seg is None:
+        return Claim(what, cited(number), f"never on {slope_deg:g} deg ({fall or 'trial ended before it'})",
+                     f"no ({fall})" if fall else "not measured (trial ended before it)")
+    what += f", {seg['t_start_s']:.0f}-{seg['t_end_s']:.1f} s"
+    value = seg.get(key)
+    unit = number.unit
+    fell_here = bool(fall) and seg is summary["segments"][-1]
+    ours = f"{fmt(value)} {unit}" + (f" until it {fall}" if fell_here else "")
+    if fell_here:
+        return Claim(what, cited(number), ours, f"no ({fall})")
+    return Claim(what, cited(number), ours, "yes" if paper.within(value, number) else "no")
+
+
+def paper_trial_claims(run: Path) -> list[Claim]:
+    """The paper trial's claims (Figs. 14a, 14b): walked through; speeds and step lengths on level
+    ground and on the last step, each measured on its own slope."""
+    pt = read_json(run / STUDIES / "paper-trial" / "summary.json")
+    if not pt:
+        return []
+    fall = _fall(pt)
+    level, last = paper.TRIAL_FIRST_SLOPE.value, paper.TRIAL_LAST_SLOPE.value
+    moved = (f", forward {pt['forward_m']:+.2f} m, lateral {pt['lateral_m']:+.2f} m"
+             if pt.get("forward_m") is not None else "")
+    through = Claim(f"paper trial: {paper.TRIAL_DURATION.text()} on {level:g}-{last:g} deg, "
+                    f"{paper.TRIAL_SLOPE_STEP.text()} more every 5 s",
+                    f"walks it through (section 6, Figs. 11-17)",
+                    f"{fall or 'ok'}{moved} (eq. 15 distance {pt['fitness_m']:.2f} m)",
+                    "yes" if not fall and (pt.get("forward_m") is None or pt["forward_m"] > 0) else f"no ({fall or 'went backwards'})")
+    start = pt.get("step_length_start_m")
+    first_steps = Claim(f"step length: the first 3 steps, on {level:g} deg", cited(paper.STEP_START),
+                        f"{fmt(start)} m", "yes" if paper.within(start, paper.STEP_START) else "no")
+    return [through,
+            _on_segment(pt, level, "mean_velocity_mps", paper.SPEED_LEVEL, "mean speed"),
+            _on_segment(pt, last, "mean_velocity_mps", paper.SPEED_LAST_SLOPE, "mean speed", -1),
+            first_steps,
+            _on_segment(pt, last, "step_length_m", paper.STEP_END, "mean step length", -1)]
+
+
+#: the two constant-slope studies: (study, what it measures, the paper's steepest up and down slope)
+SLOPE_STUDIES = (("slope-range", "constant slopes walked onto after level ground", paper.SLOPE_UP, paper.SLOPE_DOWN),
+                 ("initial-conditions", "constant slopes started on at rest", paper.START_UP, paper.START_DOWN))
+
+
+def slope_claims(run: Path) -> list[Claim]:
+    out = []
+    for name, what, up_ok, down_ok in SLOPE_STUDIES:
+        rows = read_csv(run / STUDIES / name / f"{name}.csv")
+        if not rows:
+            continue
+        up, down = limits(rows)
+        tested = [float(r["slope_deg"]) for r in rows]
+        if up is not None and down is not None and up >= up_ok.value and down <= down_ok.value:
+            verdict = "yes"
+        elif max(tested) < up_ok.value and up == max(tested) or min(tested) > down_ok.value and down == min(tested):
+            verdict = f"not measured (slopes {min(tested):g} to {max(tested):g} deg tested)"
+        else:
+            verdict = "no"
+        durations = {r.get("duration_s") for r in rows} - {None, ""}
+        length = f", {float(durations.pop()):g} s trials" if len(durations) == 1 else ""
+        out.append(Claim(f"{what} ({min(tested):g} to {max(tested):g} deg tested{length})",
+                         f"up to {up_ok.text()}, down to {down_ok.text()} ({up_ok.where})",
+                         f"walks on {walked_ranges(rows)}", verdict))
+    return out
+
+
+#: the post-evaluation scenarios of Fig. 18
+SCENARIOS = {"scenario-a": paper.SCENARIO_A_DURATION, "scenario-b": paper.SCENARIO_B_DURATION}
+
+
+def scenario_claims(run: Path) -> list[Claim]:
+    out = []
+    for row in read_csv(run / STUDIES / "scenarios" / "scenarios.csv"):
+        number = SCENARIOS.get(row["scenario"])
+        if number is None:
+            continue
+        ran, time_s = float(row["duration_s"]), float(row["time_s"])
+        forward = float(row["forward_m"]) if row.get("forward_m") else None
+        fell = row["status"] != "ok"
+        end = (f" at {time_s:.1f} s on {float(row['end_slope_deg']):g} deg" if row.get("end_slope_deg") else
+               f" at {time_s:.1f} s")
+        ours = (f"{row['status']}{end if fell else ''}"
+                + (f", forward {forward:+.2f} m, lateral {float(row['lateral_m']):+.2f} m" if forward is not None else "")
+                + f" (eq. 15 distance {float(row['fitness_m']):.2f} m) in {time_s:.1f} s")
+        if fell:
+            verdict = f"no ({row['status']}{end})"
+        elif row.get("walks", "True") != "True":
+            verdict = "no (went backwards)" if forward is not None and forward < 0 else "no (did not go forward)"
+        elif ran < number.value - 1e-6:
+            verdict = f"not measured (shortened to {ran:g} s)"
+        else:
+            verdict = "yes"
+        out.append(Claim(f"{row['scenario']}: {number.text()}, {number.what.split(': ', 1)[1]}",
+                         f"walks it through ({number.where})", ours, verdict))
+    return out
+
+
+def claims(run: Path) -> list[Claim]:
+    """Every claim this run's files allow, in the paper's order."""
+    return fitness_claims(run) + paper_trial_claims(run) + slope_claims(run) + scenario_claims(run)
