@@ -14,6 +14,8 @@ from tailwalker.model.config import load_model
 from tailwalker.model.parameters import VARIANTS
 from tailwalker.model.recording import finite_or_none, save_series
 
+from tailwalker.studies.walking import Progress, ending, trial_title
+
 from .config import config_of_genome_file
 from .figures import ankle_figure, hidden_figure, outputs_figure
 from .progress import ConsoleProgress
@@ -154,10 +156,11 @@ def main(args: argparse.Namespace) -> int:
     summary = {**result.summary, "settings_from": source}
     (args.out / "summary.json").write_text(json.dumps(json_ready(summary), indent=2) + "\n")
     save_series(result.series, args.out / f"series.{args.format}")
-    title = f"{scenario.name}: {result.status}, fitness {result.fitness:.3f} m"
+    title = trial_title(scenario.name, result.status, result.series, result.fitness)
     outputs_figure(result.series, args.out / "outputs.png", title)
     hidden_figure(result.series, args.out / "hidden.png", title)
     ankle_figure(result.series, args.out / "ankles.png", title)
-    print(f"{result.status}: fitness {result.fitness:.3f} m, real-time factor "
+    print(f"{ending(result.status, result.series)}: fitness {result.fitness:.3f} m (eq. 15), "
+          f"{Progress.of(result.series).text()}, real-time factor "
           f"{result.summary['realtime_factor']:.2f}; wrote {args.out}")
     return 0

@@ -11,10 +11,12 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+from tailwalker.model.figures import legend_outside  # noqa: E402
+
 
 def _finish(fig, path: Path, title: str) -> None:
     if title:
-        fig.suptitle(title)
+        fig.suptitle(title, fontsize=10)
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)
@@ -47,7 +49,7 @@ def hidden_figure(series: dict[str, np.ndarray], path: Path, title: str = "") ->
         ax.plot(series["t"], series[f"y{i}"], label=f"y{i} (state)")
         ax.plot(series["t"], series[f"delta{i}"], label=f"Delta{i}")
         ax.set_ylabel(f"hidden neuron {i}")
-        ax.legend(fontsize=8)
+        legend_outside(ax)
         ax.grid(alpha=0.3)
         _slope_background(ax, series)
     axes[-1].set_xlabel("time [s]")
@@ -61,9 +63,9 @@ def ankle_figure(series: dict[str, np.ndarray], path: Path, title: str = "") -> 
         for ax, key, label in zip(axes, ("q", "qd", "torque"), ("q [rad]", "dq/dt [rad/s]", "torque [N m]")):
             ax.plot(series["t"], series[f"ankle_{side}_{key}"], label=side, lw=0.9)
             ax.set_ylabel(label)
+    legend_outside(axes[0])  # the same two ankles in every panel
     for ax in axes:
         ax.grid(alpha=0.3)
-        ax.legend(fontsize=8, loc="upper right")
         _slope_background(ax, series)
     axes[-1].set_xlabel("time [s]")
     _finish(fig, path, title or "ankle springs (paper Fig. 13)")

@@ -120,8 +120,10 @@ def main(args: argparse.Namespace) -> int:
         fh.write("foot,lift_off_s,touch_down_s,length_m,clearance_m,slip_m\n")
         for r in rows:
             fh.write(f"{r['foot']},{r['lift_off']:.4f},{r['touch_down']:.4f},{r['length']:.5f},{r['clearance']:.5f},{r['slip']:.6f}\n")
+    forward = float(result.series["torso_x"][-1] - result.series["torso_x"][0])  # signed, unlike eq. 15
     gait_figure(result.series, args.out / "gait.png",
-                title=f"{params.solver.variant}: {summary['status']}, {result.summary['distance_m']:.2f} m")
+                title=f"{params.solver.variant}: {summary['status']}, forward {forward:+.2f} m, lateral "
+                      f"{result.summary['lateral_drift_m']:+.2f} m (eq. 15 distance {result.summary['distance_m']:.2f} m)")
     print(f"{summary['status']}: distance {result.summary['distance_m']:.3f} m, steady speed "
           f"{result.summary['steady_speed_mps']:.3f} m/s, step {result.summary['step_length_m']:.3f} m, "
           f"real-time factor {result.summary['realtime_factor']:.2f}; wrote {args.out}")

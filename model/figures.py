@@ -16,18 +16,22 @@ from .geometry import SIDES, SIDE_NAMES, Pose, pose  # noqa: E402
 from .parameters import RobotParameters  # noqa: E402
 
 
-def slope_limits(slopes_deg: np.ndarray, margin: float = 1.0) -> tuple[float, float]:
-    """Limits of a slope axis [deg]: the profile's range plus ``margin`` on each side, so a constant
-    slope is a line inside the plot, not an axis autoscaled around one value."""
+def slope_axis(ax, slopes_deg: np.ndarray, margin: float = 1.0) -> None:
+    """A slope axis [deg]: the profile's range plus ``margin`` on each side with whole-degree ticks,
+    so a constant slope is a line inside the plot, not an axis autoscaled around one value."""
     lo, hi = (float(np.min(slopes_deg)), float(np.max(slopes_deg))) if np.size(slopes_deg) else (0.0, 0.0)
-    return lo - margin, hi + margin
+    ax.set_ylim(lo - margin, hi + margin)
+    ax.yaxis.get_major_locator().set_params(integer=True)
+    ax.set_ylabel("slope [deg]")
 
 
-def _legend(ax, *twins) -> None:
-    """One legend for an axis and its twins, outside the plot on the right, so it hides no curve."""
+def legend_outside(ax, *twins) -> None:
+    """One legend for an axis and its twins, outside the plot so it hides no curve: on the right,
+    or above the axis when a twin's axis takes the right side."""
     lines = [ln for a in (ax, *twins) for ln in a.get_lines() if not ln.get_label().startswith("_")]
-    ax.legend(lines, [ln.get_label() for ln in lines], loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=7,
-              borderaxespad=0.0)
+    where = (dict(loc="lower left", bbox_to_anchor=(0.0, 1.01), ncol=len(lines)) if twins else
+             dict(loc="upper left", bbox_to_anchor=(1.01, 1.0)))
+    ax.legend(lines, [ln.get_label() for ln in lines], fontsize=7, borderaxespad=0.0, **where)
 
 
 def gait_figure(series: dict[str, np.ndarray], path: Path, title: str = "") -> None:
@@ -54,11 +58,10 @@ def gait_figure(series: dict[str, np.ndarray], path: Path, title: str = "") -> N
     ground = axes[3].twinx()
     slope = np.degrees(series["slope"])
     ground.plot(t, slope, "k:", label="slope (right axis)")
-    ground.set_ylim(*slope_limits(slope))
-    ground.set_ylabel("slope [deg]")
+    slope_axis(ground, slope)
     for a, twins in zip(axes, ((), (), (height,), (ground,))):
         a.grid(alpha=0.3)
-        _legend(a, *twins)
+        legend_outside(a, *twins)
     if title:
         fig.suptitle(title)
     fig.savefig(path, dpi=110)

@@ -22,6 +22,7 @@ from tailwalker.model.geometry import tail_com_distance  # noqa: E402
 from tailwalker.model.parameters import RobotParameters  # noqa: E402
 
 from . import controller_source  # noqa: E402
+from .walking import trial_title  # noqa: E402
 
 COLOURS = {"foot": "tab:brown", "bar": "tab:blue", "top": "tab:cyan", "torso": "k", "paral": "tab:green",
            "tail": "tab:red"}
@@ -109,6 +110,6 @@ def main(args: argparse.Namespace) -> int:
     r = run_trial(source.genes, scenario, source.settings, poses=True)
     np.savez_compressed(args.out / "poses.npz", **{k: v for k, v in r.series.items() if k.startswith("pose_") or k == "t"})
     n = animate(r.series, source.config.model.robot, args.out / "walk.gif", args.fps,
-                f"{scenario.name}: {r.status}, {r.fitness:.2f} m in {scenario.duration:g} s")
+                trial_title(f"{scenario.name}, first {scenario.duration:g} s", r.status, r.series, r.fitness))
     print(f"animation: {n} frames; wrote {args.out / 'walk.gif'}")
     return 0

@@ -93,7 +93,7 @@ def fitness_claims(run: Path) -> list[Claim]:
             verdict = f"not measured ({len(gens)} generations, not the paper's {paper.GENERATIONS.value:g})"
         else:
             verdict = "yes" if best["fitness_m"] >= paper.PLATEAU.value * (1 - paper.TOLERANCE) else "no"
-    return [Claim(what, cited(paper.PLATEAU, f"about {paper.PLATEAU.text()} in {paper.TRIAL_DURATION.text()}, "
+    return [Claim(what, cited(paper.PLATEAU, f"about {paper.PLATEAU.text(1)} in {paper.TRIAL_DURATION.text()}, "
                                               f"plateau after generation {paper.PLATEAU_GENERATION.value:g} "
                                               f"of {paper.GENERATIONS.value:g}"),
                   f"{best['fitness_m']:.3f} m, first reached in generation {reached} (generations 0-{last})", verdict)]
@@ -125,7 +125,7 @@ def _on_segment(summary: dict[str, Any], slope_deg: float, key: str, number: pap
     if seg is None:
         return Claim(what, cited(number), f"never on {slope_deg:g} deg ({fall or 'trial ended before it'})",
                      f"no ({fall})" if fall else "not measured (trial ended before it)")
-    what += f", {seg['t_start_s']:.0f}-{seg['t_end_s']:.1f} s"
+    what += f", {seg['t_start_s']:.1f}-{seg['t_end_s']:.1f} s"
     value = seg.get(key)
     unit = number.unit
     fell_here = bool(fall) and seg is summary["segments"][-1]
@@ -204,7 +204,7 @@ def scenario_claims(run: Path) -> list[Claim]:
                f" at {time_s:.1f} s")
         ours = (f"{row['status']}{end if fell else ''}"
                 + (f", forward {forward:+.2f} m, lateral {float(row['lateral_m']):+.2f} m" if forward is not None else "")
-                + f" (eq. 15 distance {float(row['fitness_m']):.2f} m) in {time_s:.1f} s")
+                + f" (eq. 15 distance {float(row['fitness_m']):.2f} m)" + ("" if fell else f" in {time_s:.1f} s"))
         if fell:
             verdict = f"no ({row['status']}{end})"
         elif row.get("walks", "True") != "True":

@@ -13,7 +13,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from tailwalker.model.figures import slope_limits  # noqa: E402
+from tailwalker.model.figures import legend_outside, slope_axis  # noqa: E402
 from tailwalker.model.gait import steps  # noqa: E402
 
 
@@ -72,9 +72,9 @@ def velocity_steps_figure(series: dict[str, np.ndarray], path: Path, title: str)
     t = series["t"]
     fig, (a1, a2) = plt.subplots(2, 1, figsize=(8, 6), sharex=True)
     a1.plot(t, series["torso_vx"], lw=0.5, color="tab:gray", label="torso vx")
-    a1.plot(t, smoothed(t, series["torso_vx"], stride_period(series)), lw=1.5, label="averaged over a stride")
-    a1.set_ylabel("body velocity [m/s]")
-    a1.legend(fontsize=8)
+    a1.plot(t, smoothed(t, series["torso_vx"], stride_period(series)), lw=1.5, label="averaged\nover a stride")
+    a1.set_ylabel("forward velocity [m/s]")
+    legend_outside(a1)
     found = steps(series)
     a2.plot([s.touch_down for s in found], [s.length for s in found], "o-")
     a2.set_ylabel("distance between feet at touch-down [m]")
@@ -119,9 +119,9 @@ def limit_cycle_figure(series: dict[str, np.ndarray], path: Path, title: str) ->
     for value in np.unique(s):
         m = s == value
         ax.plot(series["ankle_right_q"][m], series["ankle_right_qd"][m], lw=0.7, label=f"{math.degrees(value):g} deg")
-    ax.set_xlabel("ankle angle q [rad]")
-    ax.set_ylabel("dq/dt [rad/s]")
-    ax.legend(fontsize=8)
+    ax.set_xlabel("right ankle angle q [rad]")
+    ax.set_ylabel("right ankle dq/dt [rad/s]")
+    legend_outside(ax)
     ax.grid(alpha=0.3)
     _save(fig, path, title + " (paper Fig. 17)")
 
@@ -137,11 +137,9 @@ def slope_trial_figure(series: dict[str, np.ndarray], path: Path, title: str) ->
     ax = a1.twinx()
     slope = np.degrees(series["slope"])
     ax.plot(t, slope, "k:", label="slope (right axis)")
-    ax.set_ylim(*slope_limits(slope))
-    ax.set_ylabel("slope [deg]")
+    slope_axis(ax, slope)
     a1.set_ylabel("from the start [m]")
-    lines = a1.get_lines()[:2] + ax.get_lines()
-    a1.legend(lines, [ln.get_label() for ln in lines], fontsize=8, loc="upper left")
+    legend_outside(a1, ax)
     a2.plot(t, smoothed(t, series["torso_vx"], stride_period(series)))
     a2.axhline(0, color="k", lw=0.5)
     a2.set_ylabel("forward velocity,\nstride average [m/s]")

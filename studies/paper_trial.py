@@ -51,7 +51,7 @@ def analyse(series: dict, out: Path, title: str, base: dict[str, Any]) -> dict[s
     moved = Progress.of(series)
     summary = {**base,
                "end_time_s": float(series["t"][-1]),
-               "end_slope_deg": math.degrees(float(series["slope"][-1])),
+               "end_slope_deg": round(math.degrees(float(series["slope"][-1])), 6),
                "forward_m": moved.forward, "lateral_m": moved.lateral,
                "speed_first_segment_mps": rows[0]["mean_velocity_mps"],
                "speed_last_segment_mps": rows[-1]["mean_velocity_mps"],

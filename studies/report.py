@@ -45,7 +45,7 @@ CATALOGUE: tuple[tuple[str, str, str], ...] = (
     ("The paper trial", f"{STUDIES}/paper-trial/outputs.png", "The network's outputs f, K, theta0 and b (Fig. 12)."),
     ("The paper trial", f"{STUDIES}/paper-trial/ankles.png", "Ankle angle, rate and spring torque (Fig. 13)."),
     ("The paper trial", f"{STUDIES}/paper-trial/velocity_steps.png",
-     "Body velocity and the distance between the feet at each touch-down (Fig. 14)."),
+     "Forward velocity of the torso and the distance between the feet at each touch-down (Fig. 14)."),
     ("The paper trial", f"{STUDIES}/paper-trial/segments.png",
      "Distance, mean velocity and mean acceleration on each slope (Fig. 15)."),
     ("The paper trial", f"{STUDIES}/paper-trial/power.png", "Tail power and energy (Fig. 16)."),

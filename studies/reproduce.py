@@ -26,6 +26,7 @@ from . import animation, paper_trial, parameter_ranges, scenarios, slopes
 from .controller_source import ControllerSource, best_of_run
 from .cli import rerun_hint
 from .report import STUDIES, write_report
+from .walking import trial_title
 from .report import __doc__ as report_doc
 
 
@@ -110,7 +111,7 @@ def reproduce(out: Path, preset: Preset, config: Path | None = None, seed: int |
         r = run_trial(source.genes, get_scenario("paper").with_duration(preset.animation_duration), source.settings,
                       poses=True)
         animation.animate(r.series, cfg.model.robot, st / "animation" / "walk.gif", preset.fps,
-                          f"best controller, paper scenario: {r.status}, {r.fitness:.2f} m in {preset.animation_duration:g} s")
+                          trial_title(f"paper, first {preset.animation_duration:g} s", r.status, r.series, r.fitness))
     return write_report(out)
 
 

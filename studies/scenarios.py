@@ -46,7 +46,7 @@ def where_it_went(series: dict[str, Any]) -> dict[str, float]:
     before these columns existed get them too)."""
     moved = Progress.of(series)
     return {"forward_m": moved.forward, "lateral_m": moved.lateral,
-            "end_slope_deg": math.degrees(float(series["slope"][-1]))}
+            "end_slope_deg": round(math.degrees(float(series["slope"][-1])), 6)}
 
 
 def walked_through(row: dict[str, Any]) -> bool:

@@ -115,7 +115,7 @@ STATUS_MARKERS = {"ok": ("o", "tab:blue"), "fell": ("X", "tab:red"), "solver-fai
 def _figure(study_name: str, rows: list[dict[str, Any]], path: Path, origin: str, settle: float) -> None:
     """Forward progress per slope (bars; eq. 15's unsigned distance as dots) and the speed on the
     test slope, one marker per way the trial ended; a trial that never reached its test slope has
-    no speed and is drawn on the axis as such."""
+    no speed and is drawn on the axis as such. The ticks are the slopes tested."""
     s = np.array([r["slope_deg"] for r in rows], dtype=float)
     fig, (a1, a2) = plt.subplots(2, 1, figsize=(8, 6.5), sharex=True, layout="constrained")
     forward = [r.get("forward_m", r.get("fitness_m")) for r in rows]
@@ -135,10 +135,11 @@ def _figure(study_name: str, rows: list[dict[str, Any]], path: Path, origin: str
     missing = ~np.isfinite(speed)
     if missing.any():
         a2.plot(s[missing], np.zeros(missing.sum()), "|", color="tab:red", ms=14, mew=2,
-                label="no speed (ended before the test slope)")
+                label="no speed (ended before it was measured)")
     a2.axhline(MIN_SPEED, color="k", ls="--", lw=0.8, label=f"walking threshold {MIN_SPEED} m/s")
     a2.set_ylabel("speed on the test slope\n[m/s]")
     a2.set_xlabel("slope [deg]")
+    a2.set_xticks(s)
     a2.legend(fontsize=8, loc="best")
     up, down = walk_limits(rows)
     reach = f"walks from {down:g} to {up:g} deg" if up is not None and down is not None else "walks on no slope around 0"

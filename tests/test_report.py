@@ -48,7 +48,7 @@ def test_a_paper_trial_that_walked_through(tmp_path):
     assert got["mean speed on the 0 deg step"].holds == "yes"           # 0.16 is within 20 % of 0.17
     assert got["mean speed on the 8 deg step"].holds == "no"            # 0.05 is far below 0.08
     assert got["mean step length on the 8 deg step"].holds == "yes"     # 0.07 is within 20 % of 0.08
-    assert "20-25.0 s" in next(c.what for c in claims(tmp_path) if c.what.startswith("mean speed on the 8"))
+    assert "20.0-25.0 s" in next(c.what for c in claims(tmp_path) if c.what.startswith("mean speed on the 8"))
 
 
 def test_a_paper_trial_that_fell_on_the_6_degree_step_shows_the_fall(tmp_path):
