@@ -34,6 +34,7 @@ from tailwalker.studies import paper_numbers
 
 from .figures import fitness_figure
 from .ga import initial_population, next_generation, ranking
+from .progress import minutes
 
 
 @dataclasses.dataclass(frozen=True)
@@ -106,8 +107,9 @@ def header(cfg: EvolutionConfig, run: Path, evaluator: Evaluator, generation: in
     left = sum(ga.population if g == 0 else new for g in range(generation + 1, ga.generations)) * len(scenarios)
     where = getattr(evaluator, "description", type(evaluator).__name__)
     start = "from generation 0" if generation < 0 else f"continuing with generation {generation + 1}"
-    return (f"evolve {run}: generations 0-{ga.generations - 1} of {ga.population} genomes ({ga.elites} elites kept, "
-            f"not scored again), each genome scored on {per_genome}; {start}: {left} trials to run on {where}")
+    elites = f"{ga.elites} elite{'' if ga.elites == 1 else 's'} kept, not scored again"
+    return (f"evolve {run}: generations 0-{ga.generations - 1} of {ga.population} genomes ({elites}), each genome "
+            f"scored on {per_genome}; {start}: {left} trials to run on {where}")
 
 
 def evolve(cfg: EvolutionConfig, run: Path, evaluator: Evaluator, resume: bool = False, force: bool = False,
@@ -191,7 +193,7 @@ def evolve(cfg: EvolutionConfig, run: Path, evaluator: Evaluator, resume: bool =
         h = history[-1]
         progress(f"generation {generation} (of 0-{total - 1}): best {h['best']:.3f} m, mean {h['mean']:.3f} m, "
                  f"{h['ok']}/{len(population)} ok, {rate * len(scenarios):.1f} trials/min "
-                 f"({len(scenarios)} per genome), about {left:.1f} min left")
+                 f"({len(scenarios)} per genome), {minutes(left * 60)} in the run")
 
     best = int(ranking(fitness)[0])
     genes = [float(x) for x in population[best]]

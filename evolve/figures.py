@@ -11,12 +11,12 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from tailwalker.model.figures import legend_outside  # noqa: E402
+from tailwalker.model.figures import legend_outside, wrapped_title  # noqa: E402
 
 
 def _finish(fig, path: Path, title: str) -> None:
     if title:
-        fig.suptitle(title, fontsize=10)
+        wrapped_title(fig, title)
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)

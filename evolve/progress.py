@@ -18,8 +18,10 @@ QUARTERS = (0.25, 0.5, 0.75)
 
 
 def minutes(seconds: float) -> str:
-    """``about 2.5 min left``, or ``time left not known yet``."""
-    return f"about {seconds / 60:.1f} min left" if math.isfinite(seconds) else "time left not known yet"
+    """``about 2.5 min left``, ``about 40 s left`` (under 1.5 min), or ``time left not known yet``."""
+    if not math.isfinite(seconds):
+        return "time left not known yet"
+    return f"about {seconds:.0f} s left" if seconds < 90 else f"about {seconds / 60:.1f} min left"
 
 
 @dataclass

@@ -4,6 +4,7 @@ Matplotlib with the non-interactive Agg backend, so figures are written on machi
 """
 from __future__ import annotations
 
+import textwrap
 from pathlib import Path
 
 import matplotlib
@@ -23,6 +24,12 @@ def slope_axis(ax, slopes_deg: np.ndarray, margin: float = 1.0) -> None:
     ax.set_ylim(lo - margin, hi + margin)
     ax.yaxis.get_major_locator().set_params(integer=True)
     ax.set_ylabel("slope [deg]")
+
+
+def wrapped_title(fig, title: str, fontsize: float = 10) -> None:
+    """The figure's title, wrapped to the figure's width so a long one is not cut off at the edges."""
+    chars = max(20, int(fig.get_figwidth() * 72 / (0.55 * fontsize)))  # about 0.55 em per character
+    fig.suptitle(textwrap.fill(title, chars), fontsize=fontsize)
 
 
 def legend_outside(ax, *twins) -> None:
@@ -63,7 +70,7 @@ def gait_figure(series: dict[str, np.ndarray], path: Path, title: str = "") -> N
         a.grid(alpha=0.3)
         legend_outside(a, *twins)
     if title:
-        fig.suptitle(title)
+        wrapped_title(fig, title)
     fig.savefig(path, dpi=110)
     plt.close(fig)
 

@@ -18,6 +18,7 @@ from matplotlib.animation import FuncAnimation, PillowWriter  # noqa: E402
 
 from tailwalker.evolve.scenarios import get_scenario  # noqa: E402
 from tailwalker.evolve.trial import run_trial  # noqa: E402
+from tailwalker.model.figures import wrapped_title  # noqa: E402
 from tailwalker.model.geometry import tail_com_distance  # noqa: E402
 from tailwalker.model.parameters import RobotParameters  # noqa: E402
 
@@ -89,7 +90,7 @@ def animate(series: dict[str, np.ndarray], robot: RobotParameters, path: Path, f
     for ax in (side, front):
         ax.axhline(0, color="gray", lw=1)
     if title:
-        fig.suptitle(title, fontsize=9)
+        wrapped_title(fig, title, fontsize=9)
     anim = FuncAnimation(fig, draw, frames=frames, blit=False)
     anim.save(path, writer=PillowWriter(fps=fps))
     plt.close(fig)

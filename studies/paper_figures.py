@@ -13,12 +13,12 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from tailwalker.model.figures import legend_outside, slope_axis  # noqa: E402
+from tailwalker.model.figures import legend_outside, slope_axis, wrapped_title  # noqa: E402
 from tailwalker.model.gait import steps  # noqa: E402
 
 
 def _save(fig, path: Path, title: str) -> None:
-    fig.suptitle(title, fontsize=10)
+    wrapped_title(fig, title)
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)

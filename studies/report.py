@@ -127,13 +127,17 @@ def _value(v: Any) -> str:
     return f"{v:g}" if isinstance(v, float) else str(v)
 
 
+#: config tables shown one row each (``key = value, ...``): the model's many numbers stay a few rows
+INLINE = ("model.",)
+
+
 def config_rows(config: dict[str, Any], prefix: str = "") -> list[tuple[str, str]]:
-    """The config as (dotted key, value) rows: nested tables flattened; a scenario table (it has
-    ``times``), ``initial_ranges`` and lists on one line each."""
+    """The config as (dotted key, value) rows: nested tables flattened, the model's tables one
+    row each; a scenario table (it has ``times``), ``initial_ranges`` and lists on one line each."""
     rows: list[tuple[str, str]] = []
     for key, v in config.items():
         name = f"{prefix}{key}"
-        if isinstance(v, dict) and v and "times" not in v and key != "initial_ranges":
+        if isinstance(v, dict) and v and "times" not in v and key != "initial_ranges" and not prefix.startswith(INLINE):
             rows += config_rows(v, name + ".")
         else:
             rows.append((name, _value(v)))

@@ -53,13 +53,14 @@ def figure(rows: list[dict[str, Any]], path: Path) -> None:
     for k, r in enumerate(rows):
         color = f"C{k}"
         g = range(len(r["best_per_generation"]))  # generation 0 first
-        ax.plot(g, r["best_per_generation"], "-", color=color, label=f"{r['run']} (seed {r['seed']}): best {r['best_m']:.3f} m")
+        ax.plot(g, r["best_per_generation"], "o-", ms=3, color=color, label=f"{r['run']} (seed {r['seed']}): best {r['best_m']:.3f} m")
         ax.plot(g, r["mean_per_generation"], ":", color=color, lw=0.9)
     plateaus = {r["paper_plateau_m"] for r in rows}
     if len(plateaus) == 1 and None not in plateaus:
         plateau = plateaus.pop()
         ax.axhline(plateau, color="k", ls="--", lw=0.8, label=f"paper's plateau ({plateau:g} m, Fig. 10)")
     labels = {r["fitness_label"] for r in rows}
+    ax.xaxis.get_major_locator().set_params(integer=True)
     ax.set_xlabel("generation (0: the random initial population)")
     ax.set_ylabel(labels.pop() if len(labels) == 1 else "fitness: eq. 15 distance (the runs' trials differ) [m]")
     ax.set_title("best (solid) and mean (dotted) fitness per generation, per seed (paper Fig. 10)", fontsize=10)

@@ -264,7 +264,7 @@ def test_generations_are_numbered_from_0_everywhere(serial_run, tmp_path, monkey
     lines, trials = [], []
     evolve(tiny(generations=2), tmp_path, SerialEvaluator(), progress=lines.append,
            trials=lambda *a: trials.append(a), export_best=False)
-    assert lines[0].startswith(f"evolve {tmp_path}: generations 0-1 of 4 genomes (1 elites kept")
+    assert lines[0].startswith(f"evolve {tmp_path}: generations 0-1 of 4 genomes (1 elite kept")
     assert "7 trials to run on 1 process (serial)" in lines[0]        # 4, then 3 besides the elite
     assert [ln.split(":")[0] for ln in lines[1:]] == ["generation 0 (of 0-1)", "generation 1 (of 0-1)"]
     assert trials == [(0, 0, 4), (0, 1, 4), (0, 2, 4), (0, 3, 4), (0, 4, 4), (1, 0, 3), (1, 1, 3), (1, 2, 3), (1, 3, 3)]

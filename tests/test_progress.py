@@ -23,7 +23,7 @@ def test_a_log_gets_a_line_per_quarter_and_whole_lines():
     assert lines[0] == "evolve run: header" and lines[-1].startswith("generation 3 (of 0-9)")
     assert [ln.split(",")[0] for ln in lines[1:-1]] == ["  generation 3: 2/8 trials done", "  generation 3: 4/8 trials done",
                                                         "  generation 3: 6/8 trials done"]
-    assert "min left in this generation" in lines[1] and "\r" not in log.getvalue()
+    assert " s left in this generation" in lines[1] and "\r" not in log.getvalue()
 
 
 def test_a_terminal_gets_a_bar_that_a_line_replaces():
@@ -36,3 +36,10 @@ def test_a_terminal_gets_a_bar_that_a_line_replaces():
                                    tty.getvalue().rsplit(", ", 1)[1])
     p.line("generation 0 (of 0-4): best 1.000 m")
     assert tty.getvalue().endswith("\r\033[Kgeneration 0 (of 0-4): best 1.000 m\n")
+
+
+def test_time_left_reads_in_seconds_then_minutes():
+    from tailwalker.evolve.progress import minutes
+
+    assert (minutes(12.4), minutes(150.0), minutes(float("nan"))) == (
+        "about 12 s left", "about 2.5 min left", "time left not known yet")

@@ -152,10 +152,11 @@ def test_figures_follow_the_papers_argument(tmp_path):
 def test_config_is_a_table_of_dotted_keys():
     rows = dict(config_rows({"evolution": {"population": 20, "initial_ranges": {"tau_1": [0.1, 2.0]}},
                              "trial": {"scenario": {"name": "hill", "times": [0.0, 5.0], "slopes_deg": [0, 4]},
-                                       "duration": 10.0}, "model": {"solver": {"variant": "minimal"}}}))
+                                       "duration": 10.0},
+                             "model": {"solver": {"variant": "minimal", "step_size": 0.001}}}))
     assert rows == {"evolution.population": "20", "evolution.initial_ranges": "tau_1 = [0.1, 2]",
                     "trial.scenario": "name = hill, times = [0, 5], slopes_deg = [0, 4]", "trial.duration": "10",
-                    "model.solver.variant": "minimal"}
+                    "model.solver": "variant = minimal, step_size = 0.001"}
 
 
 def test_the_papers_numbers_are_the_scenarios_the_code_runs():
