@@ -14,9 +14,8 @@ import numpy as np  # noqa: E402
 from tailwalker.model.figures import legend_outside, wrapped_title  # noqa: E402
 
 
-def _finish(fig, path: Path, title: str) -> None:
-    if title:
-        wrapped_title(fig, title)
+def _finish(fig, path: Path, title: str, source: str) -> None:
+    wrapped_title(fig, title, source=source)
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)
@@ -39,7 +38,7 @@ def outputs_figure(series: dict[str, np.ndarray], path: Path, title: str = "") -
         ax.grid(alpha=0.3)
         _slope_background(ax, series)
     axes[-1].set_xlabel("time [s]")
-    _finish(fig, path, title or "network outputs (paper Fig. 12)")
+    _finish(fig, path, title or "network outputs", "paper Fig. 12")
 
 
 def hidden_figure(series: dict[str, np.ndarray], path: Path, title: str = "") -> None:
@@ -53,7 +52,7 @@ def hidden_figure(series: dict[str, np.ndarray], path: Path, title: str = "") ->
         ax.grid(alpha=0.3)
         _slope_background(ax, series)
     axes[-1].set_xlabel("time [s]")
-    _finish(fig, path, title or "hidden neurons (paper Fig. 11)")
+    _finish(fig, path, title or "hidden neurons", "paper Fig. 11")
 
 
 def ankle_figure(series: dict[str, np.ndarray], path: Path, title: str = "") -> None:
@@ -68,7 +67,7 @@ def ankle_figure(series: dict[str, np.ndarray], path: Path, title: str = "") -> 
         ax.grid(alpha=0.3)
         _slope_background(ax, series)
     axes[-1].set_xlabel("time [s]")
-    _finish(fig, path, title or "ankle springs (paper Fig. 13)")
+    _finish(fig, path, title or "ankle springs", "paper Fig. 13")
 
 
 def fitness_figure(generations: Sequence[int], best: Sequence[float], mean: Sequence[float], path: Path,

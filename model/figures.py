@@ -26,10 +26,15 @@ def slope_axis(ax, slopes_deg: np.ndarray, margin: float = 1.0) -> None:
     ax.set_ylabel("slope [deg]")
 
 
-def wrapped_title(fig, title: str, fontsize: float = 10) -> None:
-    """The figure's title, wrapped to the figure's width so a long one is not cut off at the edges."""
+def wrapped_title(fig, title: str, fontsize: float = 10, source: str = "") -> None:
+    """The figure's title, wrapped to the figure's width so a long one is not cut off at the edges;
+    ``source`` (e.g. ``paper Fig. 14``) follows in brackets, on a line of its own when it does not fit."""
     chars = max(20, int(fig.get_figwidth() * 72 / (0.55 * fontsize)))  # about 0.55 em per character
-    fig.suptitle(textwrap.fill(title, chars), fontsize=fontsize)
+    text = textwrap.fill(title, chars)
+    if source:
+        last = text.rsplit("\n", 1)[-1]
+        text += ("\n" if len(last) + len(source) + 3 > chars else " ") + f"({source})"
+    fig.suptitle(text, fontsize=fontsize)
 
 
 def legend_outside(ax, *twins) -> None:

@@ -2,7 +2,7 @@
 
 Presets: ``paper`` (the default: the paper's GA, 25 s trials, slopes -6 to 14 degrees in 1-degree
 steps; about an hour for the evolution on 2 cores, a few minutes for the studies), ``quick`` (the
-same pipeline, small: population 10, 5 generations of 10 s trials, 5 slopes; about 5 minutes on 2
+same pipeline, small: population 10, 5 generations of 10 s trials, 5 slopes; 5 to 8 minutes on 2
 cores) and ``smoke`` (about a minute: the tests run it). The report of a quick or smoke run says at
 its top that its trials are shortened and the paper's claims are not expected to hold. Rerunning on
 an existing folder continues: a finished evolution is not repeated, studies skip their finished trials.
@@ -46,6 +46,9 @@ class Preset:
     fps: int
 
 
+#: what ``reproduce --quick`` takes, measured (the README says the same; tests/test_docs.py checks it)
+QUICK_TIME = "5 to 8 minutes on 2 cores"
+
 PRESETS: dict[str, Preset] = {
     "paper": Preset(None, None, None, tuple(float(s) for s in range(-6, 15)), 25.0, 5.0, None,
                     {"f": [0.5, 0.6, 0.7], "K": [9.5], "b": [0.5], "theta0": [0.05, 0.07, 0.09, 0.12]},
@@ -62,7 +65,7 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--out", "-o", type=Path, required=True, help="run folder (rerun to continue)")
     g = p.add_mutually_exclusive_group()
     g.add_argument("--quick", action="store_const", const="quick", dest="preset",
-                   help="the quick preset (about 5 min on 2 cores)")
+                   help=f"the quick preset ({QUICK_TIME})")
     g.add_argument("--preset", choices=tuple(PRESETS), help="paper (about an hour on 2 cores), quick or smoke")
     p.set_defaults(preset="paper")
     p.add_argument("--config", type=Path, help="evolution config (TOML) (default: the paper's)")
