@@ -37,19 +37,22 @@ class Figure:
     caption: str
 
 
+#: the paper trial's figures (Figs. 11-17): file name in the study's folder, caption
+PAPER_TRIAL_FIGURES = (
+    ("hidden", "State and Delta of both hidden neurons (Fig. 11)."),
+    ("outputs", "The network's outputs f, K, theta0 and b (Fig. 12)."),
+    ("ankles", "Ankle angle, rate and spring torque (Fig. 13)."),
+    ("velocity_steps", "Forward velocity of the torso and the distance between the feet at each touch-down (Fig. 14)."),
+    ("segments", "Distance, mean velocity and mean acceleration on each slope (Fig. 15)."),
+    ("power", "Tail power and energy (Fig. 16)."),
+    ("limit_cycles", "Ankle limit cycles, one per slope (Fig. 17)."),
+)
+
 #: (section, file in the run folder, caption), in the order of the paper's argument
 CATALOGUE: tuple[tuple[str, str, str], ...] = (
     ("Evolution", "fitness.png", "Best and mean fitness per generation (paper Fig. 10); generation 0 is the "
                                  "random initial population."),
-    ("The paper trial", f"{STUDIES}/paper-trial/hidden.png", "State and Delta of both hidden neurons (Fig. 11)."),
-    ("The paper trial", f"{STUDIES}/paper-trial/outputs.png", "The network's outputs f, K, theta0 and b (Fig. 12)."),
-    ("The paper trial", f"{STUDIES}/paper-trial/ankles.png", "Ankle angle, rate and spring torque (Fig. 13)."),
-    ("The paper trial", f"{STUDIES}/paper-trial/velocity_steps.png",
-     "Forward velocity of the torso and the distance between the feet at each touch-down (Fig. 14)."),
-    ("The paper trial", f"{STUDIES}/paper-trial/segments.png",
-     "Distance, mean velocity and mean acceleration on each slope (Fig. 15)."),
-    ("The paper trial", f"{STUDIES}/paper-trial/power.png", "Tail power and energy (Fig. 16)."),
-    ("The paper trial", f"{STUDIES}/paper-trial/limit_cycles.png", "Ankle limit cycles, one per slope (Fig. 17)."),
+    *(("The paper trial", f"{STUDIES}/paper-trial/{name}.png", caption) for name, caption in PAPER_TRIAL_FIGURES),
     ("Constant slopes", f"{STUDIES}/slope-range/slope-range.png",
      "Walking onto constant slopes after level ground: forward progress and speed on the slope (section 6)."),
     ("Starting on a slope", f"{STUDIES}/initial-conditions/initial-conditions.png",
