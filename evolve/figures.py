@@ -11,10 +11,11 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+from tailwalker.model.figures import legend_outside, wrapped_title  # noqa: E402
 
-def _finish(fig, path: Path, title: str) -> None:
-    if title:
-        fig.suptitle(title)
+
+def _finish(fig, path: Path, title: str, source: str) -> None:
+    wrapped_title(fig, title, source=source)
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)
@@ -37,7 +38,7 @@ def outputs_figure(series: dict[str, np.ndarray], path: Path, title: str = "") -
         ax.grid(alpha=0.3)
         _slope_background(ax, series)
     axes[-1].set_xlabel("time [s]")
-    _finish(fig, path, title or "network outputs (paper Fig. 12)")
+    _finish(fig, path, title or "network outputs", "paper Fig. 12")
 
 
 def hidden_figure(series: dict[str, np.ndarray], path: Path, title: str = "") -> None:
@@ -47,11 +48,11 @@ def hidden_figure(series: dict[str, np.ndarray], path: Path, title: str = "") ->
         ax.plot(series["t"], series[f"y{i}"], label=f"y{i} (state)")
         ax.plot(series["t"], series[f"delta{i}"], label=f"Delta{i}")
         ax.set_ylabel(f"hidden neuron {i}")
-        ax.legend(fontsize=8)
+        legend_outside(ax)
         ax.grid(alpha=0.3)
         _slope_background(ax, series)
     axes[-1].set_xlabel("time [s]")
-    _finish(fig, path, title or "hidden neurons (paper Fig. 11)")
+    _finish(fig, path, title or "hidden neurons", "paper Fig. 11")
 
 
 def ankle_figure(series: dict[str, np.ndarray], path: Path, title: str = "") -> None:
@@ -61,24 +62,33 @@ def ankle_figure(series: dict[str, np.ndarray], path: Path, title: str = "") -> 
         for ax, key, label in zip(axes, ("q", "qd", "torque"), ("q [rad]", "dq/dt [rad/s]", "torque [N m]")):
             ax.plot(series["t"], series[f"ankle_{side}_{key}"], label=side, lw=0.9)
             ax.set_ylabel(label)
+    legend_outside(axes[0])  # the same two ankles in every panel
     for ax in axes:
         ax.grid(alpha=0.3)
-        ax.legend(fontsize=8, loc="upper right")
         _slope_background(ax, series)
     axes[-1].set_xlabel("time [s]")
-    _finish(fig, path, title or "ankle springs (paper Fig. 13)")
+    _finish(fig, path, title or "ankle springs", "paper Fig. 13")
 
 
 def fitness_figure(generations: Sequence[int], best: Sequence[float], mean: Sequence[float], path: Path,
-                   reference: float | None = 3.0, title: str = "") -> None:
-    """Paper Fig. 10: best and mean fitness per generation (dashed: the paper's plateau)."""
-    fig, ax = plt.subplots(figsize=(7, 4))
+                   ylabel: str, reference: float | None = None, title: str = "", total: int | None = None) -> None:
+    """Paper Fig. 10: best and mean fitness per generation (0: the random initial population).
+
+    ``ylabel`` names the run's own fitness (its trials' length); ``reference``, the paper's plateau,
+    is drawn dashed only when given (for a run on the paper's trial); ``total`` generations set the
+    axis, so an unfinished run shows how far it got."""
+    fig, ax = plt.subplots(figsize=(7, 4), layout="constrained")
     ax.plot(generations, best, "o-", ms=3, label="best")
     ax.plot(generations, mean, "s-", ms=3, label="mean")
     if reference is not None:
-        ax.axhline(reference, color="k", ls="--", lw=0.8, label=f"paper plateau ({reference} m)")
-    ax.set_xlabel("generation")
-    ax.set_ylabel("fitness: distance in 25 s [m]")
+        ax.axhline(reference, color="k", ls="--", lw=0.8, label=f"paper's plateau ({reference:g} m, Fig. 10)")
+    last = (total - 1) if total else max(generations, default=0)
+    ax.set_xlim(-0.5, last + 0.5)
+    ax.xaxis.get_major_locator().set_params(integer=True)
+    ax.set_xlabel("generation (0: the random initial population)")
+    ax.set_ylabel(ylabel)
     ax.grid(alpha=0.3)
-    ax.legend()
-    _finish(fig, path, title or "fitness (paper Fig. 10)")
+    ax.legend(loc="lower right")
+    ax.set_title(title or "best and mean fitness per generation (paper Fig. 10)")
+    fig.savefig(path, dpi=110)
+    plt.close(fig)

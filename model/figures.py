@@ -4,6 +4,7 @@ Matplotlib with the non-interactive Agg backend, so figures are written on machi
 """
 from __future__ import annotations
 
+import textwrap
 from pathlib import Path
 
 import matplotlib
@@ -16,34 +17,65 @@ from .geometry import SIDES, SIDE_NAMES, Pose, pose  # noqa: E402
 from .parameters import RobotParameters  # noqa: E402
 
 
+def slope_axis(ax, slopes_deg: np.ndarray, margin: float = 1.0) -> None:
+    """A slope axis [deg]: the profile's range plus ``margin`` on each side with whole-degree ticks,
+    so a constant slope is a line inside the plot, not an axis autoscaled around one value."""
+    lo, hi = (float(np.min(slopes_deg)), float(np.max(slopes_deg))) if np.size(slopes_deg) else (0.0, 0.0)
+    ax.set_ylim(lo - margin, hi + margin)
+    ax.yaxis.get_major_locator().set_params(integer=True)
+    ax.set_ylabel("slope [deg]")
+
+
+def wrapped_title(fig, title: str, fontsize: float = 10, source: str = "") -> None:
+    """The figure's title, wrapped to the figure's width so a long one is not cut off at the edges;
+    ``source`` (e.g. ``paper Fig. 14``) follows in brackets, on a line of its own when it does not fit."""
+    chars = max(20, int(fig.get_figwidth() * 72 / (0.55 * fontsize)))  # about 0.55 em per character
+    text = textwrap.fill(title, chars)
+    if source:
+        last = text.rsplit("\n", 1)[-1]
+        text += ("\n" if len(last) + len(source) + 3 > chars else " ") + f"({source})"
+    fig.suptitle(text, fontsize=fontsize)
+
+
+def legend_outside(ax, *twins) -> None:
+    """One legend for an axis and its twins, outside the plot so it hides no curve: on the right,
+    or above the axis when a twin's axis takes the right side."""
+    lines = [ln for a in (ax, *twins) for ln in a.get_lines() if not ln.get_label().startswith("_")]
+    where = (dict(loc="lower left", bbox_to_anchor=(0.0, 1.01), ncol=len(lines)) if twins else
+             dict(loc="upper left", bbox_to_anchor=(1.01, 1.0)))
+    ax.legend(lines, [ln.get_label() for ln in lines], fontsize=7, borderaxespad=0.0, **where)
+
+
 def gait_figure(series: dict[str, np.ndarray], path: Path, title: str = "") -> None:
-    """Ankle angles, foot heights and torso position over time (and the slope)."""
+    """Ankle angles, foot heights, torso position, tail and roll over time, and the slope."""
     t = series["t"]
-    fig, axes = plt.subplots(4, 1, figsize=(9, 9), sharex=True)
+    fig, axes = plt.subplots(4, 1, figsize=(10, 9), sharex=True, layout="constrained")
     for side in SIDES:
         name = SIDE_NAMES[side]
         axes[0].plot(t, series[f"ankle_{name}_q"], label=f"ankle q, {name}")
         axes[1].plot(t, 1000 * series[f"foot_{name}_height"], label=f"{name} foot")
-    axes[0].plot(t, series["theta0"], "k--", lw=0.8, label="theta0")
+    axes[0].plot(t, series["theta0"], "k--", lw=0.8, label="theta0 (rest angle)")
     axes[0].set_ylabel("ankle angle [rad]")
     axes[1].set_ylabel("lowest sole corner [mm]")
-    axes[2].plot(t, series["torso_x"], label="torso x")
+    axes[2].plot(t, series["torso_x"], label="torso x (forward)")
     axes[2].set_ylabel("torso x [m]")
-    ax = axes[2].twinx()
-    ax.plot(t, series["torso_z"], color="tab:gray", lw=0.8, label="torso z")
-    ax.set_ylabel("torso z [m]")
+    height = axes[2].twinx()
+    height.plot(t, series["torso_z"], color="tab:gray", lw=0.8, label="torso z (lateral, right axis)")
+    height.set_ylabel("torso z [m]")
     axes[3].plot(t, series["tail_q"], label="tail q")
     axes[3].plot(t, series["tail_q_ref"], "--", lw=0.8, label="tail q_ref")
     axes[3].plot(t, series["roll"], label="torso roll")
-    axes[3].plot(t, np.degrees(series["slope"]) / 10, "k:", label="slope [10 deg]")
-    axes[3].set_ylabel("[rad]")
+    axes[3].set_ylabel("angle [rad]")
     axes[3].set_xlabel("time [s]")
-    for a in axes:
+    ground = axes[3].twinx()
+    slope = np.degrees(series["slope"])
+    ground.plot(t, slope, "k:", label="slope (right axis)")
+    slope_axis(ground, slope)
+    for a, twins in zip(axes, ((), (), (height,), (ground,))):
         a.grid(alpha=0.3)
-        a.legend(loc="upper right", fontsize=7)
+        legend_outside(a, *twins)
     if title:
-        fig.suptitle(title)
-    fig.tight_layout()
+        wrapped_title(fig, title)
     fig.savefig(path, dpi=110)
     plt.close(fig)
 

@@ -18,10 +18,12 @@ from matplotlib.animation import FuncAnimation, PillowWriter  # noqa: E402
 
 from tailwalker.evolve.scenarios import get_scenario  # noqa: E402
 from tailwalker.evolve.trial import run_trial  # noqa: E402
+from tailwalker.model.figures import wrapped_title  # noqa: E402
 from tailwalker.model.geometry import tail_com_distance  # noqa: E402
 from tailwalker.model.parameters import RobotParameters  # noqa: E402
 
 from . import controller_source  # noqa: E402
+from .walking import trial_title  # noqa: E402
 
 COLOURS = {"foot": "tab:brown", "bar": "tab:blue", "top": "tab:cyan", "torso": "k", "paral": "tab:green",
            "tail": "tab:red"}
@@ -88,7 +90,7 @@ def animate(series: dict[str, np.ndarray], robot: RobotParameters, path: Path, f
     for ax in (side, front):
         ax.axhline(0, color="gray", lw=1)
     if title:
-        fig.suptitle(title, fontsize=9)
+        wrapped_title(fig, title, fontsize=9)
     anim = FuncAnimation(fig, draw, frames=frames, blit=False)
     anim.save(path, writer=PillowWriter(fps=fps))
     plt.close(fig)
@@ -97,9 +99,9 @@ def animate(series: dict[str, np.ndarray], robot: RobotParameters, path: Path, f
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
     controller_source.add_arguments(p)
-    p.add_argument("--scenario", default="paper")
+    p.add_argument("--scenario", default="paper", help="scenario to walk (a name or a .toml/.csv profile)")
     p.add_argument("--duration", type=float, default=10.0, help="seconds to animate")
-    p.add_argument("--fps", type=int, default=20)
+    p.add_argument("--fps", type=int, default=20, help="frames per second of the GIF")
 
 
 def main(args: argparse.Namespace) -> int:
@@ -109,6 +111,6 @@ def main(args: argparse.Namespace) -> int:
     r = run_trial(source.genes, scenario, source.settings, poses=True)
     np.savez_compressed(args.out / "poses.npz", **{k: v for k, v in r.series.items() if k.startswith("pose_") or k == "t"})
     n = animate(r.series, source.config.model.robot, args.out / "walk.gif", args.fps,
-                f"{scenario.name}: {r.status}, {r.fitness:.2f} m in {scenario.duration:g} s")
+                trial_title(f"{scenario.name}, first {scenario.duration:g} s", r.status, r.series, r.fitness))
     print(f"animation: {n} frames; wrote {args.out / 'walk.gif'}")
     return 0

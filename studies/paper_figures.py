@@ -13,11 +13,12 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+from tailwalker.model.figures import legend_outside, slope_axis, wrapped_title  # noqa: E402
 from tailwalker.model.gait import steps  # noqa: E402
 
 
-def _save(fig, path: Path, title: str) -> None:
-    fig.suptitle(title, fontsize=10)
+def _save(fig, path: Path, title: str, source: str = "") -> None:
+    wrapped_title(fig, title, source=source)
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)
@@ -71,9 +72,9 @@ def velocity_steps_figure(series: dict[str, np.ndarray], path: Path, title: str)
     t = series["t"]
     fig, (a1, a2) = plt.subplots(2, 1, figsize=(8, 6), sharex=True)
     a1.plot(t, series["torso_vx"], lw=0.5, color="tab:gray", label="torso vx")
-    a1.plot(t, smoothed(t, series["torso_vx"], stride_period(series)), lw=1.5, label="averaged over a stride")
-    a1.set_ylabel("body velocity [m/s]")
-    a1.legend(fontsize=8)
+    a1.plot(t, smoothed(t, series["torso_vx"], stride_period(series)), lw=1.5, label="averaged\nover a stride")
+    a1.set_ylabel("forward velocity [m/s]")
+    legend_outside(a1)
     found = steps(series)
     a2.plot([s.touch_down for s in found], [s.length for s in found], "o-")
     a2.set_ylabel("distance between feet at touch-down [m]")
@@ -82,7 +83,7 @@ def velocity_steps_figure(series: dict[str, np.ndarray], path: Path, title: str)
         a.grid(alpha=0.3)
         for i in np.flatnonzero(np.diff(series["slope"]) != 0):
             a.axvline(t[i + 1], color="gray", lw=0.6, ls=":")
-    _save(fig, path, title + " (paper Fig. 14)")
+    _save(fig, path, title, "paper Fig. 14")
 
 
 def segments_figure(rows: list[dict[str, Any]], path: Path, title: str) -> None:
@@ -95,7 +96,7 @@ def segments_figure(rows: list[dict[str, Any]], path: Path, title: str) -> None:
         ax.set_xlabel("slope [deg]")
         ax.set_ylabel(label)
         ax.grid(alpha=0.3)
-    _save(fig, path, title + " (paper Fig. 15)")
+    _save(fig, path, title, "paper Fig. 15")
 
 
 def power_figure(series: dict[str, np.ndarray], path: Path, title: str) -> None:
@@ -108,7 +109,7 @@ def power_figure(series: dict[str, np.ndarray], path: Path, title: str) -> None:
     a2.set_xlabel("time [s]")
     for a in (a1, a2):
         a.grid(alpha=0.3)
-    _save(fig, path, title + " (paper Fig. 16)")
+    _save(fig, path, title, "paper Fig. 16")
 
 
 def limit_cycle_figure(series: dict[str, np.ndarray], path: Path, title: str) -> None:
@@ -118,11 +119,11 @@ def limit_cycle_figure(series: dict[str, np.ndarray], path: Path, title: str) ->
     for value in np.unique(s):
         m = s == value
         ax.plot(series["ankle_right_q"][m], series["ankle_right_qd"][m], lw=0.7, label=f"{math.degrees(value):g} deg")
-    ax.set_xlabel("ankle angle q [rad]")
-    ax.set_ylabel("dq/dt [rad/s]")
-    ax.legend(fontsize=8)
+    ax.set_xlabel("right ankle angle q [rad]")
+    ax.set_ylabel("right ankle dq/dt [rad/s]")
+    legend_outside(ax)
     ax.grid(alpha=0.3)
-    _save(fig, path, title + " (paper Fig. 17)")
+    _save(fig, path, title, "paper Fig. 17")
 
 
 def slope_trial_figure(series: dict[str, np.ndarray], path: Path, title: str) -> None:
@@ -130,16 +131,21 @@ def slope_trial_figure(series: dict[str, np.ndarray], path: Path, title: str) ->
     set (its answer to the slope, if it has one)."""
     t = series["t"]
     fig, (a1, a2, a3) = plt.subplots(3, 1, figsize=(8, 7.5), sharex=True)
-    a1.plot(t, series["torso_x"], label="torso x")
+    a1.plot(t, series["torso_x"] - series["torso_x"][0], label="forward progress (torso x)")
+    a1.plot(t, series["torso_z"] - series["torso_z"][0], color="tab:orange", lw=0.9, label="lateral drift (torso z)")
+    a1.axhline(0, color="k", lw=0.5)
     ax = a1.twinx()
-    ax.plot(t, np.degrees(series["slope"]), "k:", label="slope")
-    ax.set_ylabel("slope [deg]")
-    a1.set_ylabel("distance [m]")
+    slope = np.degrees(series["slope"])
+    ax.plot(t, slope, "k:", label="slope (right axis)")
+    slope_axis(ax, slope)
+    a1.set_ylabel("from the start [m]")
+    legend_outside(a1, ax)
     a2.plot(t, smoothed(t, series["torso_vx"], stride_period(series)))
-    a2.set_ylabel("velocity, stride average [m/s]")
+    a2.axhline(0, color="k", lw=0.5)
+    a2.set_ylabel("forward velocity,\nstride average [m/s]")
     a3.plot(t, series["theta0"], color="tab:green")
-    a3.set_ylabel("ankle rest angle theta0 [rad]")
+    a3.set_ylabel("ankle rest angle\ntheta0 [rad]")
     a3.set_xlabel("time [s]")
     for a in (a1, a2, a3):
         a.grid(alpha=0.3)
-    _save(fig, path, title)
+    _save(fig, path, title, "paper Fig. 18")
