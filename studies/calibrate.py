@@ -8,11 +8,12 @@ costs) and redoes only the walks that had not finished, so a killed run loses at
 progress.
 
 Writes, as it goes: ``calibrate.csv`` (every candidate: its values, cost and the parts of the cost,
-each walk's speed, step and status) and ``calibrate.png`` (cost over evaluations). At the end:
-the chosen candidate checked from the tail's other starting side, its speed per slope and the held-out
-walks (the paper staircase with Table 2 schedules, flat ground at 0.5 and 0.6 Hz) in
-``chosen.csv``; ``chosen.toml`` (the robot as a config every command takes with ``--config``) and
-``calibrate.json`` (the chosen values, its cost and which targets it meets).
+each walk's speed, step and status) and ``calibrate.png`` (cost over evaluations). At the end, in
+``chosen.csv`` and ``speed.png``: the best candidate's walks again at the model's own step and from
+the tail's other starting side, its speed per slope, the walks held out of the cost (the paper
+staircase with Table 2 schedules, level ground at 0.5 and 0.6 Hz) and the cost's walks with each
+quantity the search held moved to its bounds; ``chosen.toml`` (the robot as a config every command
+takes with ``--config``) and ``calibrate.json`` (its values, its cost and which targets it meets).
 """
 from __future__ import annotations
 
@@ -23,6 +24,7 @@ import json
 import math
 import sys
 import time
+from concurrent.futures import Executor
 from pathlib import Path
 from typing import Any, Callable
 
@@ -79,8 +81,10 @@ def _walks(duration: float) -> list[Walk]:
 
 
 def search(out: Path, workers: int, budget: int, seed: int, popsize: int | None = None,
-           duration: float = DURATION, say: Callable[[str], None] | None = None) -> list[dict[str, Any]]:
-    """Run (or replay and continue) the CMA-ES search; one row per candidate, in order."""
+           duration: float = DURATION, say: Callable[[str], None] | None = None,
+           executor: Executor | None = None) -> list[dict[str, Any]]:
+    """Run (or replay and continue) the CMA-ES search; one row per candidate, in order; the walks on
+    ``executor`` when given (a Dask client's), else on ``workers`` processes."""
     import cma
 
     say = say or (lambda s: print(s, file=sys.stderr, flush=True))
@@ -97,7 +101,8 @@ def search(out: Path, workers: int, budget: int, seed: int, popsize: int | None 
         values = [{q.key: q.value(u) for q, u in zip(SEARCHED, x)} for x in points]
         jobs = [_jobs(_searched(candidate(v)), _walks(duration)) for v in values]
         t0 = time.perf_counter()
-        results = run_jobs([j for js in jobs for j in js], out, workers, label="calibrate", progress=lambda s: None)
+        results = run_jobs([j for js in jobs for j in js], out, workers, label="calibrate", progress=lambda s: None,
+                           executor=executor)
         by_key = {r["key"]: r for r in results}
         costs = []
         for v, js in zip(values, jobs):
@@ -116,7 +121,8 @@ def search(out: Path, workers: int, budget: int, seed: int, popsize: int | None 
     return rows
 
 
-def check(out: Path, workers: int, values: dict[str, float], duration: float = DURATION) -> list[dict[str, Any]]:
+def check(out: Path, workers: int, values: dict[str, float], duration: float = DURATION,
+          executor: Executor | None = None) -> list[dict[str, Any]]:
     """The chosen candidate's checks: the cost walks again (at the model's step, and from the tail's
     other side), constant slopes with Table 2's theta0, flat ground at 0.5 and 0.6 Hz, the paper
     staircase with Table 2 schedules, and the cost walks with each quantity the search held moved to
@@ -137,7 +143,7 @@ def check(out: Path, workers: int, values: dict[str, float], duration: float = D
                 moved = {**overrides, q.group: {**overrides.get(q.group, {}), q.name: bound}}
                 plan += [(f"held {q.key} = {bound:g}: {w.name}", _jobs(moved, [w])) for w in _walks(duration)]
     unique = list({j.key: j for _, js in plan for j in js}.values())  # a walk two checks share runs once
-    results = run_jobs(unique, out, workers, label="calibrate check", progress=lambda s: None)
+    results = run_jobs(unique, out, workers, label="calibrate check", progress=lambda s: None, executor=executor)
     by_key = {r["key"]: r for r in results}
     rows = []
     for label, js in plan:
@@ -245,14 +251,14 @@ def _speed_figure(checks: list[dict[str, Any]], path: Path) -> None:
 
 
 def study(out: Path, workers: int, budget: int, seed: int, popsize: int | None = None,
-          duration: float = DURATION) -> dict[str, Any]:
+          duration: float = DURATION, executor: Executor | None = None) -> dict[str, Any]:
     """Search, check the best candidate, and write every output; returns calibrate.json's content."""
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
-    rows = search(out, workers, budget, seed, popsize, duration)
+    rows = search(out, workers, budget, seed, popsize, duration, executor=executor)
     best = min(rows, key=lambda r: r["cost"])
     values = {q.key: best[q.key] for q in SEARCHED}
-    checks = check(out, workers, values, duration)
+    checks = check(out, workers, values, duration, executor)
     write_rows(checks, out / "chosen.csv")
     _speed_figure(checks, out / "speed.png")
     met = targets_met(checks)
@@ -280,8 +286,22 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
                    % (len(WALKS), WALKS[0].duration))
     p.add_argument("--seed", type=int, default=1, help="seed of the search")
     p.add_argument("--popsize", type=int, default=None, help="candidates per CMA-ES iteration (default: cma's, 10 here)")
+    p.add_argument("--dask", metavar="ADDRESS", help="run the walks on the Dask scheduler at ADDRESS "
+                   "(its workers need tailwalker installed) instead of --workers local processes")
     p.add_argument("--walk-duration", type=float, default=DURATION,
                    help="seconds per walk; shorter than 10 s only for a smoke test (the statistics skip 5 s)")
+
+
+def _dask_client(address: str):
+    """A client of the Dask scheduler at ``address``, or a one-line error naming what is missing."""
+    try:
+        from dask.distributed import Client
+    except ImportError:
+        raise ValueError("--dask needs Dask: pip install 'tailwalker[dask]'") from None
+    try:
+        return Client(address, timeout=10)
+    except OSError as exc:
+        raise ValueError(f"--dask {address}: no Dask scheduler answered ({exc})") from None
 
 
 def main(args: argparse.Namespace) -> int:
@@ -289,7 +309,13 @@ def main(args: argparse.Namespace) -> int:
         raise ValueError(f"--budget {args.budget}: expected at least 2 candidates")
     if not (math.isfinite(args.walk_duration) and args.walk_duration > 0):
         raise ValueError(f"--walk-duration {args.walk_duration}: expected a positive number of seconds")
-    summary = study(args.out, args.workers, args.budget, args.seed, args.popsize, args.walk_duration)
+    client = _dask_client(args.dask) if args.dask else None
+    try:
+        summary = study(args.out, args.workers, args.budget, args.seed, args.popsize, args.walk_duration,
+                        client.get_executor() if client else None)
+    finally:
+        if client is not None:
+            client.close()
     print(f"calibrate: cost {summary['cost']:.3g} after {summary['candidates']} candidates; "
           f"{sum(summary['targets_met'].values())} of {len(summary['targets_met'])} targets met; "
           f"wrote {args.out / 'chosen.toml'}, calibrate.csv, calibrate.png, chosen.csv, speed.png, calibrate.json")

@@ -51,8 +51,10 @@ def load_results(out: Path) -> dict[str, dict[str, Any]]:
 
 
 def run_jobs(jobs: list[Job], out: Path, workers: int = 1, label: str = "study",
-             progress: Callable[[str], None] | None = None) -> list[dict[str, Any]]:
-    """Results of ``jobs`` in order, running only those not already in ``out/results.jsonl``."""
+             progress: Callable[[str], None] | None = None,
+             executor: cf.Executor | None = None) -> list[dict[str, Any]]:
+    """Results of ``jobs`` in order, running only those not already in ``out/results.jsonl``; on
+    ``executor`` when given (a Dask client's, say), else on a process pool of ``workers``."""
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     say = progress or (lambda s: print(s, file=sys.stderr, flush=True))
@@ -70,12 +72,17 @@ def run_jobs(jobs: list[Job], out: Path, workers: int = 1, label: str = "study",
             say(f"{label}: {n}/{len(todo)} done ({row['key']}: {row.get('status', '?')}), "
                 f"about {(len(todo) - n) / rate / 60:.1f} min left")
 
-        if workers <= 1 or len(todo) <= 1:
+        def collect(pool: cf.Executor) -> None:
+            futures = [pool.submit(_call, job) for job in todo]
+            for n, fut in enumerate(cf.as_completed(futures), 1):
+                record(fut.result(), n)
+
+        if executor is not None and todo:
+            collect(executor)
+        elif workers <= 1 or len(todo) <= 1:
             for n, job in enumerate(todo, 1):
                 record(_call(job), n)
         else:
             with cf.ProcessPoolExecutor(workers, mp_context=multiprocessing.get_context("spawn")) as pool:
-                futures = [pool.submit(_call, job) for job in todo]
-                for n, fut in enumerate(cf.as_completed(futures), 1):
-                    record(fut.result(), n)
+                collect(pool)
     return [done[j.key] for j in jobs]

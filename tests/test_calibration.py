@@ -67,21 +67,43 @@ def test_the_chosen_robot_is_a_config_every_command_reads(tmp_path):
     assert params.actuator.ankle_reference == "gravity" and params.robot.torso_to_h_t
 
 
+calls: list = []
+
+
+def stand_in(overrides, walk_spec, tail_direction=1.0, staircase=()):
+    """A walk in no time: a smooth function of two of the searched quantities."""
+    calls.append(1)
+    r = overrides["robot"]
+    speed = 0.1 + 0.5 * r["tail_tip_mass_fraction"] * r["foot_width"] + 0.01 * walk_spec["slope_deg"] / 8
+    return {"status": "ok", "simulated_time_s": walk_spec["duration"], "steady_speed_mps": speed,
+            "step_length_m": speed * 0.7, "distance_m": 3.0, "lateral_drift_m": 0.0, "heading_change_rad": 0.0}
+
+
 def test_the_search_replays_from_its_folder(tmp_path, monkeypatch):
     """Same seed, same costs: a rerun on the folder asks for the same candidates and finds every walk
     in results.jsonl, so a killed search resumes where it was (nothing is walked twice)."""
-    calls = []
-
-    def stand_in(overrides, walk_spec, tail_direction=1.0, staircase=()):
-        calls.append(1)
-        r = overrides["robot"]
-        speed = 0.1 + 0.5 * r["tail_tip_mass_fraction"] * r["foot_width"] + 0.01 * walk_spec["slope_deg"] / 8
-        return {"status": "ok", "simulated_time_s": walk_spec["duration"], "steady_speed_mps": speed,
-                "step_length_m": speed * 0.7, "distance_m": 3.0, "lateral_drift_m": 0.0, "heading_change_rad": 0.0}
-
+    calls.clear()
     monkeypatch.setattr(calibrate, "walk", stand_in)
     first = calibrate.search(tmp_path, workers=1, budget=8, seed=3, popsize=4, say=lambda s: None)
     assert len(first) == 8 and len(calls) == 8 * len(WALKS)
     again = calibrate.search(tmp_path, workers=1, budget=8, seed=3, popsize=4, say=lambda s: None)
     assert again == first and len(calls) == 8 * len(WALKS)
     assert (tmp_path / "calibrate.csv").is_file() and (tmp_path / "calibrate.png").is_file()
+
+
+def test_the_search_on_a_dask_cluster_equals_the_local_one(tmp_path, monkeypatch):
+    """The walks on a Dask client's executor (threads here, so the stand-in walk is seen) give the
+    same candidates and costs as the local run."""
+    distributed = pytest.importorskip("dask.distributed")
+    monkeypatch.setattr(calibrate, "walk", stand_in)
+    local = calibrate.search(tmp_path / "local", workers=1, budget=8, seed=4, popsize=4, say=lambda s: None)
+    with distributed.Client(distributed.LocalCluster(n_workers=1, processes=False, dashboard_address=None)) as client:
+        remote = calibrate.search(tmp_path / "dask", workers=1, budget=8, seed=4, popsize=4, say=lambda s: None,
+                                  executor=client.get_executor())
+    assert remote == local
+
+
+def test_a_dask_address_nobody_answers_is_named():
+    pytest.importorskip("dask.distributed")
+    with pytest.raises(ValueError, match="no Dask scheduler answered"):
+        calibrate._dask_client("tcp://127.0.0.1:1")

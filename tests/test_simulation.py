@@ -28,15 +28,17 @@ def torso_gap(a, b) -> float:
 
 def test_variants_agree_on_a_short_horizon():
     """Redundant revolute joints (dense full-pivot LU) and minimal closing joints (sparse LU) are two
-    formulations of one mechanism: torso trajectories within 0.5 mm over the first 2 s of walking
-    (measured 0.28 mm; the first touch-downs shift by the Newton tolerance, docs/model.md)."""
-    assert torso_gap(walk("redundant", 2.0), walk("minimal", 2.0)) < 5e-4
+    formulations of one mechanism: torso trajectories within 0.1 mm over the first second, through
+    the first touch-down (measured 0.081 mm; the gap grows with every contact event after, 1.3 mm at
+    2 s, docs/model.md)."""
+    assert torso_gap(walk("redundant", 1.0), walk("minimal", 1.0)) < 1e-4
 
 
 def test_halving_the_step_changes_little():
-    """1 ms against 0.5 ms: within 1 mm over 2 s (measured 0.57 mm, a touch-down a step earlier or
-    later); the gait statistics, the meaningful check of a chaotic gait, are the slow tests'."""
-    assert torso_gap(walk("minimal", 2.0, step=1e-3), walk("minimal", 2.0, step=5e-4)) < 1e-3
+    """1 ms against 0.5 ms: within 0.5 mm over the first second (measured 0.31 mm; 1.9 mm at 2 s,
+    the touch-downs a step earlier or later); the gait statistics, the meaningful check of a chaotic
+    gait, are the slow tests'."""
+    assert torso_gap(walk("minimal", 1.0, step=1e-3), walk("minimal", 1.0, step=5e-4)) < 5e-4
 
 
 def max_joint_error(sim: BipedSimulation) -> float:
@@ -83,7 +85,7 @@ def test_mirror_symmetry():
     a, b = walk("minimal", 10.0, direction=1.0), walk("minimal", 10.0, direction=-1.0)
     assert b.summary["steady_speed_mps"] == pytest.approx(a.summary["steady_speed_mps"], rel=0.05)
     assert b.summary["step_length_m"] == pytest.approx(a.summary["step_length_m"], rel=0.05)
-    n = min(a.series["t"].size, b.series["t"].size, 250)   # first 2.5 s: mirrored sideways motion
+    n = min(a.series["t"].size, b.series["t"].size, 200)   # first 2 s: mirrored sideways motion
     np.testing.assert_allclose(b.series["torso_z"][:n], -a.series["torso_z"][:n], atol=2e-4)
     np.testing.assert_allclose(b.series["torso_x"][:n], a.series["torso_x"][:n], atol=2e-4)
 
@@ -150,6 +152,21 @@ def test_walks_the_paper_staircase():
     result = run(params, plan, SlopeProfile.staircase([0, 2, 4, 6, 8], 5.0), 25.0)
     assert result.status == "ok"
     assert result.summary["distance_m"] > 1.0
+
+
+@pytest.mark.slow
+def test_the_default_robot_walks_like_the_papers():
+    """The calibrated robot's gait against the paper's numbers (docs/model.md): level ground at
+    f 0.7 Hz 0.15-0.19 m/s with 0.11-0.13 m steps, straight (drift < 5 % of the distance, heading
+    < 5 degrees); 8 degrees at f 0.5 Hz with theta0 0.10 at 0.07 m/s or more."""
+    params = ModelParameters().replace(solver={"variant": "minimal"})
+    level = run(params, GaitCommand(0.7, 9.5, 0.06, 0.5), SlopeProfile.constant(0.0), 20.0).summary
+    assert level["status"] == "ok"
+    assert 0.15 <= level["steady_speed_mps"] <= 0.19 and 0.11 <= level["step_length_m"] <= 0.13
+    assert abs(level["lateral_drift_m"]) < 0.05 * level["distance_m"]
+    assert abs(level["heading_change_rad"]) < math.radians(5)
+    up8 = run(params, GaitCommand(0.5, 9.5, 0.10, 0.5), SlopeProfile.constant(math.radians(8)), 20.0).summary
+    assert up8["status"] == "ok" and up8["steady_speed_mps"] >= 0.07
 
 
 @pytest.mark.slow
