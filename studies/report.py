@@ -169,7 +169,8 @@ def _markdown(run: Path, notes: list[str], table: list[Claim], figs: list[Figure
     return "\n".join(md)
 
 
-RULES = (f"Speeds, step lengths and the fitness count as holding within {paper.TOLERANCE:.0%} of the paper's value. "
+RULES = (f"Speeds, step lengths and the fitness count as holding when they reach the paper's value less "
+         f"{paper.TOLERANCE:.0%} or more. "
          "Eq. 15's distance (the fitness) has no sign; forward progress (along the walking direction, +x) and "
          "lateral drift (z) are signed, and a trial that fell or went backwards does not walk.")
 
