@@ -45,8 +45,8 @@ class Recorder:
                                  "torso_x": torso[0], "torso_y": torso[1], "torso_z": torso[2],
                                  "torso_vx": vtorso[0], "torso_vy": vtorso[1], "torso_vz": vtorso[2],
                                  "com_x": com[0], "com_y": com[1], "com_z": com[2],
-                                 "com_vx": vcom[0], "com_vy": vcom[1], "com_vz": vcom[2], "roll": sim.roll(),
-                                 "heading": sim.heading()}
+                                 "com_vx": vcom[0], "com_vy": vcom[1], "com_vz": vcom[2]}
+        row["roll"], row["heading"] = sim.roll_and_heading()
         for side in SIDES:
             name = SIDE_NAMES[side]
             foot = pos[self._feet[side]]

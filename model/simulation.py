@@ -344,14 +344,17 @@ class BipedSimulation:
 
     def roll(self) -> float:
         """Roll of the torso about x [rad]: positive when its top leans toward +z."""
-        up = self.body_rotation("torso")[:, 1]
-        return math.atan2(up[2], up[1])
+        return self.roll_and_heading()[0]
 
     def heading(self) -> float:
         """Heading of the torso in the ground plane [rad]: the angle of its forward axis from +x,
         positive when it turns toward +z (the robot's right)."""
-        forward = self.body_rotation("torso")[:, 0]
-        return math.atan2(forward[2], forward[0])
+        return self.roll_and_heading()[1]
+
+    def roll_and_heading(self) -> tuple[float, float]:
+        """:meth:`roll` and :meth:`heading` from one read of the torso's rotation."""
+        R = self.body_rotation("torso")
+        return math.atan2(R[2, 1], R[1, 1]), math.atan2(R[2, 0], R[0, 0])
 
     @property
     def realtime_factor(self) -> float:

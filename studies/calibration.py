@@ -97,10 +97,10 @@ class Walk:
     duration: float = DURATION
 
 
-#: The tail frequencies follow from the paper's own numbers: in a clean gait the robot advances one
-#: step per half tail period, speed = 2 f x step (measured in every gait of this model), so Fig. 14's
-#: 0.17 m/s with 0.12 m steps on level ground is f = 0.71 Hz and 0.08 m/s with 0.08 m steps on
-#: 8 degrees is f = 0.5 Hz: the two ends of Table 2's 0.5-0.7 Hz.
+#: The tail frequencies follow from the paper's own numbers: a robot that advances one step per half
+#: tail period walks at speed = 2 f x step (this model does on level ground, docs/model.md), so
+#: Fig. 14's 0.17 m/s with 0.12 m steps on level ground is f = 0.71 Hz and 0.08 m/s with 0.08 m steps
+#: on 8 degrees is f = 0.5 Hz: the two ends of Table 2's 0.5-0.7 Hz.
 WALKS: tuple[Walk, ...] = (
     Walk("flat", 0.0, 0.06, frequency=0.7),
     Walk("up8", 8.0, 0.10, frequency=0.5),
