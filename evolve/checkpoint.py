@@ -29,6 +29,8 @@ class Checkpoint:
     config_digest: str
     history: list[dict[str, Any]] = field(default_factory=list)   #: one row per generation
     code_version: dict[str, str] = field(default_factory=dict)
+    #: the optimizer's own state beyond ``rng_state`` (CMA-ES: its pickled strategy); empty for the GA
+    optimizer: dict[str, Any] = field(default_factory=dict)
 
 
 def code_version() -> dict[str, str]:

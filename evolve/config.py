@@ -20,64 +20,15 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from tailwalker.controller.genome import GENES
 from tailwalker.controller.interface import ControllerInputError, ControllerSettings
 from tailwalker.controller.outputs import OutputRanges
 from tailwalker.model.config import read_toml
 from tailwalker.model.parameters import (ModelParameters, dataclass_from_table, from_dict, from_record,
                                          recorded_dict, to_dict)
 
+from .parameters import GAParameters
 from .scenarios import Scenario, get_scenario, recorded_spec
 from .trial import TrialSettings
-
-
-@dataclass(frozen=True)
-class GAParameters:
-    """The generational GA of paper section 4.3."""
-
-    population: int = 20
-    elites: int = 5
-    generations: int = 70
-    crossover_probability: float = 0.5
-    mutation_genes: int = 1
-    mutation_sigma: float = 0.1
-    seed: int = 1
-    #: beyond the paper: where generation 0 draws some genes, in physical units, e.g.
-    #: ``{tau_1 = [0.1, 5], tau_2 = [0.1, 5]}`` (gene names as in docs/controller.md); each such gene is
-    #: uniform over its range instead of over the gene's full map. Mutation and crossover are unchanged.
-    initial_ranges: dict = field(default_factory=dict)
-
-    def __post_init__(self) -> None:
-        ints = {"population": (2, 10_000), "elites": (0, self.population - 1), "generations": (1, 100_000),
-                "mutation_genes": (1, 24), "seed": (0, 2**63 - 1)}
-        for name, (lo, hi) in ints.items():
-            v = getattr(self, name)
-            if isinstance(v, bool) or not isinstance(v, int) or not lo <= v <= hi:
-                raise ValueError(f"evolution.{name} = {v!r}: expected a whole number in [{lo}, {hi}]")
-        if not 0.0 <= self.crossover_probability <= 1.0:
-            raise ValueError(f"evolution.crossover_probability = {self.crossover_probability!r}: expected a number in [0, 1]")
-        if not (math.isfinite(self.mutation_sigma) and self.mutation_sigma > 0):
-            raise ValueError(f"evolution.mutation_sigma = {self.mutation_sigma!r}: expected a positive number")
-        genes = {g.name: g for g in GENES}
-        for name, span in self.initial_ranges.items():
-            if name not in genes:
-                raise ValueError(f"evolution.initial_ranges: unknown gene {name!r}; expected some of {', '.join(genes)}")
-            g = genes[name]
-            if not (isinstance(span, (list, tuple)) and len(span) == 2
-                    and all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in span)
-                    and g.low <= span[0] < span[1] <= g.high):
-                raise ValueError(f"evolution.initial_ranges.{name} = {span!r}: expected [low, high] with "
-                                 f"{g.low:g} <= low < high <= {g.high:g} {g.unit}")
-
-    def initial_gene_spans(self, tau_map: str = "linear") -> dict[int, tuple[float, float]]:
-        """Gene index -> (first, last) gene value of generation 0's draw, from ``initial_ranges``; the
-        physical spans are mapped back through the genes' map (``tau_map`` for the time constants)."""
-        index = {g.name: i for i, g in enumerate(GENES)}
-        spans = {}
-        for name, span in self.initial_ranges.items():
-            g = GENES[index[name]]
-            spans[index[name]] = tuple(g.encode(v, tau_map) for v in span)  # low < high: checked
-        return spans
 
 
 @dataclass(frozen=True)
@@ -158,6 +109,8 @@ class EvolutionConfig:
             if trial[key] == default:
                 del trial[key]
         evolution = dataclasses.asdict(self.ga)
+        if evolution["algorithm"] == "ga":  # absent for the paper's GA, so runs from before it keep their
+            del evolution["algorithm"], evolution["sigma0"]  # digest (sigma0 does not apply to the GA)
         if not evolution["initial_ranges"]:  # absent when unused, so runs from before it keep their digest
             del evolution["initial_ranges"]
         else:

@@ -33,7 +33,8 @@ from .evaluate import Evaluator, Score
 from tailwalker.studies import paper_numbers
 
 from .figures import fitness_figure
-from .ga import initial_population, next_generation, ranking
+from .ga import ranking
+from .optimizers import Optimizer, fresh, restored
 from .progress import minutes
 
 
@@ -45,12 +46,13 @@ class EvolutionResult:
     run: Path
 
 
-def _stats(generation: int, population: np.ndarray, fitness: np.ndarray, status: list[str], trials: int) -> dict:
+def _stats(generation: int, population: np.ndarray, fitness: np.ndarray, status: list[str], trials: int,
+           elapsed: float | None) -> dict:
     order = ranking(fitness)
     b = int(order[0])
     return {"generation": generation, "best": float(fitness[b]), "mean": float(np.mean(fitness)),
             "worst": float(np.min(fitness)), "ok": sum(s == "ok" for s in status), "trials": trials,
-            "best_genes": [float(x) for x in population[b]]}
+            "elapsed_s": elapsed, "best_genes": [float(x) for x in population[b]]}
 
 
 def fitness_label(cfg: EvolutionConfig) -> str:
@@ -72,11 +74,13 @@ def paper_plateau(cfg: EvolutionConfig) -> float | None:
 def _write_tables(run: Path, history: list[dict], cfg: EvolutionConfig) -> None:
     with open(run / "generations.csv", "w", newline="") as fh:
         w = csv.writer(fh)
-        w.writerow(["generation", "best_m", "mean_m", "worst_m", "ok_trials", "evaluated_trials"]
+        w.writerow(["generation", "best_m", "mean_m", "worst_m", "ok_trials", "evaluated_trials", "elapsed_s"]
                    + [f"best_{g.name}" for g in GENES])
         for h in history:
+            elapsed = h.get("elapsed_s")  # absent or None: the run was resumed from a record without it
             w.writerow([h["generation"], f"{h['best']:.6f}", f"{h['mean']:.6f}", f"{h['worst']:.6f}", h["ok"],
-                        h["trials"]] + [f"{x:.9f}" for x in h["best_genes"]])
+                        h["trials"], "" if elapsed is None else f"{elapsed:.1f}"]
+                       + [f"{x:.9f}" for x in h["best_genes"]])
     fitness_figure([h["generation"] for h in history], [h["best"] for h in history],
                    [h["mean"] for h in history], run / "fitness.png", fitness_label(cfg), paper_plateau(cfg),
                    total=cfg.ga.generations)
@@ -91,25 +95,144 @@ def _log_failures(run: Path, generation: int, genomes: np.ndarray, scores: list[
                                      "fitness": s.fitness, "genes": [float(x) for x in g]}) + "\n")
 
 
-def _checkpoint(run: Path, generation: int, population: np.ndarray, fitness: np.ndarray, status: list[str],
-                rng: np.random.Generator, cfg: EvolutionConfig, history: list[dict], version: dict) -> None:
-    ckpt.save(run, ckpt.Checkpoint(generation=generation, population=population.tolist(), fitness=fitness.tolist(),
-                                   status=status, rng_state=rng.bit_generator.state, config=cfg.to_dict(),
-                                   config_digest=cfg.digest(), history=history, code_version=version))
+def _checkpoint(run: Path, state: "RunState", cfg: EvolutionConfig, version: dict) -> None:
+    ckpt.save(run, ckpt.Checkpoint(generation=state.generation, population=state.population.tolist(),
+                                   fitness=state.fitness.tolist(), status=state.status, config=cfg.to_dict(),
+                                   config_digest=cfg.digest(), history=state.history, code_version=version,
+                                   **state.optimizer.state()))
+
+
+@dataclasses.dataclass
+class RunState:
+    """Where a run stands: the last generation (-1: generation 0 drawn, not yet scored), its
+    population, fitness and status, the per-generation history and the optimizer."""
+
+    optimizer: Optimizer
+    generation: int
+    population: np.ndarray
+    fitness: np.ndarray
+    status: list[str]
+    history: list[dict]
+
+    def elapsed(self) -> float | None:
+        """The run's wall time so far [s]: that of its last generation (0 before the first; None when
+        a record from before it was kept was resumed)."""
+        return self.history[-1].get("elapsed_s") if self.history else 0.0
 
 
 def header(cfg: EvolutionConfig, run: Path, evaluator: Evaluator, generation: int) -> str:
-    """What the run does: generations, population, the trials each genome gets, how many trials
-    are left, where they run."""
+    """What the run does: the optimizer, generations, population, the trials each genome gets, how
+    many trials are left, where they run."""
     scenarios, ga = cfg.scenarios(), cfg.ga
     per_genome = ", ".join(f"{s.name} ({s.duration:g} s)" for s in scenarios)
-    new = ga.population - ga.elites
-    left = sum(ga.population if g == 0 else new for g in range(generation + 1, ga.generations)) * len(scenarios)
+    left = ga.trials_after(generation) * len(scenarios)
     where = getattr(evaluator, "description", type(evaluator).__name__)
     start = "from generation 0" if generation < 0 else f"continuing with generation {generation + 1}"
-    elites = f"{ga.elites} elite{'' if ga.elites == 1 else 's'} kept, not scored again"
-    return (f"evolve {run}: generations 0-{ga.generations - 1} of {ga.population} genomes ({elites}), each genome "
+    if ga.algorithm == "cmaes":
+        who = f"CMA-ES, {ga.population} genomes per generation, sigma0 {ga.sigma0:g}"
+    else:
+        who = f"{ga.population} genomes ({ga.elites} elite{'' if ga.elites == 1 else 's'} kept, not scored again)"
+    return (f"evolve {run}: generations 0-{ga.generations - 1} of {who}, each genome "
             f"scored on {per_genome}; {start}: {left} trials to run on {where}")
+
+
+def _resume(cfg: EvolutionConfig, run: Path, force: bool, progress: Callable[[str], None]) -> RunState:
+    """The state a run's checkpoint holds, after checking that it continues as it began (the same
+    config and Exudyn, unless ``force``)."""
+    cp = ckpt.load(run)
+    # the config it was started with, read as now: a profile file an older run names is read again
+    started = from_mapping(cp.config, recorded=True)
+    if started.digest() != cfg.digest():
+        changed = ckpt.differences(started.to_dict(), cfg.to_dict())
+        if not force:
+            raise ValueError(f"{run} was started with another config ({'; '.join(changed[:6])}); "
+                             f"use --force to continue anyway")
+        progress(f"resuming with a changed config: {'; '.join(changed)}")
+    engine_changed = ckpt.engine_differences(cp.code_version)
+    if engine_changed:
+        if not force:
+            raise ValueError(f"{run} was run with another Exudyn ({'; '.join(engine_changed)}), so it would not "
+                             f"continue as it began (EXUDYN_MODULE=fast loads exudynCPPfast, unset it for "
+                             f"exudynCPP); use --force to continue anyway")
+        progress(f"resuming with another Exudyn: {'; '.join(engine_changed)}")
+    if started.ga.algorithm != cfg.ga.algorithm:
+        raise ValueError(f"{run} was run with evolution.algorithm = {started.ga.algorithm!r}, not "
+                         f"{cfg.ga.algorithm!r}: an optimizer cannot continue another's run")
+    try:
+        optimizer = restored(cfg.ga, cfg.trial.tau_map, cp.rng_state, cp.optimizer)
+    except ValueError as exc:
+        raise ValueError(f"checkpoint {run / ckpt.CHECKPOINT}: {exc}") from None
+    state = RunState(optimizer, cp.generation, np.array(cp.population), np.array(cp.fitness), list(cp.status),
+                     cp.history)
+    if cp.config_digest != cfg.digest():  # forced: from now on the run is the new config's, even
+        # if nothing is left to run (e.g. fewer generations: stop a run early and keep its result);
+        # or an older run's profile file, from now on recorded as its table
+        ckpt.save(run, dataclasses.replace(cp, config=cfg.to_dict(), config_digest=cfg.digest()))
+    progress(f"resuming {run}: generation 0 was drawn but not evaluated, it starts again" if cp.generation < 0 else
+             f"resuming {run}: generations 0-{cp.generation} are done")
+    return state
+
+
+def _start(cfg: EvolutionConfig, run: Path, force: bool) -> RunState:
+    """A new run in ``run``: generation 0 drawn from the seed, nothing scored."""
+    run.mkdir(parents=True, exist_ok=True)
+    if (run / ckpt.CHECKPOINT).exists() and not force:
+        raise ValueError(f"{run} already holds a run: use --resume {run}, or another --out")
+    (run / "failures.jsonl").unlink(missing_ok=True)
+    optimizer = fresh(cfg.ga, cfg.trial.tau_map)
+    population = optimizer.first()
+    return RunState(optimizer, -1, population, np.zeros(len(population)), [""] * len(population), [])
+
+
+def _next_generation(state: RunState) -> np.ndarray:
+    """Advance ``state`` to its next generation; the indices of the genomes to score."""
+    if state.generation < 0:  # generation 0 was drawn by the start
+        origin = np.full(len(state.population), -1)
+    else:
+        population, origin = state.optimizer.next(state.population, state.fitness)
+        state.fitness = np.array([state.fitness[o] if o >= 0 else 0.0 for o in origin])
+        state.status = [state.status[o] if o >= 0 else "" for o in origin]
+        state.population = population
+    state.generation += 1
+    if state.generation == 0:
+        state.fitness, state.status = np.zeros(len(state.population)), [""] * len(state.population)
+    return np.flatnonzero(origin < 0)
+
+
+def _score(state: RunState, new: np.ndarray, cfg: EvolutionConfig, evaluator: Evaluator,
+           trials: Callable[[int, int, int], None] | None) -> list[Score]:
+    """Score the new genomes of the state's generation (telling ``trials`` how far it got)."""
+    scenarios, settings = cfg.scenarios(), cfg.trial_settings()
+    per_genome, generation = len(scenarios), state.generation
+    if trials is not None:
+        trials(generation, 0, len(new) * per_genome)
+    scores = evaluator.evaluate([state.population[i] for i in new], scenarios, settings,
+                                done=None if trials is None else
+                                lambda n: trials(generation, n * per_genome, len(new) * per_genome))
+    for i, s in zip(new, scores):
+        state.fitness[i], state.status[i] = s.fitness, s.status
+    state.optimizer.tell(state.population, state.fitness, state.status)
+    return scores
+
+
+def _write_best(run: Path, state: RunState, cfg: EvolutionConfig, version: dict, export_best: bool) -> tuple[list[float], float]:
+    """``best.json`` (genome, network, fitness, scenarios, config) and ``best.fmu``."""
+    scenarios = cfg.scenarios()
+    genes, fitness, status = state.optimizer.best_of(state.population, state.fitness, state.status)
+    net = decode(genes, cfg.trial.tau_map)
+    network = {f.name: np.asarray(getattr(net, f.name)).tolist() for f in dataclasses.fields(net)}
+    (run / "best.json").write_text(json.dumps({"genes": genes, "fitness_m": fitness,
+                                               "status": status, "generation": state.generation,
+                                               "network": network, "scenario": scenarios[0].describe(),
+                                               **({"extra_scenarios": [s.describe() for s in scenarios[1:]]}
+                                                  if len(scenarios) > 1 else {}),
+                                               "seed": cfg.ga.seed, "code_version": version,
+                                               "config": cfg.to_dict()}, indent=1) + "\n")
+    if export_best:
+        from tailwalker.fmu.export import export_fmu
+
+        export_fmu(run / "best.fmu", cfg.trial.fmi_version, genes, cfg.trial_settings().controller_settings)
+    return genes, fitness
 
 
 def evolve(cfg: EvolutionConfig, run: Path, evaluator: Evaluator, resume: bool = False, force: bool = False,
@@ -119,98 +242,34 @@ def evolve(cfg: EvolutionConfig, run: Path, evaluator: Evaluator, resume: bool =
     one per generation); ``trials(generation, done, total)``, if given, the trials done within a
     generation (0 when it starts)."""
     run = Path(run)
-    scenarios, settings = cfg.scenarios(), cfg.trial_settings()  # each genome is scored on all of them
-    if resume:
-        cp = ckpt.load(run)
-        # the config it was started with, read as now: a profile file an older run names is read again
-        started = from_mapping(cp.config, recorded=True)
-        if started.digest() != cfg.digest():
-            changed = ckpt.differences(started.to_dict(), cfg.to_dict())
-            if not force:
-                raise ValueError(f"{run} was started with another config ({'; '.join(changed[:6])}); "
-                                 f"use --force to continue anyway")
-            progress(f"resuming with a changed config: {'; '.join(changed)}")
-        engine_changed = ckpt.engine_differences(cp.code_version)
-        if engine_changed:
-            if not force:
-                raise ValueError(f"{run} was run with another Exudyn ({'; '.join(engine_changed)}), so it would not "
-                                 f"continue as it began (EXUDYN_MODULE=fast loads exudynCPPfast, unset it for "
-                                 f"exudynCPP); use --force to continue anyway")
-            progress(f"resuming with another Exudyn: {'; '.join(engine_changed)}")
-        rng = np.random.default_rng()
-        rng.bit_generator.state = cp.rng_state
-        population, fitness, status = np.array(cp.population), np.array(cp.fitness), list(cp.status)
-        generation, history = cp.generation, cp.history
-        if cp.config_digest != cfg.digest():  # forced: from now on the run is the new config's, even
-            # if nothing is left to run (e.g. fewer generations: stop a run early and keep its result);
-            # or an older run's profile file, from now on recorded as its table
-            ckpt.save(run, dataclasses.replace(cp, config=cfg.to_dict(), config_digest=cfg.digest()))
-        progress(f"resuming {run}: generation 0 was drawn but not evaluated, it starts again" if generation < 0 else
-                 f"resuming {run}: generations 0-{generation} are done")
-    else:
-        run.mkdir(parents=True, exist_ok=True)
-        if (run / ckpt.CHECKPOINT).exists() and not force:
-            raise ValueError(f"{run} already holds a run: use --resume {run}, or another --out")
-        (run / "failures.jsonl").unlink(missing_ok=True)
-        rng = np.random.default_rng(cfg.ga.seed)
-        population = initial_population(cfg.ga, rng, cfg.trial.tau_map)
-        generation, history = -1, []
-        fitness, status = np.zeros(len(population)), [""] * len(population)
+    state = _resume(cfg, run, force, progress) if resume else _start(cfg, run, force)
     (run / "config.json").write_text(json.dumps(cfg.to_dict(), indent=1) + "\n")
     version = ckpt.code_version()
-    if generation < 0:  # generation 0, drawn and not yet evaluated: resumable from the first trial on
-        _checkpoint(run, generation, population, fitness, status, rng, cfg, history, version)
-    total = cfg.ga.generations
-    progress(header(cfg, run, evaluator, generation))
-    session_genomes, t_start = 0, time.perf_counter()
+    if state.generation < 0:  # generation 0, drawn and not yet evaluated: resumable from the first trial on
+        _checkpoint(run, state, cfg, version)
+    total, per_genome = cfg.ga.generations, len(cfg.scenarios())
+    progress(header(cfg, run, evaluator, state.generation))
+    session_genomes, t_start, before = 0, time.perf_counter(), state.elapsed()
 
-    while generation + 1 < total:
-        generation += 1
-        if generation == 0:
-            todo, origin = population, np.full(len(population), -1)
-            fitness, status = np.zeros(len(population)), [""] * len(population)
-        else:
-            population, origin = next_generation(population, fitness, cfg.ga, rng)
-            fitness = np.array([fitness[o] if o >= 0 else 0.0 for o in origin])
-            status = [status[o] if o >= 0 else "" for o in origin]
-        new = np.flatnonzero(origin < 0)
-        per_genome, this_generation = len(scenarios), generation
-        if trials is not None:
-            trials(this_generation, 0, len(new) * per_genome)
-        scores = evaluator.evaluate([population[i] for i in new], scenarios, settings,
-                                    done=None if trials is None else
-                                    lambda n: trials(this_generation, n * per_genome, len(new) * per_genome))
-        for i, s in zip(new, scores):
-            fitness[i], status[i] = s.fitness, s.status
-        _log_failures(run, generation, population[new], scores)
+    while state.generation + 1 < total:
+        new = _next_generation(state)
+        scores = _score(state, new, cfg, evaluator, trials)
+        _log_failures(run, state.generation, state.population[new], scores)
         session_genomes += len(new)
-        history.append(_stats(generation, population, fitness, status, len(new)))
-        _checkpoint(run, generation, population, fitness, status, rng, cfg, history, version)
-        _write_tables(run, history, cfg)
         elapsed = time.perf_counter() - t_start
+        state.history.append(_stats(state.generation, state.population, state.fitness, state.status, len(new),
+                                    None if before is None else before + elapsed))
+        _checkpoint(run, state, cfg, version)
+        _write_tables(run, state.history, cfg)
         rate = session_genomes / elapsed * 60 if elapsed > 0 else float("nan")  # genomes per minute
-        left = (total - generation - 1) * (cfg.ga.population - cfg.ga.elites) / rate if rate > 0 else float("nan")
-        h = history[-1]
-        progress(f"generation {generation} (of 0-{total - 1}): best {h['best']:.3f} m, mean {h['mean']:.3f} m, "
-                 f"{h['ok']}/{len(population)} ok, {rate * len(scenarios):.1f} trials/min "
-                 f"({len(scenarios)} per genome), {minutes(left * 60)} in the run")
+        left = cfg.ga.trials_after(state.generation) / rate if rate > 0 else float("nan")
+        h = state.history[-1]
+        progress(f"generation {state.generation} (of 0-{total - 1}): best {h['best']:.3f} m, mean {h['mean']:.3f} m, "
+                 f"{h['ok']}/{len(state.population)} ok, {rate * per_genome:.1f} trials/min "
+                 f"({per_genome} per genome), {minutes(left * 60)} in the run")
 
-    best = int(ranking(fitness)[0])
-    genes = [float(x) for x in population[best]]
-    net = decode(genes, cfg.trial.tau_map)
-    network = {f.name: np.asarray(getattr(net, f.name)).tolist() for f in dataclasses.fields(net)}
-    (run / "best.json").write_text(json.dumps({"genes": genes, "fitness_m": float(fitness[best]),
-                                               "status": status[best], "generation": generation,
-                                               "network": network, "scenario": scenarios[0].describe(),
-                                               **({"extra_scenarios": [s.describe() for s in scenarios[1:]]}
-                                                  if len(scenarios) > 1 else {}),
-                                               "seed": cfg.ga.seed, "code_version": version,
-                                               "config": cfg.to_dict()}, indent=1) + "\n")
-    if export_best:
-        from tailwalker.fmu.export import export_fmu
-
-        export_fmu(run / "best.fmu", cfg.trial.fmi_version, genes, settings.controller_settings)
-    return EvolutionResult(genes, float(fitness[best]), history, run)
+    genes, fitness = _write_best(run, state, cfg, version, export_best)
+    return EvolutionResult(genes, fitness, state.history, run)
 
 
 def config_of_run(run: Path) -> EvolutionConfig:

@@ -11,7 +11,7 @@ import numpy as np
 
 from tailwalker.controller.genome import GENE_COUNT
 
-from .config import GAParameters
+from .parameters import GAParameters
 
 Population = np.ndarray  #: shape (population, 24), values in [0, 1]
 
@@ -72,3 +72,39 @@ def next_generation(population: Population, fitness: np.ndarray, ga: GAParameter
         children.append(np.clip(child, 0.0, 1.0))
         origin.append(-1)
     return np.array(children), np.array(origin)
+
+
+class GeneticAlgorithm:
+    """The paper's GA over a run: its seeded generator, generation after generation."""
+
+    def __init__(self, params: GAParameters, tau_map: str = "linear",
+                 rng: np.random.Generator | None = None) -> None:
+        self.params, self.tau_map = params, tau_map
+        self.rng = np.random.default_rng(params.seed) if rng is None else rng
+
+    def first(self) -> Population:
+        """Generation 0: uniform random genomes."""
+        return initial_population(self.params, self.rng, self.tau_map)
+
+    def tell(self, population: Population, fitness: np.ndarray, status: list[str]) -> None:
+        """Nothing to learn beyond the population itself, which the run keeps."""
+
+    def next(self, population: Population, fitness: np.ndarray) -> tuple[Population, np.ndarray]:
+        """The next generation and, per genome, the index of the elite it copies or -1 (new)."""
+        return next_generation(population, fitness, self.params, self.rng)
+
+    def best_of(self, population: Population, fitness: np.ndarray, status: list[str]) -> tuple[list[float], float, str]:
+        """The run's best: the best of the last generation (the elites keep the best ever in it)."""
+        b = int(ranking(fitness)[0])
+        return [float(x) for x in population[b]], float(fitness[b]), status[b]
+
+    def state(self) -> dict:
+        """What the checkpoint keeps: the generator's state after the last draw."""
+        return {"rng_state": self.rng.bit_generator.state, "optimizer": {}}
+
+    @classmethod
+    def restore(cls, params: GAParameters, tau_map: str, rng_state: dict) -> "GeneticAlgorithm":
+        """The GA as a checkpoint left it."""
+        rng = np.random.default_rng()
+        rng.bit_generator.state = rng_state
+        return cls(params, tau_map, rng)

@@ -139,11 +139,13 @@ def test_a_run_made_under_another_exudyn_module_is_refused_on_resume(tmp_path):
     assert any("another Exudyn" in line for line in said)
 
 
-def test_killed_and_resumed_equals_uninterrupted(tmp_path):
-    """kill -9 in the middle of a run, then --resume: the same result as a run never stopped."""
+@pytest.mark.parametrize("algorithm", ["ga", "cmaes"])
+def test_killed_and_resumed_equals_uninterrupted(tmp_path, algorithm):
+    """kill -9 in the middle of a run, then --resume: the same result as a run never stopped, for
+    either optimizer (CMA-ES continues from its pickled strategy and generator)."""
     cfg = tmp_path / "c.toml"
-    cfg.write_text('[evolution]\npopulation = 4\nelites = 1\ngenerations = 5\nseed = 8\n'
-                   '[trial]\nduration = 0.3\n')
+    cfg.write_text(f'[evolution]\nalgorithm = "{algorithm}"\npopulation = 4\nelites = 1\ngenerations = 5\n'
+                   f'seed = 8\n[trial]\nduration = 0.3\n')
     cmd = [sys.executable, "-m", "tailwalker.studies.cli", "evolve", "--config", str(cfg), "--workers", "1",
            "--no-fmu-export"]
     whole, cut = tmp_path / "whole", tmp_path / "cut"

@@ -1,7 +1,7 @@
 import numpy as np
 import pytest
 
-from tailwalker.evolve.config import GAParameters
+from tailwalker.evolve.parameters import GAParameters
 from tailwalker.evolve.ga import crossover, initial_population, mutate, next_generation, ranking, roulette
 
 

@@ -1,0 +1,44 @@
+"""The optimizer a run's ``[evolution] algorithm`` names, fresh or as its checkpoint left it.
+
+Every optimizer offers ``first()`` (generation 0), ``tell(population, fitness, status)`` (a scored
+generation), ``next(population, fitness)`` (the next generation and, per genome, the index of the
+genome it copies unscored or -1), ``best_of(...)`` (the run's best genome) and ``state()`` (what
+the checkpoint keeps). None of them imports the physics.
+"""
+from __future__ import annotations
+
+from typing import Any, Protocol
+
+import numpy as np
+
+from .ga import GeneticAlgorithm, Population
+from .parameters import GAParameters
+
+
+class Optimizer(Protocol):
+    def first(self) -> Population: ...
+    def tell(self, population: Population, fitness: np.ndarray, status: list[str]) -> None: ...
+    def next(self, population: Population, fitness: np.ndarray) -> tuple[Population, np.ndarray]: ...
+    def best_of(self, population: Population, fitness: np.ndarray,
+                status: list[str]) -> tuple[list[float], float, str]: ...
+    def state(self) -> dict[str, Any]: ...
+
+
+def fresh(params: GAParameters, tau_map: str = "linear") -> Optimizer:
+    """A new run's optimizer, seeded with ``params.seed``."""
+    if params.algorithm == "cmaes":
+        from .cmaes import CMAES
+
+        return CMAES(params, tau_map)
+    return GeneticAlgorithm(params, tau_map)
+
+
+def restored(params: GAParameters, tau_map: str, rng_state: dict[str, Any], saved: dict[str, Any]) -> Optimizer:
+    """The optimizer as a checkpoint left it (``rng_state`` and ``optimizer`` of the checkpoint)."""
+    if params.algorithm == "cmaes":
+        from .cmaes import CMAES
+
+        return CMAES.restore(params, tau_map, saved)
+    if saved:
+        raise ValueError(f"the checkpoint holds the state of {saved.get('algorithm')!r}, the config names the GA")
+    return GeneticAlgorithm.restore(params, tau_map, rng_state)

@@ -1,0 +1,88 @@
+"""The ``[evolution]`` table: which optimizer evolves the genomes, and its numbers.
+
+The default is the paper's generational GA (section 4.3): population 20, 5 elites, roulette wheel,
+one-point crossover with probability 0.5, else mutation, 70 generations (0..69). ``algorithm =
+"cmaes"`` selects CMA-ES (the ``cma`` package) instead, with ``population`` as its offspring number
+and ``sigma0`` as its initial step size in gene units; the GA's elites, crossover and mutation
+settings do not apply to it. This module imports nothing of the physics, so the optimizers can be
+used and tested without Exudyn.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+from tailwalker.controller.genome import GENES
+
+#: the optimizers ``algorithm`` names: the paper's GA, or CMA-ES
+ALGORITHMS = ("ga", "cmaes")
+
+
+@dataclass(frozen=True)
+class GAParameters:
+    """The optimizer and its numbers (the paper's GA unless ``algorithm = "cmaes"``)."""
+
+    population: int = 20
+    elites: int = 5
+    generations: int = 70
+    crossover_probability: float = 0.5
+    mutation_genes: int = 1
+    mutation_sigma: float = 0.1
+    seed: int = 1
+    #: beyond the paper: where generation 0 draws some genes, in physical units, e.g.
+    #: ``{tau_1 = [0.1, 5], tau_2 = [0.1, 5]}`` (gene names as in docs/controller.md); each such gene is
+    #: uniform over its range instead of over the gene's full map. Mutation and crossover are unchanged.
+    initial_ranges: dict = field(default_factory=dict)
+    #: "ga" (the paper's) or "cmaes" (CMA-ES from the ``cma`` package, docs/evolution.md)
+    algorithm: str = "ga"
+    #: CMA-ES only: the initial step size, in gene units (genes live in [0, 1])
+    sigma0: float = 0.3
+
+    def __post_init__(self) -> None:
+        if self.algorithm not in ALGORITHMS:
+            raise ValueError(f"evolution.algorithm = {self.algorithm!r}: expected one of {', '.join(ALGORITHMS)}")
+        ints = {"population": (2, 10_000), "elites": (0, self.population - 1), "generations": (1, 100_000),
+                "mutation_genes": (1, 24), "seed": (0, 2**63 - 1)}
+        for name, (lo, hi) in ints.items():
+            v = getattr(self, name)
+            if isinstance(v, bool) or not isinstance(v, int) or not lo <= v <= hi:
+                raise ValueError(f"evolution.{name} = {v!r}: expected a whole number in [{lo}, {hi}]")
+        if not 0.0 <= self.crossover_probability <= 1.0:
+            raise ValueError(f"evolution.crossover_probability = {self.crossover_probability!r}: expected a number in [0, 1]")
+        for name in ("mutation_sigma", "sigma0"):
+            v = getattr(self, name)
+            if isinstance(v, bool) or not isinstance(v, (int, float)) or not (math.isfinite(v) and v > 0):
+                raise ValueError(f"evolution.{name} = {v!r}: expected a positive number")
+        genes = {g.name: g for g in GENES}
+        for name, span in self.initial_ranges.items():
+            if name not in genes:
+                raise ValueError(f"evolution.initial_ranges: unknown gene {name!r}; expected some of {', '.join(genes)}")
+            g = genes[name]
+            if not (isinstance(span, (list, tuple)) and len(span) == 2
+                    and all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in span)
+                    and g.low <= span[0] < span[1] <= g.high):
+                raise ValueError(f"evolution.initial_ranges.{name} = {span!r}: expected [low, high] with "
+                                 f"{g.low:g} <= low < high <= {g.high:g} {g.unit}")
+
+    def initial_gene_spans(self, tau_map: str = "linear") -> dict[int, tuple[float, float]]:
+        """Gene index -> (first, last) gene value of generation 0's draw, from ``initial_ranges``; the
+        physical spans are mapped back through the genes' map (``tau_map`` for the time constants)."""
+        index = {g.name: i for i, g in enumerate(GENES)}
+        spans = {}
+        for name, span in self.initial_ranges.items():
+            g = GENES[index[name]]
+            spans[index[name]] = tuple(g.encode(v, tau_map) for v in span)  # low < high: checked
+        return spans
+
+    @property
+    def kept(self) -> int:
+        """Genomes a generation after the first carries over unscored: the GA's elites; none for CMA-ES."""
+        return self.elites if self.algorithm == "ga" else 0
+
+    def trials_in(self, generation: int) -> int:
+        """Genomes scored in ``generation`` (0 = the first: every genome)."""
+        return self.population if generation == 0 else self.population - self.kept
+
+    def trials_after(self, generation: int) -> int:
+        """Genomes scored in the generations after ``generation`` (-1: in the whole run)."""
+        return sum(self.trials_in(g) for g in range(generation + 1, self.generations))

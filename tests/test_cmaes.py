@@ -1,0 +1,123 @@
+"""CMA-ES as the run's optimizer: seeded, inside the genes' bounds, resumable to the bit from its
+checkpoint state, learning (it climbs a known peak), and a run of it has the GA's outputs."""
+import json
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from tailwalker.evolve.cmaes import CMAES
+from tailwalker.evolve.config import load_config, with_overrides
+from tailwalker.evolve.evaluate import SerialEvaluator
+from tailwalker.evolve.evolution import evolve
+from tailwalker.evolve.optimizers import fresh, restored
+from tailwalker.evolve.parameters import GAParameters
+
+PEAK = np.linspace(0.2, 0.8, 24)
+
+
+def peak_height(population):
+    """A smooth landscape with its top (0) at PEAK."""
+    return -np.sum((np.asarray(population) - PEAK) ** 2, axis=1)
+
+
+def climb(opt, generations, population=None):
+    pop = opt.first() if population is None else population
+    for _ in range(generations):
+        fit = peak_height(pop)
+        opt.tell(pop, fit, ["ok"] * len(pop))
+        pop, origin = opt.next(pop, fit)
+        assert np.all(origin == -1)
+    return pop
+
+
+def test_one_seed_one_search_and_another_seed_another():
+    params = GAParameters(algorithm="cmaes", population=8, seed=3)
+    a, b = climb(CMAES(params), 5), climb(CMAES(params), 5)
+    np.testing.assert_array_equal(a, b)
+    other = climb(CMAES(GAParameters(algorithm="cmaes", population=8, seed=4)), 5)
+    assert not np.array_equal(a, other)
+
+
+def test_samples_stay_in_the_genes_bounds():
+    opt = CMAES(GAParameters(algorithm="cmaes", population=30, sigma0=2.0, seed=1))  # far wider than [0, 1]
+    pop = climb(opt, 3)
+    assert pop.shape == (30, 24) and pop.min() >= 0.0 and pop.max() <= 1.0
+
+
+def test_it_climbs_a_known_peak():
+    """60 generations of 12 on a 24-gene bowl: the best genome is far nearer the top than the start."""
+    opt = CMAES(GAParameters(algorithm="cmaes", population=12, seed=2))
+    start = float(np.max(peak_height(opt.first())))
+    climb(opt, 60, opt.first())
+    genes, best, status = opt.best_of(None, None, None)
+    assert best > 0.01 * start and status == "ok"  # start is about -1 or lower; the top is 0
+    assert np.max(np.abs(np.array(genes) - PEAK)) < 0.1
+
+
+def test_resumed_from_its_state_it_asks_what_it_would_have():
+    """The state a checkpoint keeps (through JSON) gives the same next generations as no stop."""
+    params = GAParameters(algorithm="cmaes", population=6, seed=9)
+    whole = CMAES(params)
+    pop = climb(whole, 4)
+    after = climb(whole, 3, pop)
+    cut = CMAES(params)
+    pop_cut = climb(cut, 4)
+    saved = json.loads(json.dumps(cut.state()))
+    again = restored(params, "linear", saved["rng_state"], saved["optimizer"])
+    np.testing.assert_array_equal(pop_cut, pop)
+    np.testing.assert_array_equal(climb(again, 3, np.array(json.loads(json.dumps(pop_cut.tolist())))), after)
+
+
+def test_a_state_is_not_taken_by_the_other_optimizer():
+    cma_state = CMAES(GAParameters(algorithm="cmaes")).state()
+    with pytest.raises(ValueError, match="cmaes"):
+        restored(GAParameters(), "linear", {}, cma_state["optimizer"])
+    with pytest.raises(ValueError, match="no CMA-ES state"):
+        restored(GAParameters(algorithm="cmaes"), "linear", {}, {})
+
+
+def test_bad_algorithm_and_sigma0_are_named():
+    with pytest.raises(ValueError, match="evolution.algorithm = 'pso'"):
+        GAParameters(algorithm="pso")
+    with pytest.raises(ValueError, match="evolution.sigma0"):
+        GAParameters(algorithm="cmaes", sigma0=-1.0)
+
+
+def test_the_ga_default_keeps_its_config_record():
+    """algorithm and sigma0 are absent from a GA run's record (so older runs keep their digest),
+    present in a CMA-ES run's."""
+    ga = load_config(None)
+    assert "algorithm" not in ga.to_dict()["evolution"] and "sigma0" not in ga.to_dict()["evolution"]
+    assert ga.digest() == "e887e43d1dcc325c"  # the paper's config, as every run before CMA-ES recorded it
+    assert isinstance(fresh(ga.ga), type(fresh(GAParameters())))
+
+
+def test_a_cmaes_run_has_the_outputs_of_a_ga_run(tmp_path):
+    cfg = tmp_path / "c.toml"
+    cfg.write_text('[evolution]\nalgorithm = "cmaes"\n')
+    run_cfg = with_overrides(load_config(cfg), generations=3, population=4, seed=5, duration=0.3)
+    lines = []
+    result = evolve(run_cfg, tmp_path / "run", SerialEvaluator(), progress=lines.append)
+    run = tmp_path / "run"
+    for name in ("checkpoint.json", "generations.csv", "fitness.png", "best.json", "best.fmu", "config.json"):
+        assert (run / name).stat().st_size > 0
+    assert "CMA-ES, 4 genomes per generation" in lines[0] and "12 trials to run" in lines[0]
+    cp = json.loads((run / "checkpoint.json").read_text())
+    assert [h["trials"] for h in cp["history"]] == [4, 4, 4]
+    best = json.loads((run / "best.json").read_text())
+    assert best["config"]["evolution"]["algorithm"] == "cmaes"
+    assert best["fitness_m"] == max(h["best"] for h in cp["history"]) == result.best_fitness
+    assert all(h["elapsed_s"] > 0 for h in cp["history"])
+    with pytest.raises(ValueError, match="algorithm"):
+        evolve(with_overrides(load_config(None), generations=3, population=4, seed=5, duration=0.3), run,
+               SerialEvaluator(), resume=True, force=True, progress=lambda s: None)
+
+
+def test_the_optimizers_import_no_physics():
+    """The GA, CMA-ES and the [evolution] table are a layer of their own: importing them loads no Exudyn."""
+    code = ("import sys, tailwalker.evolve.ga, tailwalker.evolve.cmaes, tailwalker.evolve.optimizers, "
+            "tailwalker.evolve.parameters; print(sorted(m for m in sys.modules if 'exudyn' in m.lower()))")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
+    assert out.strip() == "[]"
