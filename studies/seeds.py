@@ -45,7 +45,10 @@ def run_row(run: Path) -> dict[str, Any]:
             "fitness_label": fitness_label(cfg), "paper_plateau_m": paper_plateau(cfg),
             "generations": len(gens), "of_generations": cfg.ga.generations,
             "trials": sum(int(g["evaluated_trials"]) for g in gens), "finished": finished,
-            "best_per_generation": best, "mean_per_generation": [float(g["mean_m"]) for g in gens]}
+            "best_per_generation": best, "mean_per_generation": [float(g["mean_m"]) for g in gens],
+            "algorithm": cfg.ga.algorithm, "trials_per_generation": [int(g["evaluated_trials"]) for g in gens],
+            # the run's wall time after each generation [s]; None where its record has none
+            "elapsed_per_generation": [float(g["elapsed_s"]) if g.get("elapsed_s") else None for g in gens]}
 
 
 def figure(rows: list[dict[str, Any]], path: Path) -> None:

@@ -33,6 +33,7 @@ STUDIES: dict[str, Study] = {
     "paper-trial": Study("tailwalker.studies.paper_trial", "main", parallel=False),
     "animation": Study("tailwalker.studies.animation", "main", parallel=False),
     "seeds": Study("tailwalker.studies.seeds", "main", parallel=False),
+    "optimizers": Study("tailwalker.studies.optimizers", "main", parallel=False),
 }
 
 
