@@ -5,7 +5,7 @@ Run: python benchmarks/rerun_failures.py RUN [RUN ...]
 For each run folder (``tailwalker evolve`` output) it reads ``failures.jsonl`` and ``config.json``,
 runs each solver-failed genome on the run's first scenario with the run's own settings, and prints
 how the trial ends now, the fitness before and after, and the contact retries it needed
-(docs/performance.md, "Fourth session", records an output). Not a test: it needs a run folder.
+(docs/performance.md, "Refused steps: the contact retry", records an output). Not a test: it needs a run folder.
 """
 from __future__ import annotations
 
