@@ -315,3 +315,34 @@ def test_the_fitness_figure_is_labelled_with_the_runs_own_trial(monkeypatch, tmp
     assert evolution.paper_plateau(with_overrides(load_config(None), duration=10.0)) is None
     assert evolution.fitness_label(load_config(None)) == "fitness: eq. 15 distance in 25 s [m]"
     assert evolution.paper_plateau(load_config(None)) == 3.0
+
+
+def test_a_run_on_a_dask_cluster_started_with_dasks_own_commands(tmp_path, serial_run):
+    """``dask scheduler`` and ``dask worker --nworkers 2`` (Dask's own commands, as on a cluster),
+    then ``tailwalker evolve --dask ADDRESS``: the same run as a serial one, to the bit."""
+    pytest.importorskip("dask.distributed")
+    bin_dir = os.path.dirname(sys.executable)
+    dask = os.path.join(bin_dir, "dask")
+    if not os.path.exists(dask):
+        pytest.skip("the dask command is not installed beside this Python")
+    address_file = tmp_path / "scheduler.json"
+    scheduler = subprocess.Popen([dask, "scheduler", "--scheduler-file", str(address_file), "--port", "0",
+                                  "--no-dashboard"], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    worker = None
+    try:
+        deadline = time.time() + 60
+        while not address_file.exists() and time.time() < deadline:
+            time.sleep(0.2)
+        address = json.loads(address_file.read_text())["address"]
+        worker = subprocess.Popen([dask, "worker", address, "--nworkers", "2", "--nthreads", "1", "--no-dashboard"],
+                                  stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        cfg = tmp_path / "c.toml"
+        cfg.write_text('[evolution]\npopulation = 4\nelites = 1\ngenerations = 3\nseed = 5\n[trial]\nduration = 0.3\n')
+        subprocess.run([sys.executable, "-m", "tailwalker.studies.cli", "evolve", "--config", str(cfg), "--dask", address,
+                        "--no-fmu-export", "--out", str(tmp_path / "run")], check=True, capture_output=True, timeout=600)
+        assert outcome(tmp_path / "run") == outcome(serial_run)
+    finally:
+        for proc in (worker, scheduler):
+            if proc is not None:
+                proc.terminate()
+                proc.wait(timeout=30)
