@@ -5,7 +5,11 @@ Built in (paper sections 5-6): ``paper`` (25 s, 0 to 8 degrees in steps of 2 eve
 Fig. 18a) and ``scenario-b`` (40 s from -2 degrees, 2 more every 5 s, up to 12: Fig. 18b); beyond the
 paper, ``paper-reversed`` (25 s from 8 degrees, 2 less every 5 s, down to 0), the paper's staircase
 run backwards in time, a second training profile for controllers that answer the slope rather than
-the clock (docs/evolution.md). A user's
+the clock (docs/evolution.md); and four profiles no evolution here trains on, for testing a
+controller on what it never saw (:data:`UNSEEN`): ``level-60`` (60 s on level ground), ``ramp`` (0 to 12
+degrees at 0.25 degrees per second, 48 s), ``shuffled-staircase`` (the paper's five steps in the order
+4, 0, 8, 2, 6 degrees, 5 s each) and ``hills`` (40 s, ramped every 5 s through 0, 6, -2, 10, 0, 12,
+4, -2 and 0 degrees: downhill between steep climbs, the paper's extremes included). A user's
 own scenario is a TOML file (``duration = 30``, ``times = [0, 10]``, ``slopes_deg = [0, 4]``,
 optional ``interpolation = "linear"``) or a CSV file with columns ``time_s,slope_deg`` (the
 duration is then the last time plus the last row's hold, given as an optional ``duration_s`` column
@@ -22,7 +26,9 @@ from typing import Any, Mapping
 from tailwalker.model.config import read_toml
 from tailwalker.model.slope import SlopeProfile
 
-BUILT_IN = ("paper", "paper-reversed", "constant:<degrees>", "scenario-a", "scenario-b")
+#: profiles no evolution here trains on (the ``scenarios`` study and ``reproduce`` run them)
+UNSEEN = ("level-60", "ramp", "shuffled-staircase", "hills")
+BUILT_IN = ("paper", "paper-reversed", "constant:<degrees>", "scenario-a", "scenario-b", *UNSEEN)
 #: the keys of a scenario table: a profile file's content with its name (``interpolation`` optional)
 TABLE_KEYS = ("name", "duration", "times", "slopes_deg", "interpolation")
 
@@ -52,6 +58,11 @@ class Scenario:
                 "interpolation": self.slope.interpolation}
 
 
+def _ramped(name: str, times: tuple[float, ...], degrees: tuple[float, ...], duration: float) -> Scenario:
+    """A profile ramped linearly between the slopes ``degrees`` at ``times``."""
+    return Scenario(name, SlopeProfile(times, tuple(math.radians(d) for d in degrees), "linear"), duration)
+
+
 def staircase(name: str, start_deg: float, step_deg: float, count: int, period: float = 5.0) -> Scenario:
     degrees = [start_deg + i * step_deg for i in range(count)]
     return Scenario(name, SlopeProfile.staircase(degrees, period), count * period)
@@ -70,6 +81,14 @@ def get_scenario(spec: str | Mapping[str, Any]) -> Scenario:
         return staircase("scenario-a", 10.0, -2.0, 7)
     if spec == "scenario-b":
         return staircase("scenario-b", -2.0, 2.0, 8)
+    if spec == "level-60":
+        return Scenario(spec, SlopeProfile.constant(0.0), 60.0)
+    if spec == "ramp":
+        return _ramped(spec, (0.0, 48.0), (0.0, 12.0), 48.0)
+    if spec == "shuffled-staircase":
+        return Scenario(spec, SlopeProfile.staircase([4.0, 0.0, 8.0, 2.0, 6.0], 5.0), 25.0)
+    if spec == "hills":
+        return _ramped(spec, tuple(5.0 * i for i in range(9)), (0.0, 6.0, -2.0, 10.0, 0.0, 12.0, 4.0, -2.0, 0.0), 40.0)
     if spec.startswith("constant:"):
         try:
             degrees = float(spec.split(":", 1)[1])

@@ -15,7 +15,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from tailwalker.evolve.scenarios import get_scenario, spec_name
+from tailwalker.evolve.scenarios import UNSEEN, get_scenario, spec_name
 
 from . import paper_numbers as paper
 from .walking import contiguous_limits
@@ -190,34 +190,56 @@ def slope_claims(run: Path) -> list[Claim]:
 #: the post-evaluation scenarios of Fig. 18
 SCENARIOS = {"scenario-a": paper.SCENARIO_A_DURATION, "scenario-b": paper.SCENARIO_B_DURATION}
 
+#: beyond the paper: what each profile no evolution here trains on is (:data:`~tailwalker.evolve.scenarios.UNSEEN`)
+UNSEEN_WHAT = {"level-60": "level ground", "ramp": "0 to 12 deg at 0.25 deg/s",
+          "shuffled-staircase": "the paper's steps as 4, 0, 8, 2, 6 deg, 5 s each",
+          "hills": "ramps through 0, 6, -2, 10, 0, 12, 4, -2, 0 deg, 5 s apart"}
+
+
+def _scenario_claim(row: dict[str, str], what: str, expected: str, duration: float) -> Claim:
+    """One scenario of the scenarios study: walked through (ended ok, went forward, ran its whole
+    ``duration``), or how it fell."""
+    ran, time_s = float(row["duration_s"]), float(row["time_s"])
+    forward = float(row["forward_m"]) if row.get("forward_m") else None
+    fell = row["status"] != "ok"
+    end = (f" at {time_s:.1f} s on {float(row['end_slope_deg']):g} deg" if row.get("end_slope_deg") else
+           f" at {time_s:.1f} s")
+    ours = (f"{row['status']}{end if fell else ''}"
+            + (f", forward {forward:+.2f} m, lateral {float(row['lateral_m']):+.2f} m" if forward is not None else "")
+            + f" (eq. 15 distance {float(row['fitness_m']):.2f} m)" + ("" if fell else f" in {time_s:.1f} s"))
+    if fell:
+        verdict = f"no ({row['status']}{end})"
+    elif row.get("walks", "True") != "True":
+        verdict = "no (went backwards)" if forward is not None and forward < 0 else "no (did not go forward)"
+    elif ran < duration - 1e-6:
+        verdict = f"not measured (shortened to {ran:g} s)"
+    else:
+        verdict = "yes"
+    return Claim(what, expected, ours, verdict)
+
 
 def scenario_claims(run: Path) -> list[Claim]:
+    """Scenarios A and B of Fig. 18, walked through."""
     out = []
     for row in read_csv(run / STUDIES / "scenarios" / "scenarios.csv"):
         number = SCENARIOS.get(row["scenario"])
-        if number is None:
-            continue
-        ran, time_s = float(row["duration_s"]), float(row["time_s"])
-        forward = float(row["forward_m"]) if row.get("forward_m") else None
-        fell = row["status"] != "ok"
-        end = (f" at {time_s:.1f} s on {float(row['end_slope_deg']):g} deg" if row.get("end_slope_deg") else
-               f" at {time_s:.1f} s")
-        ours = (f"{row['status']}{end if fell else ''}"
-                + (f", forward {forward:+.2f} m, lateral {float(row['lateral_m']):+.2f} m" if forward is not None else "")
-                + f" (eq. 15 distance {float(row['fitness_m']):.2f} m)" + ("" if fell else f" in {time_s:.1f} s"))
-        if fell:
-            verdict = f"no ({row['status']}{end})"
-        elif row.get("walks", "True") != "True":
-            verdict = "no (went backwards)" if forward is not None and forward < 0 else "no (did not go forward)"
-        elif ran < number.value - 1e-6:
-            verdict = f"not measured (shortened to {ran:g} s)"
-        else:
-            verdict = "yes"
-        out.append(Claim(f"{row['scenario']}: {number.text()}, {number.what.split(': ', 1)[1]}",
-                         f"walks it through ({number.where})", ours, verdict))
+        if number is not None:
+            out.append(_scenario_claim(row, f"{row['scenario']}: {number.text()}, {number.what.split(': ', 1)[1]}",
+                                       f"walks it through ({number.where})", number.value))
+    return out
+
+
+def unseen_claims(run: Path) -> list[Claim]:
+    """Beyond the paper: the profiles no evolution here trains on, walked through."""
+    out = []
+    for row in read_csv(run / STUDIES / "scenarios" / "scenarios.csv"):
+        if row["scenario"] in UNSEEN:
+            full = get_scenario(row["scenario"]).duration
+            out.append(_scenario_claim(row, f"{row['scenario']}: {full:g} s, {UNSEEN_WHAT[row['scenario']]} "
+                                            f"(beyond the paper: never trained on)", "not in the paper", full))
     return out
 
 
 def claims(run: Path) -> list[Claim]:
     """Every claim this run's files allow, in the paper's order."""
-    return fitness_claims(run) + paper_trial_claims(run) + slope_claims(run) + scenario_claims(run)
+    return fitness_claims(run) + paper_trial_claims(run) + slope_claims(run) + scenario_claims(run) + unseen_claims(run)

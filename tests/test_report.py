@@ -103,6 +103,19 @@ def test_a_scenario_that_slid_backwards_does_not_walk_it_through(tmp_path):
     assert b.holds == "no (fell at 18.7 s on 4 deg)"
 
 
+def test_the_unseen_profiles_are_claims_beyond_the_paper(tmp_path):
+    """Each profile no evolution trains on is a row of its own: walked through, fell, or shortened."""
+    scenarios_csv(tmp_path, ["level-60,True,ok,8.1,8.1,0.2,60,60,0,0.14,0.11",
+                             "ramp,False,fell,2.0,1.9,0.1,48,30.2,7.55,0.1,0.08",
+                             "hills,True,ok,1.2,1.2,0.0,10,10,3,0.1,0.1"])
+    got = by_what(tmp_path)
+    level = got["level-60: 60 s"]
+    assert level.holds == "yes" and level.paper == "not in the paper" and "in 60.0 s" in level.ours
+    assert got["ramp: 48 s"].holds == "no (fell at 30.2 s on 7.55 deg)"
+    assert got["hills: 40 s"].holds == "not measured (shortened to 10 s)"
+    assert not any(w.startswith("shuffled") for w in got)  # not run: no row
+
+
 def test_fitness_is_compared_only_for_the_papers_trial(tmp_path):
     (tmp_path / "best.json").write_text(json.dumps({"fitness_m": 3.2}))
     (tmp_path / "generations.csv").write_text("generation,best_m\n" + "".join(f"{g},3.2\n" for g in range(70)))

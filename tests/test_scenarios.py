@@ -29,6 +29,20 @@ def test_post_evaluation_scenarios():
     assert math.degrees(get_scenario("constant:-3.5").slope(7)) == pytest.approx(-3.5)
 
 
+def test_the_unseen_profiles():
+    """level-60, ramp, shuffled-staircase and hills: the slopes and durations their docs give."""
+    from tailwalker.evolve.scenarios import UNSEEN, BUILT_IN
+
+    assert set(UNSEEN) <= set(BUILT_IN)
+    level, ramp, shuffled, hills = (get_scenario(n) for n in UNSEEN)
+    assert level.duration == 60 and level.slope(59) == 0
+    assert ramp.duration == 48 and math.degrees(ramp.slope(20)) == pytest.approx(5) and math.degrees(ramp.slope(48)) == pytest.approx(12)
+    assert [round(math.degrees(shuffled.slope(t))) for t in (1, 6, 11, 16, 21)] == [4, 0, 8, 2, 6]
+    assert hills.duration == 40
+    assert [round(math.degrees(hills.slope(5.0 * i)), 9) for i in range(9)] == [0, 6, -2, 10, 0, 12, 4, -2, 0]
+    assert math.degrees(hills.slope(7.5)) == pytest.approx(2)  # ramped halfway from 6 down to -2
+
+
 def test_user_profiles(tmp_path):
     toml = tmp_path / "ramp.toml"
     toml.write_text('duration = 12\ntimes = [0, 10]\nslopes_deg = [0, 5]\ninterpolation = "linear"\n')
