@@ -15,6 +15,8 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+import numpy as np
+
 from tailwalker.evolve.scenarios import UNSEEN, get_scenario, spec_name
 
 from . import paper_numbers as paper
@@ -240,6 +242,55 @@ def unseen_claims(run: Path) -> list[Claim]:
     return out
 
 
+#: below this spread of theta0 over the slopes [rad] a controller holds one posture, neither reading
+#: the slope nor keeping a clock (a tenth of Table 2's theta0 range of 0.05-0.12 rad)
+ONE_POSTURE = 0.007
+
+
+def slope_or_clock(paper_rows: list[dict[str, Any]], reversed_rows: list[dict[str, Any]],
+                   key: str = "mean_theta0") -> dict[str, Any] | None:
+    """Does a command follow the slope or the time? The paper's staircase meets the slopes 0-8 deg
+    in rising order, ``paper-reversed`` in falling order. A controller that reads the slope sets the
+    same value on the same slope in both; a clock sets the same value at the same time, i.e. on the
+    mirrored slope. Returns the mean difference to each (``slope_error``, ``time_error``), the
+    spread over the slopes and the verdict, or None when a trial did not reach every slope."""
+    mean = {}
+    for name, rows in (("paper", paper_rows), ("reversed", reversed_rows)):
+        by_slope = {round(float(r["slope_deg"])): float(r[key]) for r in rows if r.get(key) not in (None, "")}
+        mean[name] = by_slope
+    slopes = sorted(mean["paper"])
+    if len(slopes) < 2 or sorted(mean["reversed"]) != slopes:
+        return None
+    mirror = {s: slopes[-1 - i] for i, s in enumerate(slopes)}
+    slope_error = float(np.mean([abs(mean["reversed"][s] - mean["paper"][s]) for s in slopes]))
+    time_error = float(np.mean([abs(mean["reversed"][s] - mean["paper"][mirror[s]]) for s in slopes]))
+    spread = max(mean["paper"].values()) - min(mean["paper"].values())
+    verdict = ("one posture" if spread < ONE_POSTURE else
+               "follows the slope" if slope_error < time_error else "follows the time (a clock)")
+    return {"slope_error": slope_error, "time_error": time_error, "spread": spread, "verdict": verdict,
+            "paper": [mean["paper"][s] for s in slopes], "reversed": [mean["reversed"][s] for s in slopes],
+            "slopes": slopes}
+
+
+def slope_reading_claims(run: Path) -> list[Claim]:
+    """Beyond the paper's numbers: whether theta0 answers the slope (the paper's Fig. 12c shows it
+    rising with the slope), from the paper trial and ``paper-reversed`` of the scenarios study."""
+    pt = read_json(run / STUDIES / "paper-trial" / "summary.json")
+    rev = read_csv(run / STUDIES / "scenarios" / "paper-reversed_segments.csv")
+    if not (pt and rev):
+        return []
+    found = slope_or_clock(pt.get("segments", []), rev)
+    what = "theta0 on the same slopes of paper and paper-reversed (does it answer the slope or the time?)"
+    if found is None:
+        return [Claim(what, "rises with the slope (Fig. 12c)", "a trial ended before its last slope",
+                      "not measured (a trial ended early)")]
+    ours = (f"{', '.join(f'{v:.3f}' for v in found['paper'])} rad on {found['slopes'][0]:g}-{found['slopes'][-1]:g} deg "
+            f"(paper); differs by {found['slope_error']:.4f} rad on the same slope, {found['time_error']:.4f} at the "
+            f"same time of paper-reversed")
+    return [Claim(what, "rises with the slope (Fig. 12c)", ours,
+                  "yes (follows the slope)" if found["verdict"] == "follows the slope" else f"no ({found['verdict']})")]
+
+
 def claims(run: Path) -> list[Claim]:
     """Every claim this run's files allow, in the paper's order."""
-    return fitness_claims(run) + paper_trial_claims(run) + slope_claims(run) + scenario_claims(run) + unseen_claims(run)
+    return fitness_claims(run) + paper_trial_claims(run) + slope_claims(run) + scenario_claims(run) + slope_reading_claims(run) + unseen_claims(run)

@@ -102,7 +102,7 @@ def reproduce(out: Path, preset: Preset, config: Path | None = None, seed: int |
         say(f"reproduce: {name}")
         slopes.study(name, source, st / name, list(preset.slopes), preset.slope_duration, preset.settle, workers)
     say("reproduce: scenarios")
-    scenarios.study(source, st / "scenarios", ["scenario-a", "scenario-b", *UNSEEN], workers, preset.scenario_duration)
+    scenarios.study(source, st / "scenarios", ["scenario-a", "scenario-b", "paper-reversed", *UNSEEN], workers, preset.scenario_duration)
     say("reproduce: parameter-ranges")
     parameter_ranges.study(st / "parameter-ranges", preset.ranges_grid, list(preset.ranges_slopes),
                            preset.ranges_duration, cfg.model.solver.variant, workers)

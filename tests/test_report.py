@@ -186,3 +186,32 @@ def test_the_papers_numbers_are_the_scenarios_the_code_runs():
 @pytest.mark.parametrize("measured, holds", [(0.136, True), (0.135, False), (None, False), (float("nan"), False)])
 def test_within_the_tolerance(measured, holds):
     assert paper.within(measured, paper.SPEED_LEVEL) is holds
+
+
+def test_a_slope_reader_a_clock_and_one_posture_are_told_apart():
+    from tailwalker.studies.claims import slope_or_clock
+
+    def rows(values, slopes):
+        return [{"slope_deg": s, "mean_theta0": v} for s, v in zip(slopes, values)]
+
+    up, down = [0, 2, 4, 6, 8], [8, 6, 4, 2, 0]
+    reader = {0: 0.06, 2: 0.07, 4: 0.09, 6: 0.12, 8: 0.15}
+    assert slope_or_clock(rows([reader[s] for s in up], up), rows([reader[s] + 0.001 for s in down], down))["verdict"] == "follows the slope"
+    clock = [0.06, 0.07, 0.09, 0.12, 0.15]  # the same values in time order, whatever the slope
+    found = slope_or_clock(rows(clock, up), rows(clock, down))
+    assert found["verdict"] == "follows the time (a clock)" and found["time_error"] == 0.0 and found["slope_error"] > 0.03
+    assert slope_or_clock(rows([0.1, 0.101, 0.1, 0.102, 0.1], up), rows(clock, down))["verdict"] == "one posture"
+    assert slope_or_clock(rows(clock, up), rows(clock[:3], down[:3])) is None  # fell before 2 deg
+
+
+def test_the_slope_reading_row_reads_the_paper_trial_and_its_reverse(tmp_path):
+    (tmp_path / "studies" / "paper-trial").mkdir(parents=True)
+    segs = [{"slope_deg": s, "mean_theta0": 0.06 + 0.01 * s} for s in (0, 2, 4, 6, 8)]
+    (tmp_path / "studies" / "paper-trial" / "summary.json").write_text(json.dumps({"status": "ok", "segments": segs}))
+    (tmp_path / "studies" / "scenarios").mkdir(parents=True)
+    (tmp_path / "studies" / "scenarios" / "paper-reversed_segments.csv").write_text(
+        "slope_deg,mean_theta0\n" + "".join(f"{s},{0.06 + 0.01 * s}\n" for s in (8, 6, 4, 2, 0)))
+    from tailwalker.studies.claims import slope_reading_claims
+
+    (row,) = slope_reading_claims(tmp_path)
+    assert row.holds == "yes (follows the slope)" and "0.060, 0.080, 0.100, 0.120, 0.140 rad on 0-8 deg" in row.ours
