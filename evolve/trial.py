@@ -14,11 +14,11 @@ from typing import Literal, Sequence
 from tailwalker.controller.genome import check_genome
 from tailwalker.controller.interface import Controller, ControllerSettings
 from tailwalker.controller.reference import ReferenceController
-from tailwalker.fmu.master import cosimulate
 from tailwalker.model.engine import engine
 from tailwalker.model.gait import summarize
 from tailwalker.model.parameters import ModelParameters
 
+from .loop import cosimulate
 from .scenarios import Scenario
 
 ControllerKind = Literal["fmu", "reference"]

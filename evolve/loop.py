@@ -1,4 +1,4 @@
-"""The co-simulation master: the CTRNN controller and the Exudyn biped in lock-step (paper Fig. 9).
+"""The co-simulation loop (the trial engine): the CTRNN controller and the Exudyn biped in lock-step (paper Fig. 9).
 
 Each communication step n (``dt``, default 10 ms) over [t_n, t_n+1]:
 
