@@ -25,18 +25,16 @@ import numpy as np
 
 from tailwalker.evolve.trial import run_trial
 from tailwalker.fmu.libcosim_run import run_ssp
-from tailwalker.studies.cli import build_parser, main as tailwalker
+from tailwalker.evolve.replay import trial_inputs
+from tailwalker.studies.cli import main as tailwalker
 
 PLANT = ("torso_x", "torso_y", "torso_z")
 CONTROLLER = ("f", "K", "theta0", "b")
 
 
 def measure(genome: Path, package: Path) -> dict:
-    from tailwalker.evolve.cli import trial_inputs
-
     assert tailwalker(["fmu", "export-loop", "--genome", str(genome), "-o", str(package)]) == 0
-    args = build_parser().parse_args(["trial", "--genome", str(genome), "--out", str(package.parent)])
-    genes, scenario, settings, _ = trial_inputs(args)
+    genes, scenario, settings, _ = trial_inputs(genome)
     dt = settings.communication_step
     t0 = time.perf_counter()
     own = run_trial(genes, scenario, settings)

@@ -3,25 +3,22 @@
 from __future__ import annotations
 
 import argparse
-import dataclasses
 import json
 import sys
 from pathlib import Path
 
-from tailwalker.controller.genome import load_genome
-from tailwalker.model.cli import positive
-from tailwalker.model.config import load_model
+from tailwalker.model.arguments import positive
 from tailwalker.model.parameters import VARIANTS
-from tailwalker.model.recording import finite_or_none, save_series
+from tailwalker.model.recording import json_ready, save_series
 
 from tailwalker.studies.walking import Progress, ending, trial_title
 
-from .config import config_of_genome_file
 from .figures import ankle_figure, hidden_figure, outputs_figure
 from .progress import ConsoleProgress
 from .runlog import logged
-from .scenarios import BUILT_IN, Scenario, get_scenario
-from .trial import TrialSettings, run_trial
+from .replay import trial_inputs
+from .scenarios import BUILT_IN
+from .trial import run_trial
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -111,44 +108,10 @@ def evolve_main(args: argparse.Namespace) -> int:
     return 0
 
 
-def json_ready(value):
-    """Replace NaN and infinity (not JSON) by null, recursively."""
-    if isinstance(value, float):
-        return finite_or_none(value)
-    if isinstance(value, dict):
-        return {k: json_ready(v) for k, v in value.items()}
-    if isinstance(value, (list, tuple)):
-        return [json_ready(v) for v in value]
-    return value
-
-
-def trial_inputs(args: argparse.Namespace) -> tuple[tuple[float, ...], Scenario, TrialSettings, str]:
-    """Genome, scenario and settings of ``tailwalker trial``, and where the settings came from.
-
-    A genome file that records its run's config (an evolution's ``best.json``) is replayed as it was
-    scored: its first scenario, model, output ranges, controller and communication step; each option
-    given on the command line overrides its part. Without one, the defaults (redundant variant, the
-    paper's ranges) apply, and a GA-written file from before configs were recorded gets a note, since
-    its run most likely used other settings (the GA's default is the minimal variant)."""
-    genes = load_genome(args.genome)
-    run_cfg = config_of_genome_file(args.genome)
-    if run_cfg is None and "code_version" in json.loads(args.genome.read_text(encoding="utf-8")):
-        print(f"trial: note: {args.genome} does not record the settings its run scored it with; using the "
-              "defaults and the options given (see the run's checkpoint.json for its config)", file=sys.stderr)
-    scenario = get_scenario(args.scenario) if args.scenario else run_cfg.scenario() if run_cfg else get_scenario("paper")
-    if args.duration:
-        scenario = scenario.with_duration(args.duration)
-    base = run_cfg.trial_settings() if run_cfg else TrialSettings()
-    model = load_model(args.config) if args.config else base.model
-    if args.variant:
-        model = model.replace(solver={"variant": args.variant})
-    given = {"controller": args.controller, "fmi_version": args.fmi_version, "communication_step": args.communication_step}
-    settings = dataclasses.replace(base, model=model, **{k: v for k, v in given.items() if v is not None})
-    return genes, scenario, settings, "the genome file's run config" if run_cfg else "the defaults"
-
-
 def main(args: argparse.Namespace) -> int:
-    genes, scenario, settings, source = trial_inputs(args)
+    genes, scenario, settings, source = trial_inputs(args.genome, args.scenario, args.duration, args.config,
+                                                     args.variant, args.controller, args.fmi_version,
+                                                     args.communication_step)
     args.out.mkdir(parents=True, exist_ok=True)
     print(f"trial: {scenario.name}, {scenario.duration:g} s, variant {settings.model.solver.variant}, "
           f"settings from {source} and the options given ...", file=sys.stderr, flush=True)

@@ -3,28 +3,13 @@
 from __future__ import annotations
 
 import argparse
-import dataclasses
 from pathlib import Path
-from typing import TYPE_CHECKING
 
-from tailwalker.controller.genome import load_genome
-from tailwalker.controller.interface import ControllerSettings
 from tailwalker.controller.network import Integrator
+from tailwalker.evolve.replay import genome_settings
+from tailwalker.model.arguments import positive
 
 from .export import export_fmu
-
-if TYPE_CHECKING:
-    from tailwalker.evolve.config import EvolutionConfig
-
-
-def _positive_float(text: str) -> float:
-    try:
-        value = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"{text!r} is not a number") from None
-    if not value > 0 or value == float("inf"):
-        raise argparse.ArgumentTypeError(f"{text!r} must be a finite number > 0")
-    return value
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -43,7 +28,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     export.add_argument("--integrator", choices=[i.name.lower() for i in Integrator],
                         help="start value of the integrator parameter (default: the genome file's run "
                              "config, else rk4)")
-    export.add_argument("--internal-step", type=_positive_float, metavar="SECONDS",
+    export.add_argument("--internal-step", type=positive, metavar="SECONDS",
                         help="start value of the internal step (default: the genome file's run config, "
                              "else 0.001 s)")
     export.add_argument("-o", "--output", type=Path, required=True, metavar="PATH.fmu", help="FMU to write")
@@ -51,26 +36,6 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     from .plant_cli import register as register_plant
 
     register_plant(sub)
-
-
-def genome_settings(genome: Path | None, integrator: str | None = None, internal_step: float | None = None
-                    ) -> tuple[tuple[float, ...] | None, ControllerSettings, "EvolutionConfig | None", str]:
-    """Genes, controller settings, run config and where the settings came from, for a genome file.
-
-    A genome file that records its run's config (an evolution's ``best.json``) gives the controller
-    settings the genome was evolved with (output ranges, integrator, internal step, slope unit,
-    time-constant map); ``integrator`` and ``internal_step`` override their part."""
-    genes = load_genome(genome) if genome else None
-    settings, run_cfg, source = ControllerSettings(), None, "the defaults"
-    if genome:
-        from tailwalker.evolve.config import config_of_genome_file
-
-        run_cfg = config_of_genome_file(genome)
-        if run_cfg is not None:
-            settings, source = run_cfg.trial_settings().controller_settings, "the genome file's run config"
-    overrides = {k: v for k, v in (("integrator", Integrator[integrator.upper()] if integrator else None),
-                                   ("internal_step", internal_step)) if v is not None}
-    return genes, dataclasses.replace(settings, **overrides), run_cfg, source
 
 
 def run_export(args: argparse.Namespace) -> int:

@@ -8,8 +8,9 @@ from typing import Any, Sequence
 
 from tailwalker.controller.interface import ControllerSettings
 from tailwalker.controller.reference import ReferenceController
+from tailwalker.evolve.replay import genome_settings, trial_inputs
 from tailwalker.evolve.scenarios import BUILT_IN, recorded_spec
-from tailwalker.model.cli import positive
+from tailwalker.model.arguments import positive
 from tailwalker.model.config import load_model
 from tailwalker.model.parameters import VARIANTS, ModelParameters
 from tailwalker.model.simulation import GaitCommand
@@ -55,7 +56,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     _common(loop)
     loop.add_argument("--duration", type=positive, help="override the scenario's duration [s]")
     loop.add_argument("-o", "--output", type=Path, required=True, metavar="PATH.ssp", help="SSP package to write")
-    loop.set_defaults(func=run_export_loop, controller=None, fmi_version=None, communication_step=None)
+    loop.set_defaults(func=run_export_loop)
 
 
 def scenario_spec(scenario: str | None, run_cfg: Any) -> str | dict:
@@ -76,8 +77,6 @@ def start_command(genes: Sequence[float] | None, settings: ControllerSettings) -
 
 def plant_setup(args: argparse.Namespace) -> tuple[PlantSetup, str]:
     """The plant FMU's setup from ``export-plant``'s options, and where the settings came from."""
-    from .cli import genome_settings
-
     genes, settings, run_cfg, source = genome_settings(args.genome)
     model = load_model(args.config) if args.config else run_cfg.model if run_cfg is not None else ModelParameters()
     if args.variant:
@@ -99,13 +98,13 @@ def run_export_plant(args: argparse.Namespace) -> int:
 
 def run_export_loop(args: argparse.Namespace) -> int:
     """The package runs what ``tailwalker trial`` runs for the same options: the same genome, model,
-    controller settings, scenario, duration and communication step (:func:`~tailwalker.evolve.cli.trial_inputs`)."""
-    from tailwalker.evolve.cli import trial_inputs
+    controller settings, scenario, duration and communication step (:func:`~tailwalker.evolve.replay.trial_inputs`)."""
     from tailwalker.evolve.config import config_of_genome_file
 
     from .ssp import Loop, export_loop_ssp
 
-    genes, scenario, settings, source = trial_inputs(args)
+    genes, scenario, settings, source = trial_inputs(args.genome, args.scenario, args.duration, args.config,
+                                                     args.variant)
     spec = scenario_spec(args.scenario, config_of_genome_file(args.genome))
     cs = settings.controller_settings
     setup = PlantSetup(model=settings.model, command=start_command(genes, cs), scenario=scenario_text(spec))

@@ -8,6 +8,7 @@ import sys
 from pathlib import Path
 
 from .ankle import ANKLE_REFERENCES
+from .arguments import float_list, positive
 from .config import load_model
 from .figures import gait_figure
 from .gait import steps_table
@@ -16,27 +17,6 @@ from .recording import finite_or_none, save_series
 from .run import run
 from .simulation import GaitCommand
 from .slope import SlopeProfile
-
-
-def float_list(text: str) -> list[float]:
-    """Comma-separated numbers, e.g. ``0,2,4,6,8``."""
-    try:
-        values = [float(x) for x in text.split(",") if x.strip() != ""]
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"{text!r}: expected comma-separated numbers") from None
-    if not values or not all(math.isfinite(v) for v in values):
-        raise argparse.ArgumentTypeError(f"{text!r}: expected finite comma-separated numbers")
-    return values
-
-
-def positive(text: str) -> float:
-    try:
-        value = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"{text!r}: expected a number") from None
-    if not (math.isfinite(value) and value > 0):
-        raise argparse.ArgumentTypeError(f"{text!r}: expected a positive number")
-    return value
 
 
 def register(sub: argparse._SubParsersAction) -> None:

@@ -11,6 +11,7 @@ from __future__ import annotations
 import csv
 import math
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -126,3 +127,15 @@ def save_series(series: dict[str, np.ndarray], path: Path) -> None:
 def finite_or_none(value: float) -> float | None:
     """JSON has no NaN: missing statistics become null."""
     return value if isinstance(value, (int, float)) and math.isfinite(value) else None
+
+
+def json_ready(value: Any) -> Any:
+    """``value`` with NaN and infinity (not JSON) replaced by null, recursively through dicts, lists
+    and tuples, so a summary with missing statistics can be written as JSON."""
+    if isinstance(value, float):
+        return finite_or_none(value)
+    if isinstance(value, dict):
+        return {k: json_ready(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [json_ready(v) for v in value]
+    return value

@@ -88,11 +88,6 @@ def _mark_commands(parser: argparse.ArgumentParser) -> None:
             _mark_commands(sub)
 
 
-def rerun_hint(args: argparse.Namespace) -> str:
-    """For commands that continue where they stopped when run again (``reproduce``, ``study``)."""
-    return f"to continue, run the same command again ({args.command_line}): finished work is not redone"
-
-
 def build_parser() -> argparse.ArgumentParser:
     """Assemble the parser from every module in :data:`SUBCOMMAND_MODULES`."""
     parser = _Parser(prog="tailwalker", description="tailwalker: evolve CTRNN controllers for the biped with a tail (Zappa).")

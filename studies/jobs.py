@@ -8,6 +8,7 @@ that were running.
 """
 from __future__ import annotations
 
+import argparse
 import concurrent.futures as cf
 import json
 import multiprocessing
@@ -19,6 +20,11 @@ from pathlib import Path
 from typing import Any, Callable
 
 RESULTS = "results.jsonl"
+
+
+def rerun_hint(args: argparse.Namespace) -> str:
+    """For commands that continue where they stopped when run again (``reproduce``, ``study``)."""
+    return f"to continue, run the same command again ({args.command_line}): finished work is not redone"
 
 
 @dataclass(frozen=True)

@@ -15,12 +15,11 @@ import math
 from pathlib import Path
 from typing import Any
 
-from tailwalker.evolve.cli import json_ready
 from tailwalker.evolve.figures import ankle_figure, hidden_figure, outputs_figure
 from tailwalker.evolve.scenarios import get_scenario
 from tailwalker.evolve.trial import run_trial
 from tailwalker.model.gait import steps
-from tailwalker.model.recording import load_csv, save_series
+from tailwalker.model.recording import json_ready, load_csv, save_series
 
 from . import controller_source
 from .paper_figures import (limit_cycle_figure, power_figure, segments, segments_figure,

@@ -24,7 +24,7 @@ from tailwalker.evolve.runlog import logged
 
 from . import animation, paper_trial, parameter_ranges, scenarios, slopes
 from .controller_source import ControllerSource, best_of_run
-from .cli import rerun_hint
+from .jobs import rerun_hint
 from .report import STUDIES, write_report
 from .walking import trial_title
 from .report import __doc__ as report_doc

@@ -8,7 +8,7 @@ import os
 from dataclasses import dataclass
 from pathlib import Path
 
-from .cli import rerun_hint
+from .jobs import rerun_hint
 
 
 @dataclass(frozen=True)

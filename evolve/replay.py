@@ -1,0 +1,66 @@
+"""What a genome file replays as: its genes with the settings its run scored it with.
+
+An evolution's ``best.json`` records its run's config; the command lines that take a genome file
+(``trial``, ``fmu export``, ``fmu export-plant``, ``fmu export-loop``) read it here, so each of them
+runs the genome as the GA scored it unless an option overrides a part."""
+from __future__ import annotations
+
+import dataclasses
+import json
+import sys
+from pathlib import Path
+
+from tailwalker.controller.genome import load_genome
+from tailwalker.controller.interface import ControllerSettings
+from tailwalker.controller.network import Integrator
+from tailwalker.model.config import load_model
+
+from .config import EvolutionConfig, config_of_genome_file
+from .scenarios import Scenario, get_scenario
+from .trial import TrialSettings
+
+
+def genome_settings(genome: Path | None, integrator: str | None = None, internal_step: float | None = None
+                    ) -> tuple[tuple[float, ...] | None, ControllerSettings, EvolutionConfig | None, str]:
+    """Genes, controller settings, run config and where the settings came from, for a genome file.
+
+    A genome file that records its run's config (an evolution's ``best.json``) gives the controller
+    settings the genome was evolved with (output ranges, integrator, internal step, slope unit,
+    time-constant map); ``integrator`` and ``internal_step`` override their part."""
+    genes = load_genome(genome) if genome else None
+    settings, run_cfg, source = ControllerSettings(), None, "the defaults"
+    if genome:
+        run_cfg = config_of_genome_file(genome)
+        if run_cfg is not None:
+            settings, source = run_cfg.trial_settings().controller_settings, "the genome file's run config"
+    overrides = {k: v for k, v in (("integrator", Integrator[integrator.upper()] if integrator else None),
+                                   ("internal_step", internal_step)) if v is not None}
+    return genes, dataclasses.replace(settings, **overrides), run_cfg, source
+
+
+def trial_inputs(genome: Path, scenario: str | None = None, duration: float | None = None,
+                 config: Path | None = None, variant: str | None = None, controller: str | None = None,
+                 fmi_version: int | None = None, communication_step: float | None = None
+                 ) -> tuple[tuple[float, ...], Scenario, TrialSettings, str]:
+    """Genome, scenario and settings of a trial of a genome file, and where the settings came from.
+
+    A genome file that records its run's config (an evolution's ``best.json``) is replayed as it was
+    scored: its first scenario, model, output ranges, controller and communication step; each
+    argument given (not None) overrides its part. Without one, the defaults (redundant variant, the
+    paper's ranges) apply, and a GA-written file from before configs were recorded gets a note, since
+    its run most likely used other settings (the GA's default is the minimal variant)."""
+    genes = load_genome(genome)
+    run_cfg = config_of_genome_file(genome)
+    if run_cfg is None and "code_version" in json.loads(genome.read_text(encoding="utf-8")):
+        print(f"trial: note: {genome} does not record the settings its run scored it with; using the "
+              "defaults and the options given (see the run's checkpoint.json for its config)", file=sys.stderr)
+    chosen = get_scenario(scenario) if scenario else run_cfg.scenario() if run_cfg else get_scenario("paper")
+    if duration:
+        chosen = chosen.with_duration(duration)
+    base = run_cfg.trial_settings() if run_cfg else TrialSettings()
+    model = load_model(config) if config else base.model
+    if variant:
+        model = model.replace(solver={"variant": variant})
+    given = {"controller": controller, "fmi_version": fmi_version, "communication_step": communication_step}
+    settings = dataclasses.replace(base, model=model, **{k: v for k, v in given.items() if v is not None})
+    return genes, chosen, settings, "the genome file's run config" if run_cfg else "the defaults"

@@ -1,0 +1,28 @@
+"""Value types of the command lines' options: numbers checked as argparse reads them, so a bad value
+is named on one line before any simulation starts."""
+from __future__ import annotations
+
+import argparse
+import math
+
+
+def float_list(text: str) -> list[float]:
+    """Comma-separated numbers, e.g. ``0,2,4,6,8``."""
+    try:
+        values = [float(x) for x in text.split(",") if x.strip() != ""]
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r}: expected comma-separated numbers") from None
+    if not values or not all(math.isfinite(v) for v in values):
+        raise argparse.ArgumentTypeError(f"{text!r}: expected finite comma-separated numbers")
+    return values
+
+
+def positive(text: str) -> float:
+    """A finite number > 0 (a duration, a step), e.g. ``0.01``."""
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r}: expected a number") from None
+    if not (math.isfinite(value) and value > 0):
+        raise argparse.ArgumentTypeError(f"{text!r}: expected a positive number")
+    return value

@@ -1,0 +1,62 @@
+"""The package's layout rules: command-line modules are not libraries."""
+import ast
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+#: the subpackages of tailwalker and their folders (pyproject.toml's package-dir)
+SUBPACKAGES = ("model", "controller", "fmu", "evolve", "studies")
+
+
+def modules() -> dict[str, ast.Module]:
+    """Every module of the package by its dotted name, parsed."""
+    found = {}
+    for folder in SUBPACKAGES:
+        for path in sorted((ROOT / folder).glob("*.py")):
+            name = f"tailwalker.{folder}" + ("" if path.stem == "__init__" else f".{path.stem}")
+            found[name] = ast.parse(path.read_text(encoding="utf-8"), filename=str(path))
+    return found
+
+
+def is_cli(module: str) -> bool:
+    """A command-line module: ``cli.py`` or ``*_cli.py``."""
+    last = module.rsplit(".", 1)[-1]
+    return last == "cli" or last.endswith("_cli")
+
+
+def imported(module: str, tree: ast.Module) -> set[str]:
+    """The modules ``module`` imports anywhere (also inside functions), relative imports resolved;
+    ``from package import name`` counts as importing ``package.name`` too, since the name may be a module."""
+    package = module if module.endswith(tuple(f".{f}" for f in SUBPACKAGES)) else module.rsplit(".", 1)[0]
+    names = set()
+    for node in ast.walk(tree):
+        if isinstance(node, ast.Import):
+            names.update(alias.name for alias in node.names)
+        elif isinstance(node, ast.ImportFrom):
+            base = node.module or ""
+            if node.level:
+                parent = package.rsplit(".", node.level - 1)[0] if node.level > 1 else package
+                base = f"{parent}.{base}" if base else parent
+            names.add(base)
+            names.update(f"{base}.{alias.name}" for alias in node.names)
+    return names
+
+
+def test_only_command_line_modules_import_command_line_modules():
+    wrong = sorted(f"{name} imports {target}" for name, tree in modules().items() if not is_cli(name)
+                   for target in imported(name, tree) if target.startswith("tailwalker.") and is_cli(target))
+    assert not wrong, "move what they take into a library module: " + "; ".join(wrong)
+
+
+def test_a_command_line_takes_only_register_from_another():
+    """Between command lines only a subcommand's registration passes (``fmu`` adds ``export-plant``)."""
+    wrong = sorted(f"{name} takes {alias.name} from {node.module}" for name, tree in modules().items() if is_cli(name)
+                   for node in ast.walk(tree) if isinstance(node, ast.ImportFrom) and is_cli(node.module or "")
+                   for alias in node.names if alias.name != "register")
+    assert not wrong, wrong
+
+
+def test_the_walk_finds_the_package():
+    """The rules above read every module: the walk sees the command lines."""
+    found = modules()
+    assert {"tailwalker.model.cli", "tailwalker.studies.cli", "tailwalker.fmu.plant_cli"} <= set(found)
+    assert is_cli("tailwalker.fmu.plant_cli") and not is_cli("tailwalker.studies.claims")
