@@ -5,20 +5,9 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Sequence
 
-import matplotlib
+import numpy as np
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-
-from tailwalker.model.figures import legend_outside, wrapped_title  # noqa: E402
-
-
-def _finish(fig, path: Path, title: str, source: str) -> None:
-    wrapped_title(fig, title, source=source)
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+from tailwalker.model.plotting import finish, legend_outside, plt, save
 
 
 def _slope_background(ax, series: dict[str, np.ndarray]) -> None:
@@ -38,7 +27,7 @@ def outputs_figure(series: dict[str, np.ndarray], path: Path, title: str = "") -
         ax.grid(alpha=0.3)
         _slope_background(ax, series)
     axes[-1].set_xlabel("time [s]")
-    _finish(fig, path, title or "network outputs", "paper Fig. 12")
+    finish(fig, path, title or "network outputs", "paper Fig. 12")
 
 
 def hidden_figure(series: dict[str, np.ndarray], path: Path, title: str = "") -> None:
@@ -52,7 +41,7 @@ def hidden_figure(series: dict[str, np.ndarray], path: Path, title: str = "") ->
         ax.grid(alpha=0.3)
         _slope_background(ax, series)
     axes[-1].set_xlabel("time [s]")
-    _finish(fig, path, title or "hidden neurons", "paper Fig. 11")
+    finish(fig, path, title or "hidden neurons", "paper Fig. 11")
 
 
 def ankle_figure(series: dict[str, np.ndarray], path: Path, title: str = "") -> None:
@@ -67,7 +56,7 @@ def ankle_figure(series: dict[str, np.ndarray], path: Path, title: str = "") -> 
         ax.grid(alpha=0.3)
         _slope_background(ax, series)
     axes[-1].set_xlabel("time [s]")
-    _finish(fig, path, title or "ankle springs", "paper Fig. 13")
+    finish(fig, path, title or "ankle springs", "paper Fig. 13")
 
 
 def fitness_figure(generations: Sequence[int], best: Sequence[float], mean: Sequence[float], path: Path,
@@ -90,5 +79,4 @@ def fitness_figure(generations: Sequence[int], best: Sequence[float], mean: Sequ
     ax.grid(alpha=0.3)
     ax.legend(loc="lower right")
     ax.set_title(title or "best and mean fitness per generation (paper Fig. 10)")
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    save(fig, path)

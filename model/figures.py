@@ -1,49 +1,13 @@
-"""Figures of a run: the gait figure of ``tailwalker simulate`` and drawings of the robot.
-
-Matplotlib with the non-interactive Agg backend, so figures are written on machines without a screen.
-"""
+"""Figures of a run: the gait figure of ``tailwalker simulate`` and drawings of the robot."""
 from __future__ import annotations
 
-import textwrap
 from pathlib import Path
 
-import matplotlib
+import numpy as np
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-
-from .geometry import SIDES, SIDE_NAMES, Pose, pose  # noqa: E402
-from .parameters import RobotParameters  # noqa: E402
-
-
-def slope_axis(ax, slopes_deg: np.ndarray, margin: float = 1.0) -> None:
-    """A slope axis [deg]: the profile's range plus ``margin`` on each side with whole-degree ticks,
-    so a constant slope is a line inside the plot, not an axis autoscaled around one value."""
-    lo, hi = (float(np.min(slopes_deg)), float(np.max(slopes_deg))) if np.size(slopes_deg) else (0.0, 0.0)
-    ax.set_ylim(lo - margin, hi + margin)
-    ax.yaxis.get_major_locator().set_params(integer=True)
-    ax.set_ylabel("slope [deg]")
-
-
-def wrapped_title(fig, title: str, fontsize: float = 10, source: str = "") -> None:
-    """The figure's title, wrapped to the figure's width so a long one is not cut off at the edges;
-    ``source`` (e.g. ``paper Fig. 14``) follows in brackets, on a line of its own when it does not fit."""
-    chars = max(20, int(fig.get_figwidth() * 72 / (0.55 * fontsize)))  # about 0.55 em per character
-    text = textwrap.fill(title, chars)
-    if source:
-        last = text.rsplit("\n", 1)[-1]
-        text += ("\n" if len(last) + len(source) + 3 > chars else " ") + f"({source})"
-    fig.suptitle(text, fontsize=fontsize)
-
-
-def legend_outside(ax, *twins) -> None:
-    """One legend for an axis and its twins, outside the plot so it hides no curve: on the right,
-    or above the axis when a twin's axis takes the right side."""
-    lines = [ln for a in (ax, *twins) for ln in a.get_lines() if not ln.get_label().startswith("_")]
-    where = (dict(loc="lower left", bbox_to_anchor=(0.0, 1.01), ncol=len(lines)) if twins else
-             dict(loc="upper left", bbox_to_anchor=(1.01, 1.0)))
-    ax.legend(lines, [ln.get_label() for ln in lines], fontsize=7, borderaxespad=0.0, **where)
+from .geometry import SIDES, SIDE_NAMES, Pose, pose
+from .parameters import RobotParameters
+from .plotting import legend_outside, plt, save, slope_axis, wrapped_title
 
 
 def gait_figure(series: dict[str, np.ndarray], path: Path, title: str = "") -> None:
@@ -76,8 +40,7 @@ def gait_figure(series: dict[str, np.ndarray], path: Path, title: str = "") -> N
         legend_outside(a, *twins)
     if title:
         wrapped_title(fig, title)
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    save(fig, path)
 
 
 def _links(robot: RobotParameters, p: Pose) -> list[tuple[np.ndarray, np.ndarray, str]]:
@@ -123,5 +86,4 @@ def robot_drawing(robot: RobotParameters, path: Path, lean: float = 0.08, tail_a
     a1.legend(loc="center", fontsize=8)
     fig.suptitle(f"Zappa as modelled (ankle lean {lean:.2f} rad, tail at {tail_angle:.2f} rad)")
     fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    save(fig, path)

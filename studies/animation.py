@@ -9,21 +9,17 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-import matplotlib
+import numpy as np
+from matplotlib.animation import FuncAnimation, PillowWriter
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-from matplotlib.animation import FuncAnimation, PillowWriter  # noqa: E402
+from tailwalker.evolve.scenarios import get_scenario
+from tailwalker.evolve.trial import run_trial
+from tailwalker.model.geometry import tail_com_distance
+from tailwalker.model.parameters import RobotParameters
+from tailwalker.model.plotting import plt, wrapped_title
 
-from tailwalker.evolve.scenarios import get_scenario  # noqa: E402
-from tailwalker.evolve.trial import run_trial  # noqa: E402
-from tailwalker.model.figures import wrapped_title  # noqa: E402
-from tailwalker.model.geometry import tail_com_distance  # noqa: E402
-from tailwalker.model.parameters import RobotParameters  # noqa: E402
-
-from . import controller_source  # noqa: E402
-from .walking import trial_title  # noqa: E402
+from . import controller_source
+from .walking import trial_title
 
 COLOURS = {"foot": "tab:brown", "bar": "tab:blue", "top": "tab:cyan", "torso": "k", "paral": "tab:green",
            "tail": "tab:red"}

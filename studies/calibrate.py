@@ -28,6 +28,8 @@ from concurrent.futures import Executor
 from pathlib import Path
 from typing import Any, Callable
 
+from tailwalker.model.plotting import plt, save
+
 from .calibration import DURATION, OPEN_QUANTITIES, SEARCH_STEP, SEARCHED, TARGETS, WALKS, Walk, candidate, cost, terms, walk
 from .jobs import Job, run_jobs
 from .tables import write_rows
@@ -190,11 +192,6 @@ def write_config(values: dict[str, float], path: Path, header: str) -> None:
 
 
 def _cost_figure(rows: list[dict[str, Any]], path: Path) -> None:
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
     fig, ax = plt.subplots(figsize=(7, 4))
     n = [r["evaluation"] for r in rows]
     c = [r["cost"] for r in rows]
@@ -211,16 +208,10 @@ def _cost_figure(rows: list[dict[str, Any]], path: Path) -> None:
     ax.grid(alpha=0.3, which="both")
     ax.legend(fontsize=8)
     fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    save(fig, path)
 
 
 def _speed_figure(checks: list[dict[str, Any]], path: Path) -> None:
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
     fig, ax = plt.subplots(figsize=(7, 4))
     for th, marker in ((0.06, "o"), (0.07, "s"), (0.10, "^"), (0.12, "v")):
         pts = [(s, c) for s, t in SLOPE_CHECK if t == th for c in checks if c["walk"] == f"{s:g} deg, theta0 {t:g}"]
@@ -246,8 +237,7 @@ def _speed_figure(checks: list[dict[str, Any]], path: Path) -> None:
     ax.legend(fontsize=8)
     ax.set_title("speed per slope of the chosen robot (K 9.5, b 0.5; f 0.6 Hz unless noted)", fontsize=10)
     fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    save(fig, path)
 
 
 def study(out: Path, workers: int, budget: int, seed: int, popsize: int | None = None,

@@ -14,18 +14,15 @@ import math
 from pathlib import Path
 from typing import Any
 
-import matplotlib
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
+from tailwalker.model.parameters import ModelParameters
+from tailwalker.model.plotting import plt, save
+from tailwalker.model.run import run
+from tailwalker.model.simulation import GaitCommand
+from tailwalker.model.slope import SlopeProfile
 
-from tailwalker.model.parameters import ModelParameters  # noqa: E402
-from tailwalker.model.run import run  # noqa: E402
-from tailwalker.model.simulation import GaitCommand  # noqa: E402
-from tailwalker.model.slope import SlopeProfile  # noqa: E402
-
-from .jobs import Job, run_jobs  # noqa: E402
-from .tables import write_rows  # noqa: E402
+from .jobs import Job, run_jobs
+from .tables import write_rows
 
 STAIR_THETA0 = (0.06, 0.06, 0.07, 0.12, 0.12)
 KEYS = ("steady_speed_mps", "step_length_m", "min_foot_clearance_m", "max_stance_slip_m", "distance_m")
@@ -95,8 +92,7 @@ def _figure(rows: list[dict[str, Any]], path: Path) -> None:
     ax.legend(fontsize=8)
     ax.grid(alpha=0.3)
     fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    save(fig, path)
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:

@@ -7,21 +7,10 @@ import math
 from pathlib import Path
 from typing import Any
 
-import matplotlib
+import numpy as np
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-
-from tailwalker.model.figures import legend_outside, slope_axis, wrapped_title  # noqa: E402
-from tailwalker.model.gait import steps  # noqa: E402
-
-
-def _save(fig, path: Path, title: str, source: str = "") -> None:
-    wrapped_title(fig, title, source=source)
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+from tailwalker.model.gait import steps
+from tailwalker.model.plotting import finish, legend_outside, plt, slope_axis
 
 
 def smoothed(t: np.ndarray, v: np.ndarray, window: float) -> np.ndarray:
@@ -83,7 +72,7 @@ def velocity_steps_figure(series: dict[str, np.ndarray], path: Path, title: str)
         a.grid(alpha=0.3)
         for i in np.flatnonzero(np.diff(series["slope"]) != 0):
             a.axvline(t[i + 1], color="gray", lw=0.6, ls=":")
-    _save(fig, path, title, "paper Fig. 14")
+    finish(fig, path, title, "paper Fig. 14")
 
 
 def segments_figure(rows: list[dict[str, Any]], path: Path, title: str) -> None:
@@ -96,7 +85,7 @@ def segments_figure(rows: list[dict[str, Any]], path: Path, title: str) -> None:
         ax.set_xlabel("slope [deg]")
         ax.set_ylabel(label)
         ax.grid(alpha=0.3)
-    _save(fig, path, title, "paper Fig. 15")
+    finish(fig, path, title, "paper Fig. 15")
 
 
 def power_figure(series: dict[str, np.ndarray], path: Path, title: str) -> None:
@@ -109,7 +98,7 @@ def power_figure(series: dict[str, np.ndarray], path: Path, title: str) -> None:
     a2.set_xlabel("time [s]")
     for a in (a1, a2):
         a.grid(alpha=0.3)
-    _save(fig, path, title, "paper Fig. 16")
+    finish(fig, path, title, "paper Fig. 16")
 
 
 def limit_cycle_figure(series: dict[str, np.ndarray], path: Path, title: str) -> None:
@@ -123,7 +112,7 @@ def limit_cycle_figure(series: dict[str, np.ndarray], path: Path, title: str) ->
     ax.set_ylabel("right ankle dq/dt [rad/s]")
     legend_outside(ax)
     ax.grid(alpha=0.3)
-    _save(fig, path, title, "paper Fig. 17")
+    finish(fig, path, title, "paper Fig. 17")
 
 
 def slope_trial_figure(series: dict[str, np.ndarray], path: Path, title: str) -> None:
@@ -148,4 +137,4 @@ def slope_trial_figure(series: dict[str, np.ndarray], path: Path, title: str) ->
     a3.set_xlabel("time [s]")
     for a in (a1, a2, a3):
         a.grid(alpha=0.3)
-    _save(fig, path, title, "paper Fig. 18")
+    finish(fig, path, title, "paper Fig. 18")

@@ -15,20 +15,17 @@ import math
 from pathlib import Path
 from typing import Any
 
-import matplotlib
+import numpy as np
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
+from tailwalker.model.parameters import ModelParameters
+from tailwalker.model.plotting import plt, save
+from tailwalker.model.run import run
+from tailwalker.model.simulation import GaitCommand
+from tailwalker.model.slope import SlopeProfile
 
-from tailwalker.model.parameters import ModelParameters  # noqa: E402
-from tailwalker.model.run import run  # noqa: E402
-from tailwalker.model.simulation import GaitCommand  # noqa: E402
-from tailwalker.model.slope import SlopeProfile  # noqa: E402
-
-from . import walking  # noqa: E402
-from .paper_numbers import TABLE_2  # noqa: E402
-from .jobs import Job, run_jobs  # noqa: E402
+from . import walking
+from .paper_numbers import TABLE_2
+from .jobs import Job, run_jobs
 
 
 
@@ -118,8 +115,7 @@ def _heatmaps(rows, slopes, grid, path: Path) -> None:
     axes[0][0].set_ylabel("theta0 [rad]")
     fig.colorbar(im, ax=axes[0].tolist(), label="steady speed [m/s] (blank: falls or stalls)")
     fig.suptitle("constant parameters that walk up each slope (paper Table 2)", fontsize=10)
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    save(fig, path)
 
 
 def main(args: argparse.Namespace) -> int:

@@ -15,12 +15,9 @@ import json
 from pathlib import Path
 from typing import Any
 
-import matplotlib
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-
-from tailwalker.evolve.evolution import config_of_run, fitness_label, paper_plateau  # noqa: E402
+from tailwalker.evolve.evolution import config_of_run, fitness_label, paper_plateau
+from tailwalker.model.plotting import plt, save
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
@@ -66,8 +63,7 @@ def figure(rows: list[dict[str, Any]], path: Path) -> None:
     ax.set_title("best (solid) and mean (dotted) fitness per generation, per seed (paper Fig. 10)", fontsize=10)
     ax.grid(alpha=0.3)
     ax.legend(fontsize=8, loc="lower right")
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    save(fig, path)
 
 
 def study(runs: list[Path], out: Path) -> list[dict[str, Any]]:

@@ -8,19 +8,16 @@ import math
 from pathlib import Path
 from typing import Any
 
-import matplotlib
+import numpy as np
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
+from tailwalker.evolve.scenarios import Scenario
+from tailwalker.evolve.trial import TrialSettings, run_trial
+from tailwalker.model.plotting import plt, save
+from tailwalker.model.slope import SlopeProfile
 
-from tailwalker.evolve.scenarios import Scenario  # noqa: E402
-from tailwalker.evolve.trial import TrialSettings, run_trial  # noqa: E402
-from tailwalker.model.slope import SlopeProfile  # noqa: E402
-
-from . import controller_source  # noqa: E402
-from .jobs import Job, run_jobs  # noqa: E402
-from .walking import MIN_SPEED, Progress, contiguous_limits, walks  # noqa: E402
+from . import controller_source
+from .jobs import Job, run_jobs
+from .walking import MIN_SPEED, Progress, contiguous_limits, walks
 
 _COMMON = """
 A slope counts as walked when the trial ends ok, the torso ends ahead of where it started, and it
@@ -146,8 +143,7 @@ def _figure(study_name: str, rows: list[dict[str, Any]], path: Path, origin: str
     a1.set_title(f"{TITLES[study_name].format(settle=settle)}: green walks, red does not; {reach}\n({origin})", fontsize=9)
     for a in (a1, a2):
         a.grid(alpha=0.3)
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    save(fig, path)
 
 
 def _spacing(s: np.ndarray) -> float:

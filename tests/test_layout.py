@@ -1,4 +1,5 @@
-"""The package's layout rules: command-line modules are not libraries."""
+"""The package's layout rules: command-line modules are not libraries, and one module chooses
+matplotlib's backend."""
 import ast
 from pathlib import Path
 
@@ -55,8 +56,30 @@ def test_a_command_line_takes_only_register_from_another():
     assert not wrong, wrong
 
 
+def calls_matplotlib_use(tree: ast.Module) -> bool:
+    """Whether the module calls ``matplotlib.use`` (under any name it imported matplotlib as)."""
+    aliases = {alias.asname or alias.name for node in ast.walk(tree) if isinstance(node, ast.Import)
+               for alias in node.names if alias.name == "matplotlib"}
+    direct = {alias.asname or alias.name for node in ast.walk(tree)
+              if isinstance(node, ast.ImportFrom) and node.module == "matplotlib"
+              for alias in node.names if alias.name == "use"}
+    for node in ast.walk(tree):
+        if isinstance(node, ast.Call):
+            f = node.func
+            if isinstance(f, ast.Attribute) and f.attr == "use" and isinstance(f.value, ast.Name) and f.value.id in aliases:
+                return True
+            if isinstance(f, ast.Name) and f.id in direct:
+                return True
+    return False
+
+
+def test_one_module_chooses_the_matplotlib_backend():
+    callers = sorted(name for name, tree in modules().items() if calls_matplotlib_use(tree))
+    assert callers == ["tailwalker.model.plotting"], callers
+
+
 def test_the_walk_finds_the_package():
-    """The rules above read every module: the walk sees the command lines."""
+    """The rules above read every module: the walk sees the command lines and the plotting module."""
     found = modules()
-    assert {"tailwalker.model.cli", "tailwalker.studies.cli", "tailwalker.fmu.plant_cli"} <= set(found)
+    assert {"tailwalker.model.cli", "tailwalker.studies.cli", "tailwalker.fmu.plant_cli", "tailwalker.model.plotting"} <= set(found)
     assert is_cli("tailwalker.fmu.plant_cli") and not is_cli("tailwalker.studies.claims")

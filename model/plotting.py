@@ -1,0 +1,63 @@
+"""pyplot with the non-interactive Agg backend, and what every figure of the package shares.
+
+The one module that chooses matplotlib's backend (Agg, so figures are written on machines without a
+screen; tests/test_layout.py keeps it the only one): figure modules take ``plt`` from here. Also the
+helpers every figure uses: the title wrapped to the figure's width, the legend outside the plot, the
+slope axis, and writing the file.
+"""
+from __future__ import annotations
+
+import textwrap
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+__all__ = ["plt", "save", "finish", "slope_axis", "wrapped_title", "legend_outside"]
+
+DPI = 110  #: resolution of every figure file [dots per inch]
+
+
+def save(fig, path: Path) -> None:
+    """Write the figure to ``path`` and close it (pyplot keeps every open figure in memory)."""
+    fig.savefig(path, dpi=DPI)
+    plt.close(fig)
+
+
+def finish(fig, path: Path, title: str, source: str = "") -> None:
+    """Title (wrapped, with its ``source`` such as ``paper Fig. 14``), tight layout, and :func:`save`."""
+    wrapped_title(fig, title, source=source)
+    fig.tight_layout()
+    save(fig, path)
+
+
+def slope_axis(ax, slopes_deg: np.ndarray, margin: float = 1.0) -> None:
+    """A slope axis [deg]: the profile's range plus ``margin`` on each side with whole-degree ticks,
+    so a constant slope is a line inside the plot, not an axis autoscaled around one value."""
+    lo, hi = (float(np.min(slopes_deg)), float(np.max(slopes_deg))) if np.size(slopes_deg) else (0.0, 0.0)
+    ax.set_ylim(lo - margin, hi + margin)
+    ax.yaxis.get_major_locator().set_params(integer=True)
+    ax.set_ylabel("slope [deg]")
+
+
+def wrapped_title(fig, title: str, fontsize: float = 10, source: str = "") -> None:
+    """The figure's title, wrapped to the figure's width so a long one is not cut off at the edges;
+    ``source`` (e.g. ``paper Fig. 14``) follows in brackets, on a line of its own when it does not fit."""
+    chars = max(20, int(fig.get_figwidth() * 72 / (0.55 * fontsize)))  # about 0.55 em per character
+    text = textwrap.fill(title, chars)
+    if source:
+        last = text.rsplit("\n", 1)[-1]
+        text += ("\n" if len(last) + len(source) + 3 > chars else " ") + f"({source})"
+    fig.suptitle(text, fontsize=fontsize)
+
+
+def legend_outside(ax, *twins) -> None:
+    """One legend for an axis and its twins, outside the plot so it hides no curve: on the right,
+    or above the axis when a twin's axis takes the right side."""
+    lines = [ln for a in (ax, *twins) for ln in a.get_lines() if not ln.get_label().startswith("_")]
+    where = (dict(loc="lower left", bbox_to_anchor=(0.0, 1.01), ncol=len(lines)) if twins else
+             dict(loc="upper left", bbox_to_anchor=(1.01, 1.0)))
+    ax.legend(lines, [ln.get_label() for ln in lines], fontsize=7, borderaxespad=0.0, **where)
