@@ -77,6 +77,42 @@ class ControllerSettings:
         return TAU_MAPS.index(self.tau_map)
 
 
+#: the network's state as :class:`Controller` shows it: (y_1, y_2), (Delta_h1, Delta_h2), out_1..out_4
+NetworkState = tuple[tuple[float, float], tuple[float, float], tuple[float, float, float, float]]
+
+
+class StateProperties:
+    """``time``, ``y``, ``delta`` and ``out`` of :class:`Controller` for an implementation that keeps
+    its time in ``_time`` and reads its whole network state in one call of :meth:`network_state`:
+    what both implementations share."""
+
+    _time: float
+
+    def network_state(self) -> NetworkState:
+        """y, delta and out now, read together."""
+        raise NotImplementedError
+
+    @property
+    def time(self) -> float:
+        """Current time [s] since reset."""
+        return self._time
+
+    @property
+    def y(self) -> tuple[float, float]:
+        """Hidden neuron states y_1, y_2."""
+        return self.network_state()[0]
+
+    @property
+    def delta(self) -> tuple[float, float]:
+        """Delta_h1, Delta_h2 of eq. 14 (current y, slope of the last step)."""
+        return self.network_state()[1]
+
+    @property
+    def out(self) -> tuple[float, float, float, float]:
+        """Network outputs out_1..out_4 in (0, 1)."""
+        return self.network_state()[2]
+
+
 @runtime_checkable
 class Controller(Protocol):
     """What the co-simulation master needs from a controller (see the module docstring for timing)."""
@@ -106,3 +142,6 @@ class Controller(Protocol):
     @property
     def out(self) -> tuple[float, float, float, float]:
         """Network outputs out_1..out_4 in (0, 1)."""
+
+    def network_state(self) -> NetworkState:
+        """y, delta and out now, read together (a recording reads all three)."""

@@ -7,12 +7,12 @@ from __future__ import annotations
 from typing import Sequence
 
 from .genome import decode
-from .interface import ControllerSettings, check_finite
+from .interface import ControllerSettings, NetworkState, StateProperties, check_finite
 from .network import CtrnnDynamics
 from .outputs import ControllerOutputs
 
 
-class ReferenceController:
+class ReferenceController(StateProperties):
     """CTRNN controller in Python (see :mod:`tailwalker.controller.interface` for the timing contract)."""
 
     def __init__(self, settings: ControllerSettings | None = None) -> None:
@@ -51,22 +51,16 @@ class ReferenceController:
         self._time += dt
         return self.outputs
 
-    @property
-    def time(self) -> float:
-        return self._time
+    def network_state(self) -> NetworkState:
+        """y, delta (eq. 14 with the slope of the last step) and out (eq. 12) from the current state."""
+        dyn = self._dynamics()
+        y1, y2 = self._y
+        return self._y, dyn.delta(y1, y2, *dyn.input_current(self.settings.slope_scale * self._slope)), dyn.out(y1, y2)
 
     @property
     def y(self) -> tuple[float, float]:
+        """Hidden neuron states y_1, y_2 (also before the first reset: the start state)."""
         return self._y
-
-    @property
-    def delta(self) -> tuple[float, float]:
-        dyn = self._dynamics()
-        return dyn.delta(self._y[0], self._y[1], *dyn.input_current(self.settings.slope_scale * self._slope))
-
-    @property
-    def out(self) -> tuple[float, float, float, float]:
-        return self._dynamics().out(*self._y)
 
     @property
     def outputs(self) -> ControllerOutputs:

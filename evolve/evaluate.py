@@ -18,6 +18,8 @@ import traceback
 from dataclasses import dataclass
 from typing import Callable, Protocol, Sequence
 
+from tailwalker.model.status import ERROR, OK
+
 from .scenarios import Scenario
 from .trial import TrialSettings, run_trial
 
@@ -38,8 +40,8 @@ def score(genes: Sequence[float], scenario: Scenario | Sequence[Scenario], setti
     scores = [_score_one(genes, s, settings) for s in scenarios]
     if len(scores) == 1:
         return scores[0]
-    bad = [(s, sc) for s, sc in zip(scenarios, scores) if sc.status != "ok"]
-    status, message = (bad[0][1].status, f"{bad[0][0].name}: {bad[0][1].message}") if bad else ("ok", "")
+    bad = [(s, sc) for s, sc in zip(scenarios, scores) if sc.status != OK]
+    status, message = (bad[0][1].status, f"{bad[0][0].name}: {bad[0][1].message}") if bad else (OK, "")
     return Score(sum(sc.fitness for sc in scores) / len(scores), status, message)
 
 
@@ -49,7 +51,7 @@ def _score_one(genes: Sequence[float], scenario: Scenario, settings: TrialSettin
         return Score(r.fitness, r.status, r.message)
     except Exception as exc:  # a failed trial is scored 0 and logged, the run goes on
         last = traceback.format_exception_only(type(exc), exc)[-1].strip()
-        return Score(0.0, "error", last)
+        return Score(0.0, ERROR, last)
 
 
 #: told the number of genomes scored so far, after each one
@@ -125,7 +127,7 @@ class PoolEvaluator:
                 self._pool.shutdown(wait=False, cancel_futures=True)
                 self._pool = None
         for i in range(len(genomes)):
-            results.setdefault(i, Score(0.0, "error", "worker died repeatedly while running this trial"))
+            results.setdefault(i, Score(0.0, ERROR, "worker died repeatedly while running this trial"))
         return [results[i] for i in range(len(genomes))]
 
     def close(self) -> None:

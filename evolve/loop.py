@@ -26,6 +26,7 @@ from tailwalker.model.parameters import ModelParameters
 from tailwalker.model.recording import Recorder
 from tailwalker.model.simulation import BipedSimulation, GaitCommand, quiet
 from tailwalker.model.slope import SlopeProfile
+from tailwalker.model.status import SOLVER_FAILED
 
 
 def command(out: ControllerOutputs) -> GaitCommand:
@@ -78,7 +79,7 @@ def cosimulate(controller: Controller, genes: Sequence[float], params: ModelPara
     rec = Recorder(poses=poses)
 
     def network() -> dict[str, float]:
-        y, d, o = controller.y, controller.delta, controller.out
+        y, d, o = controller.network_state()
         return {"y1": y[0], "y2": y[1], "delta1": d[0], "delta2": d[1],
                 "out1": o[0], "out2": o[1], "out3": o[2], "out4": o[3]}
 
@@ -99,7 +100,7 @@ def cosimulate(controller: Controller, genes: Sequence[float], params: ModelPara
             out = controller.step(gamma, dt)
             t_controller += time.perf_counter() - t0
             alive = sim.advance_to((k + 1) * dt)
-            if sim.status != "solver-failed" and ((k + 1) % every == 0 or not alive or k == n - 1):
+            if sim.status != SOLVER_FAILED and ((k + 1) % every == 0 or not alive or k == n - 1):
                 rec.sample(sim, network())
             if not alive:
                 break

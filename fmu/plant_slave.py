@@ -28,7 +28,8 @@ try:
     from tailwalker.fmu.plant_setup import RESOURCE_NAME, PlantSetup, communication_time, parse_scenario
     from tailwalker.fmu.plant_variables import (COMMAND_INPUTS, PLANT_IDENTIFIER, PLANT_VARIABLES,
                                                 SLOPE_FROM_INPUT, STATUS_CODES)
-    from tailwalker.model.simulation import OK, SOLVER_FAILED, BipedSimulation, GaitCommand
+    from tailwalker.model.simulation import BipedSimulation, GaitCommand
+    from tailwalker.model.status import OK, SOLVER_FAILED
 except ImportError as exc:  # the host's Python lacks tailwalker or Exudyn: say so in the FMU's log
     raise ImportError(f"the tailwalker plant FMU runs in the host's Python ({sys.executable}), which needs "
                       f"tailwalker and Exudyn installed: {exc}") from None

@@ -10,11 +10,13 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from tailwalker.model.status import FELL, OK, SOLVER_FAILED
+
 #: The model identifier (binary and FMU name).
 PLANT_IDENTIFIER = "tailwalker_plant"
 
 #: status output: how the walk stands (the strings are BipedSimulation's statuses)
-STATUS_CODES = {"ok": 0, "fell": 1, "solver-failed": 2}
+STATUS_CODES = {OK: 0, FELL: 1, SOLVER_FAILED: 2}
 #: slope_source parameter: where the ground slope comes from
 SLOPE_FROM_SCENARIO, SLOPE_FROM_INPUT = 0, 1
 

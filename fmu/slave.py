@@ -17,10 +17,11 @@ from pathlib import Path
 from typing import Iterable, Mapping, Sequence
 
 from tailwalker.controller.genome import GENE_COUNT
-from tailwalker.controller.interface import ControllerSettings
-from tailwalker.controller.outputs import OUTPUT_SPECS, ControllerOutputs
+from tailwalker.controller.interface import ControllerSettings, NetworkState, StateProperties
+from tailwalker.controller.outputs import ControllerOutputs
 
 from .sources import check_fmi_version
+from .variables import group_names
 
 _STATUS = ("OK", "Warning", "Discard", "Error", "Fatal", "Pending")
 _WARNING = 1
@@ -145,7 +146,7 @@ def _references(vrs: Iterable[int]) -> ctypes.Array:
     return (ctypes.c_uint32 * len(vrs))(*vrs)
 
 
-class FmuController:
+class FmuController(StateProperties):
     """The CTRNN FMU as a :class:`~tailwalker.controller.interface.Controller`.
 
     ``fmu_path`` defaults to a cached build of this package's FMU (:func:`~tailwalker.fmu.cache.cached_fmu`)
@@ -204,17 +205,17 @@ class FmuController:
         vr = self.value_references
         self._slope_vr = _references([vr["slope"]])
         self._slope = _doubles(1)  # the slope last sent; reset() clears it
-        self._out_vr = _references(vr[o.name] for o in OUTPUT_SPECS)
-        self._out = _doubles(len(OUTPUT_SPECS))
-        state_names = ["y[1]", "y[2]", "delta[1]", "delta[2]"] + [f"out[{k}]" for k in (1, 2, 3, 4)]
+        outputs = group_names("output")
+        self._out_vr = _references(vr[n] for n in outputs)
+        self._out = _doubles(len(outputs))
+        state_names = group_names("y", "delta", "out")
         self._state_vr = _references(vr[n] for n in state_names)
         self._state = _doubles(len(state_names))
-        range_names = [f"{o.name}_{end}" for o in OUTPUT_SPECS for end in ("min", "max")]
-        self._param_names = ["internal_step", *range_names, *(f"gene[{i}]" for i in range(1, 25)), "y[1]", "y[2]",
-                             "slope_scale"]
+        # in the order reset() fills them: internal step, output ranges, genes, y(0), slope scale
+        self._param_names = group_names("h", "range", "gene", "y", "slope_scale")
         self._param_vr = _references(vr[n] for n in self._param_names)
         self._param = _doubles(len(self._param_names))
-        self._int_param_vr = _references([vr["integrator"], vr["tau_map"]])
+        self._int_param_vr = _references(vr[n] for n in group_names("integrator", "tau_map"))
         self._int_param = (ctypes.c_int32 * 2)()
 
     def reset(self, genes: Sequence[float], y0: Sequence[float] | None = None) -> ControllerOutputs:
@@ -244,30 +245,17 @@ class FmuController:
         self._time += dt
         return ControllerOutputs(*values)
 
-    def _read_state(self) -> ctypes.Array:
+    def network_state(self) -> NetworkState:
+        """y, delta and out in one getReal of the FMU's eight state variables."""
         self.api.call("get", self._state_vr, self._state)
-        return self._state
-
-    @property
-    def time(self) -> float:
-        return self._time
+        s = self._state[:]
+        return (s[0], s[1]), (s[2], s[3]), (s[4], s[5], s[6], s[7])
 
     @property
     def outputs(self) -> ControllerOutputs:
+        """The physical outputs f, K, theta0, b at the current state."""
         self.api.call("get", self._out_vr, self._out)
         return ControllerOutputs(*self._out[:])
-
-    @property
-    def y(self) -> tuple[float, float]:
-        return tuple(self._read_state()[0:2])  # type: ignore[return-value]
-
-    @property
-    def delta(self) -> tuple[float, float]:
-        return tuple(self._read_state()[2:4])  # type: ignore[return-value]
-
-    @property
-    def out(self) -> tuple[float, float, float, float]:
-        return tuple(self._read_state()[4:8])  # type: ignore[return-value]
 
     def get(self, names: Sequence[str]) -> dict[str, float]:
         """Read Real variables by name (slow path, for inspection)."""

@@ -134,6 +134,13 @@ def model_variables(
     return tuple(Variable(vr=vr, **row) for vr, row in enumerate(rows))
 
 
+def group_names(*names: str) -> tuple[str, ...]:
+    """The variables' names of these groups, group after group, each in value-reference order (``gene``:
+    gene[1] to gene[24]): what a driver addresses, read from the table rather than spelled again."""
+    table = model_variables()
+    return tuple(v.name for group in names for v in table if v.group == group)
+
+
 def groups(variables: Sequence[Variable]) -> dict[str, tuple[int, int]]:
     """(first value reference, count) of each group; checks that each group is contiguous."""
     found: dict[str, list[int]] = {}

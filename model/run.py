@@ -17,6 +17,7 @@ from .gait import summarize
 from .parameters import ModelParameters, to_dict
 from .recording import Recorder
 from .simulation import BipedSimulation, GaitCommand
+from .status import SOLVER_FAILED
 from .slope import SlopeProfile
 
 Schedule = Callable[[float], GaitCommand]
@@ -54,7 +55,7 @@ def run(params: ModelParameters, schedule: GaitCommand | Schedule, slope: SlopeP
         sim.apply(plan(t))
         sim.set_slope(slope(t))
         alive = sim.advance_to((k + 1) * dt)
-        if sim.status != "solver-failed":
+        if sim.status != SOLVER_FAILED:
             rec.sample(sim)
         if progress is not None:
             progress(sim.time)

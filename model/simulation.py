@@ -24,10 +24,9 @@ from .ankle import AnkleSpring, ankle_spring
 from .builder import BipedHandles, build, set_slope
 from .geometry import SIDES, static_lean
 from .parameters import ModelParameters
+from .status import FELL, OK, SOLVER_FAILED
 from .tail import TailReference
 
-OK, FELL, SOLVER_FAILED = "ok", "fell", "solver-failed"
-STATUSES = (OK, FELL, SOLVER_FAILED)
 _OUT = exu.OutputVariableType
 
 

@@ -29,6 +29,7 @@ from pathlib import Path
 from typing import Any, Callable
 
 from tailwalker.model.plotting import plt, save
+from tailwalker.model.status import OK
 
 from .calibration import DURATION, OPEN_QUANTITIES, SEARCH_STEP, SEARCHED, TARGETS, WALKS, Walk, candidate, cost, terms, walk
 from .jobs import Job, run_jobs
@@ -157,7 +158,7 @@ def check(out: Path, workers: int, values: dict[str, float], duration: float = D
 def targets_met(checks: list[dict[str, Any]]) -> dict[str, bool]:
     """Which of the paper's targets the chosen robot meets, from its checks at the model's own step."""
     def ok(s: dict[str, Any]) -> bool:
-        return s.get("status") == "ok"
+        return s.get("status") == OK
 
     by = {c["walk"]: c for c in checks}
     low_rows = [by[f"{s:g} deg, theta0 0.06"] for s in (2, 4, 6)]
@@ -218,14 +219,14 @@ def _speed_figure(checks: list[dict[str, Any]], path: Path) -> None:
         if not pts:
             continue
         xs = [s for s, _ in pts]
-        ys = [c["steady_speed_mps"] if c["status"] == "ok" else 0.0 for _, c in pts]
+        ys = [c["steady_speed_mps"] if c["status"] == OK else 0.0 for _, c in pts]
         ax.plot(xs, ys, marker=marker, ls="", ms=7, label=f"this robot, theta0 {th:g} rad")
         for (s, c), y in zip(pts, ys):
-            if c["status"] != "ok":
+            if c["status"] != OK:
                 ax.annotate("fell", (s, y), textcoords="offset points", xytext=(4, 4), fontsize=8)
     for name, w in (("flat", WALKS[0]), ("up8", WALKS[1])):
         c = next(c for c in checks if c["walk"] == "checked: " + name)
-        if c["status"] == "ok":
+        if c["status"] == OK:
             ax.plot([w.slope_deg], [c["steady_speed_mps"]], "D", color="tab:red", ms=8,
                     label="this robot, the cost's walks (f 0.7 Hz level, 0.5 Hz on 8 deg)" if name == "flat" else None)
     ax.plot([0, 8], [TARGETS["flat_speed"].value, TARGETS["up8_speed"].value], "k*", ms=12, label="paper (Fig. 14a)")

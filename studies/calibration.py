@@ -24,6 +24,7 @@ from dataclasses import dataclass
 from typing import Any, Mapping
 
 from tailwalker.model.parameters import ModelParameters
+from tailwalker.model.status import OK
 
 DURATION = 20.0  #: s per walk; the statistics skip the first 5 s
 STATS = ("status", "simulated_time_s", "steady_speed_mps", "step_length_m", "distance_m",
@@ -184,7 +185,7 @@ def terms(stats: Mapping[str, Mapping[str, Any]]) -> dict[str, float]:
     out["up8_step"] = near("up8_step", up8.get("step_length_m"))
     v_low, v_high = low.get("steady_speed_mps"), up8.get("steady_speed_mps")
     split = TARGETS["split"]
-    if low.get("status") != "ok" or not _finite(v_low) or not _finite(v_high) or v_high <= 0:
+    if low.get("status") != OK or not _finite(v_low) or not _finite(v_high) or v_high <= 0:
         out["split"] = 0.0  # the low setting falls or stalls: clearly worse (its fall is not penalised)
     else:
         out["split"] = sq(max(v_low / v_high - split.value, 0.0) / split.tolerance)
@@ -201,7 +202,7 @@ def fall_cost(stats: Mapping[str, Mapping[str, Any]]) -> float:
     total = 0.0
     for w in WALKS:
         s = stats[w.name]
-        if w.name != "up8-low" and s.get("status") != "ok":
+        if w.name != "up8-low" and s.get("status") != OK:
             t = s.get("simulated_time_s") if _finite(s.get("simulated_time_s")) else 0.0
             total += FALL_PENALTY * (2.0 - t / w.duration)
     return total

@@ -16,6 +16,7 @@ from pathlib import Path
 from typing import Any
 
 from tailwalker.evolve.scenarios import get_scenario, spec_name
+from tailwalker.model.status import OK
 
 from . import paper_numbers as paper
 from .walking import contiguous_limits
@@ -107,7 +108,7 @@ def _segment(summary: dict[str, Any], slope_deg: float, which: int = 0) -> dict[
 
 def _fall(summary: dict[str, Any]) -> str:
     """``fell at 13.2 s on 6 deg``, or "" for a trial that ended ok."""
-    if summary.get("status", "ok") == "ok":
+    if summary.get("status", OK) == OK:
         return ""
     end, slope = summary.get("end_time_s"), summary.get("end_slope_deg")
     if end is None and summary.get("segments"):
@@ -148,7 +149,7 @@ def paper_trial_claims(run: Path) -> list[Claim]:
     through = Claim(f"paper trial: {paper.TRIAL_DURATION.text()} on {level:g}-{last:g} deg, "
                     f"{paper.TRIAL_SLOPE_STEP.text()} more every 5 s",
                     f"walks it through (section 6, Figs. 11-17)",
-                    f"{fall or 'ok'}{moved} (eq. 15 distance {pt['fitness_m']:.2f} m)",
+                    f"{fall or OK}{moved} (eq. 15 distance {pt['fitness_m']:.2f} m)",
                     "yes" if not fall and (pt.get("forward_m") is None or pt["forward_m"] > 0) else f"no ({fall or 'went backwards'})")
     start = pt.get("step_length_start_m")
     first_steps = Claim(f"step length: the first 3 steps, on {level:g} deg", cited(paper.STEP_START),
@@ -199,7 +200,7 @@ def scenario_claims(run: Path) -> list[Claim]:
             continue
         ran, time_s = float(row["duration_s"]), float(row["time_s"])
         forward = float(row["forward_m"]) if row.get("forward_m") else None
-        fell = row["status"] != "ok"
+        fell = row["status"] != OK
         end = (f" at {time_s:.1f} s on {float(row['end_slope_deg']):g} deg" if row.get("end_slope_deg") else
                f" at {time_s:.1f} s")
         ours = (f"{row['status']}{end if fell else ''}"

@@ -20,6 +20,7 @@ from tailwalker.model.plotting import plt, save
 from tailwalker.model.run import run
 from tailwalker.model.simulation import GaitCommand
 from tailwalker.model.slope import SlopeProfile
+from tailwalker.model.status import OK
 
 from .jobs import Job, run_jobs
 from .tables import write_rows
@@ -77,7 +78,7 @@ def _figure(rows: list[dict[str, Any]], path: Path) -> None:
         speed, step = r["flat_steady_speed_mps"], r["flat_step_length_m"]
         if speed is None or step is None or not all(map(math.isfinite, (speed, step))):
             continue
-        survived = r["stairs_status"] == "ok"
+        survived = r["stairs_status"] == OK
         ax.scatter(step, speed, marker="o" if survived else "x", s=40,
                    c="tab:green" if survived else "tab:red")
         ax.annotate(f"h{r['tail_pivot_height'] * 1000:.0f} m{r['tail_tip_mass_fraction']:.1f} "

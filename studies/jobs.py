@@ -19,6 +19,8 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Callable
 
+from tailwalker.model.status import ERROR
+
 RESULTS = "results.jsonl"
 
 
@@ -38,7 +40,7 @@ def _call(job: Job) -> dict[str, Any]:
     try:
         return {"key": job.key, **job.function(**job.kwargs)}
     except Exception as exc:  # one broken job is a recorded result, not a crashed study
-        return {"key": job.key, "status": "error",
+        return {"key": job.key, "status": ERROR,
                 "message": traceback.format_exception_only(type(exc), exc)[-1].strip()}
 
 

@@ -20,6 +20,7 @@ from typing import Any
 from tailwalker.evolve.scenarios import get_scenario
 from tailwalker.evolve.trial import TrialSettings, run_trial
 from tailwalker.model.recording import load_csv, save_series
+from tailwalker.model.status import ERROR
 
 from . import controller_source
 from .jobs import Job, run_jobs
@@ -71,7 +72,7 @@ def study(source: controller_source.ControllerSource, out: Path, specs: list[str
                                        "out": str(out), "duration": duration}) for spec in specs]
     rows = run_jobs(jobs, out, workers, "scenarios")
     for row in rows:
-        if row.get("status") == "error":
+        if row.get("status") == ERROR:
             row["walks"] = False
             continue
         series = load_csv(out / f"{row['scenario']}.csv")
@@ -93,7 +94,7 @@ def main(args: argparse.Namespace) -> int:
     source = controller_source.from_args(args)
     rows = study(source, args.out, ["scenario-a", "scenario-b", *args.profile], args.workers, args.duration)
     for r in rows:
-        if r.get("status") == "error":
+        if r.get("status") == ERROR:
             print(f"{r['key']}: error, {r.get('message', '')}")
             continue
         print(f"{r['scenario']}: {r['status']}, forward {r['forward_m']:+.3f} m, lateral {r['lateral_m']:+.3f} m "

@@ -14,6 +14,7 @@ from tailwalker.evolve.scenarios import Scenario
 from tailwalker.evolve.trial import TrialSettings, run_trial
 from tailwalker.model.plotting import plt, save
 from tailwalker.model.slope import SlopeProfile
+from tailwalker.model.status import ERROR, FELL, OK, SOLVER_FAILED
 
 from . import controller_source
 from .jobs import Job, run_jobs
@@ -105,8 +106,7 @@ def walk_limits(rows: list[dict[str, Any]]) -> tuple[float | None, float | None]
 
 
 #: how each way a trial ends is drawn in the speed panel (marker, colour)
-STATUS_MARKERS = {"ok": ("o", "tab:blue"), "fell": ("X", "tab:red"), "solver-failed": ("s", "tab:purple"),
-                  "error": ("D", "k")}
+STATUS_MARKERS = {OK: ("o", "tab:blue"), FELL: ("X", "tab:red"), SOLVER_FAILED: ("s", "tab:purple"), ERROR: ("D", "k")}
 
 
 def _figure(study_name: str, rows: list[dict[str, Any]], path: Path, origin: str, settle: float) -> None:

@@ -15,6 +15,8 @@ import math
 from dataclasses import dataclass
 from typing import Any
 
+from tailwalker.model.status import OK
+
 MIN_SPEED = 0.01  #: m/s forward to count as walking (less is standing or sliding back)
 
 
@@ -39,7 +41,7 @@ class Progress:
 
 def walks(status: Any, speed: Any) -> bool:
     """A run walks when it ended ``ok`` with a finite forward speed of at least :data:`MIN_SPEED`."""
-    return status == "ok" and speed is not None and math.isfinite(speed) and speed >= MIN_SPEED
+    return status == OK and speed is not None and math.isfinite(speed) and speed >= MIN_SPEED
 
 
 def contiguous_limits(walked: dict[float, bool]) -> tuple[float | None, float | None]:
@@ -56,7 +58,7 @@ def contiguous_limits(walked: dict[float, bool]) -> tuple[float | None, float | 
 
 def ending(status: str, series: dict[str, Any]) -> str:
     """How a trial ended: ``ok``, or e.g. ``fell at 13.2 s on 6 deg``."""
-    if status == "ok" or len(series["t"]) == 0:
+    if status == OK or len(series["t"]) == 0:
         return status
     return f"{status} at {float(series['t'][-1]):.1f} s on {math.degrees(float(series['slope'][-1])):g} deg"
 
