@@ -39,10 +39,6 @@ class Scenario:
         if not (math.isfinite(self.duration) and self.duration > 0):
             raise ValueError(f"scenario {self.name!r}: duration {self.duration!r}, expected a positive number of seconds")
 
-    @property
-    def start_slope(self) -> float:
-        return self.slope(0.0)
-
     def with_duration(self, duration: float) -> "Scenario":
         return Scenario(self.name, self.slope, duration)
 

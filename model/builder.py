@@ -22,7 +22,7 @@ import exudyn as exu
 import exudyn.utilities as eu
 import numpy as np
 
-from .geometry import SIDES, Pose, gravity_vector, pose, tail_com_distance, tail_direction
+from .geometry import SIDES, gravity_vector, pose, tail_com_distance, tail_direction
 from .parameters import ModelParameters, RobotParameters
 from .tail import TailReference, symbolic_servo_torque
 
@@ -34,31 +34,15 @@ ROLL_STOP_RAMP = 0.02
 
 
 @dataclass
-class LegHandles:
-    """Exudyn indices of one leg."""
-
-    foot: int
-    rear_bar: int
-    front_bar: int
-    top: int
-    ankle_spring: int
-
-
-@dataclass
 class BipedHandles:
     """Indices of everything the simulation reads or changes while it runs."""
 
-    legs: dict[int, LegHandles]
-    torso: int
-    paral: int
-    tail: int
+    ankle_springs: dict[int, int]                #: side -> the ankle's torsional spring-damper
     tail_servo: int
-    roll_stop: int | None
     bodies: dict[str, int]                       #: body name -> object index
     masses: dict[str, float]                     #: body name -> mass [kg]
     gravity_loads: dict[str, int]                #: body name -> load index of its weight
     joints: list[int] = field(default_factory=list)
-    contacts: dict[int, list[int]] = field(default_factory=dict)  #: side -> contact objects
     tail_inertia: float = 0.0                    #: tail's moment of inertia about its pivot axis
     symbolic_functions: list = field(default_factory=list)  #: kept alive for Exudyn
 
@@ -129,12 +113,12 @@ def _roll_stop_torque(robot: RobotParameters):
 
 
 def build(mbs: exu.MainSystem, params: ModelParameters, lean: float, theta0: float, stiffness: float,
-          damping: float, tail: TailReference, slope: float = 0.0) -> tuple[BipedHandles, Pose]:
+          damping: float, tail: TailReference, slope: float = 0.0) -> BipedHandles:
     """Add the robot to an empty ``mbs`` standing at ankle angle ``lean`` on ground of ``slope``.
 
     The ankle springs start with ``stiffness``, ``theta0`` and ``damping``; the tail servo follows
     ``tail`` (its symbolic variables are read at every Newton iteration), starting at rest on the
-    centre line. Returns the handles and the initial pose; ``mbs`` is not yet assembled.
+    centre line. Returns the handles; ``mbs`` is not yet assembled.
     """
     robot, contact, actuator = params.robot, params.contact, params.actuator
     minimal = params.solver.variant == "minimal"
@@ -178,8 +162,8 @@ def build(mbs: exu.MainSystem, params: ModelParameters, lean: float, theta0: flo
     x0, x1 = GROUND_X
     ground_triangle = exu.Vector3DList([[x0, 0.0, 2.0 * GROUND_Z], [2.0 * x1 - x0, 0.0, 0.0], [x0, 0.0, -2.0 * GROUND_Z]])
     r = contact.sphere_radius
-    legs: dict[int, LegHandles] = {}
-    contacts: dict[int, list[int]] = {}
+    tops: dict[int, int] = {}
+    springs: dict[int, int] = {}
     for side in SIDES:
         name = "left" if side < 0 else "right"
         lr, ls = ref.legs[side], start.legs[side]
@@ -194,24 +178,23 @@ def build(mbs: exu.MainSystem, params: ModelParameters, lean: float, theta0: flo
         spring = mbs.CreateTorsionalSpringDamper(itemNumbers=[foot, rear], position=list(lr.rear_ankle),
                                                  axis=[0, 0, -1], stiffness=stiffness, damping=damping,
                                                  offset=theta0, useGlobalFrame=True, show=False)
-        legs[side] = LegHandles(foot=foot, rear_bar=rear, front_bar=front, top=top, ankle_spring=spring)
-        contacts[side] = []
+        tops[side], springs[side] = top, spring
         for cx in (-1, 1):
             for cz in (-1, 1):
                 local = [cx * (robot.foot_length / 2 - r), -robot.h_foot / 2 + r, cz * (robot.foot_width / 2 - r)]
                 # the data node starts in contact at the static penetration, so the first step
                 # does not have to discover the contact by a discontinuous iteration
-                contacts[side].append(mbs.CreateSphereTriangleContact(
+                mbs.CreateSphereTriangleContact(
                     itemNumbers=[foot, ground], localPosition0=local, sphereRadius=r,
                     trianglePoints=ground_triangle, includeEdges=0,
                     contactStiffness=contact.stiffness, contactDamping=contact.damping,
                     dynamicFriction=contact.friction, frictionProportionalZone=contact.friction_zone,
-                    dataInitialCoordinates=[sole, 0.0, 0.0, 0.0]))
+                    dataInitialCoordinates=[sole, 0.0, 0.0, 0.0])
 
     torso = add("torso", inertias["torso"], ref.torso_center, start.torso_center)
     paral = add("paral", inertias["paral"], ref.paral_center, start.paral_center)
     for side in SIDES:
-        top = legs[side].top
+        top = tops[side]
         revolute(top, torso, ref.legs[side].top_center, [1, 0, 0])
         revolute(top, paral, ref.legs[side].paral_joint, [1, 0, 0], closing=side > 0)
 
@@ -230,19 +213,15 @@ def build(mbs: exu.MainSystem, params: ModelParameters, lean: float, theta0: flo
                                             stiffness=actuator.tail_kp, damping=actuator.tail_kd,
                                             springTorqueUserFunction=servo_fn, useGlobalFrame=True, show=False)
     symbolic: list = [servo_fn]
-    roll_stop = None
     if robot.roll_stop or robot.roll_damping > 0:
         user = _roll_stop_torque(robot if robot.roll_stop else _no_stop(robot))
         fn = eu.CreateSymbolicUserFunction(mbs, user, "springTorqueUserFunction",
                                            itemTypeName="ObjectConnectorTorsionalSpringDamper")
         symbolic.append(fn)
-        roll_stop = mbs.CreateTorsionalSpringDamper(itemNumbers=[legs[-1].top, torso], position=list(ref.legs[-1].top_center),
-                                                    axis=[1, 0, 0], springTorqueUserFunction=fn,
-                                                    useGlobalFrame=True, show=False)
-    handles = BipedHandles(legs=legs, torso=torso, paral=paral, tail=tail_body, tail_servo=servo, roll_stop=roll_stop,
-                           bodies=bodies, masses=masses, gravity_loads=loads, joints=joints, contacts=contacts,
-                           tail_inertia=tail_pivot_inertia, symbolic_functions=symbolic)
-    return handles, start
+        mbs.CreateTorsionalSpringDamper(itemNumbers=[tops[-1], torso], position=list(ref.legs[-1].top_center),
+                                        axis=[1, 0, 0], springTorqueUserFunction=fn, useGlobalFrame=True, show=False)
+    return BipedHandles(ankle_springs=springs, tail_servo=servo, bodies=bodies, masses=masses, gravity_loads=loads,
+                        joints=joints, tail_inertia=tail_pivot_inertia, symbolic_functions=symbolic)
 
 
 def _no_stop(robot: RobotParameters) -> RobotParameters:

@@ -85,11 +85,6 @@ class Pose:
     tail_pivot: np.ndarray
     tail_com: np.ndarray
 
-    @property
-    def hip_center(self) -> np.ndarray:
-        """Midpoint of the two hip roll axes."""
-        return self.torso_center
-
 
 def foot_center_z(robot: RobotParameters, side: int) -> float:
     """Lateral position of a foot's centre: offset outward so the two feet keep ``foot_gap`` apart."""

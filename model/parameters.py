@@ -10,12 +10,13 @@ from __future__ import annotations
 import dataclasses
 import math
 from dataclasses import dataclass, field
-from typing import Any, Iterator, Literal
+from typing import Any, Iterator, Literal, get_args
 
 from .ankle import check_reading
 
+#: the joint formulations (module docstring of :mod:`.builder`)
 Variant = Literal["redundant", "minimal"]
-VARIANTS: tuple[str, ...] = ("redundant", "minimal")
+VARIANTS: tuple[Variant, ...] = get_args(Variant)
 
 
 def _p(default: float, unit: str, source: str, *, minimum: float | None = None,

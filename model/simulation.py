@@ -20,8 +20,8 @@ from dataclasses import dataclass
 import exudyn as exu
 import numpy as np
 
-from .ankle import AnkleSpring, ankle_spring
-from .builder import BipedHandles, build, set_slope
+from .ankle import ankle_spring
+from .builder import build, set_slope
 from .geometry import SIDES, static_lean
 from .parameters import ModelParameters
 from .status import FELL, OK, SOLVER_FAILED
@@ -110,8 +110,7 @@ class BipedSimulation:
         self._reading = (params.actuator.ankle_reference, params.actuator.ankle_split)
         spring = self._spring = ankle_spring(*self._reading, command.stiffness, command.theta0, command.damping, slope)
         lean = static_lean(params.robot, spring.stiffness, spring.offset, slope)
-        self.handles, self.start_pose = build(self.mbs, params, lean, spring.offset, spring.stiffness,
-                                              spring.damping, self.tail, slope)
+        self.handles = build(self.mbs, params, lean, spring.offset, spring.stiffness, spring.damping, self.tail, slope)
         self.mbs.Assemble()
         self.settings = solver_settings(params)
         self.solver = exu.MainSolverImplicitSecondOrder()
@@ -122,7 +121,7 @@ class BipedSimulation:
         if node["nodeType"] != "RigidBodyEP":
             raise TypeError(f"torso node type {node['nodeType']!r}: the fall check expects Euler parameters (RigidBodyEP)")
         self._torso_reference = [float(v) for v in node["referenceCoordinates"]]
-        self._springs = tuple(self.handles.legs[side].ankle_spring for side in SIDES)
+        self._springs = tuple(self.handles.ankle_springs[side] for side in SIDES)
         self._kff = self.handles.tail_inertia if params.actuator.tail_feedforward else 0.0
         self.time = 0.0
         self.wall_time = 0.0
@@ -187,10 +186,6 @@ class BipedSimulation:
         self.status, self.message = SOLVER_FAILED, message
 
     # ---- time stepping ------------------------------------------------------------------------
-    def advance(self, duration: float) -> bool:
-        """Advance by ``duration`` seconds; see :meth:`advance_to`."""
-        return self.advance_to(self.time + duration)
-
     def advance_to(self, end: float) -> bool:
         """Advance to time ``end`` with the inputs as they are; False once the run has ended.
 
@@ -269,11 +264,6 @@ class BipedSimulation:
                 return False
         return True
 
-    def torso_height_and_roll(self) -> tuple[float, float]:
-        """Height of the torso (on the hip axes) [m] and :meth:`roll` [rad]; NaN if the state is not finite."""
-        _, y, _, roll = self._torso_state()
-        return y, roll
-
     def _torso_state(self) -> tuple[float, float, float, float]:
         """(x, y, z) of the torso [m] and :meth:`roll` [rad]; all NaN if the state is not finite.
 
@@ -301,14 +291,6 @@ class BipedSimulation:
     def body_rotation(self, name: str) -> np.ndarray:
         return self.mbs.GetNodeOutput(self._nodes[name], _OUT.RotationMatrix).reshape(3, 3)
 
-    def center_of_mass(self) -> tuple[np.ndarray, np.ndarray]:
-        """Position and velocity of the whole robot's centre of mass."""
-        m = self.handles.masses
-        total = sum(m.values())
-        pos = sum(m[n] * self.body_position(n) for n in m) / total
-        vel = sum(m[n] * self.body_velocity(n) for n in m) / total
-        return pos, vel
-
     def foot_corner_heights(self, side: int) -> np.ndarray:
         """Heights above the ground of the four sole corners of one foot."""
         robot = self.params.robot
@@ -321,16 +303,11 @@ class BipedSimulation:
     def ankle(self, side: int) -> tuple[float, float, float]:
         """(q, qdot, torque) of one ankle: q the joint angle from the foot, the torque eq. 1's as
         :mod:`.ankle` reads it, -k (q - offset) - d qdot, with the spring's k, offset and d in force."""
-        handle = self.handles.legs[side].ankle_spring
+        handle = self.handles.ankle_springs[side]
         q = self.mbs.GetObjectOutput(handle, _OUT.Rotation)
         qd = self.mbs.GetObjectOutput(handle, _OUT.AngularVelocityLocal)
         spring = self._spring
         return q, qd, -spring.stiffness * (q - spring.offset) - spring.damping * qd
-
-    @property
-    def ankle_spring(self) -> AnkleSpring:
-        """What each ankle's spring holds now (stiffness, damping, rest angle from the foot)."""
-        return self._spring
 
     def tail_state(self) -> tuple[float, float, float, float]:
         """(q, qdot, q_ref, servo torque on the tail) of the tail joint."""
@@ -345,13 +322,10 @@ class BipedSimulation:
         """Roll of the torso about x [rad]: positive when its top leans toward +z."""
         return self.roll_and_heading()[0]
 
-    def heading(self) -> float:
-        """Heading of the torso in the ground plane [rad]: the angle of its forward axis from +x,
-        positive when it turns toward +z (the robot's right)."""
-        return self.roll_and_heading()[1]
-
     def roll_and_heading(self) -> tuple[float, float]:
-        """:meth:`roll` and :meth:`heading` from one read of the torso's rotation."""
+        """:meth:`roll`, and the heading of the torso in the ground plane [rad] (the angle of its
+        forward axis from +x, positive when it turns toward +z, the robot's right), from one read of
+        the torso's rotation."""
         R = self.body_rotation("torso")
         return math.atan2(R[2, 1], R[1, 1]), math.atan2(R[2, 0], R[0, 0])
 

@@ -148,7 +148,7 @@ def paper_trial_claims(run: Path) -> list[Claim]:
              if pt.get("forward_m") is not None else "")
     through = Claim(f"paper trial: {paper.TRIAL_DURATION.text()} on {level:g}-{last:g} deg, "
                     f"{paper.TRIAL_SLOPE_STEP.text()} more every 5 s",
-                    f"walks it through (section 6, Figs. 11-17)",
+                    "walks it through (section 6, Figs. 11-17)",
                     f"{fall or OK}{moved} (eq. 15 distance {pt['fitness_m']:.2f} m)",
                     "yes" if not fall and (pt.get("forward_m") is None or pt["forward_m"] > 0) else f"no ({fall or 'went backwards'})")
     start = pt.get("step_length_start_m")

@@ -11,7 +11,6 @@ from __future__ import annotations
 
 import base64
 import html
-import json
 import platform
 from dataclasses import dataclass
 from datetime import datetime, timezone

@@ -70,8 +70,7 @@ def test_the_model_stands_at_each_readings_analytic_lean(reference, split, slope
 def test_a_slope_change_moves_the_gravity_readings_rest_angle():
     params = ModelParameters().replace(solver={"variant": "minimal"}, actuator={"ankle_reference": "gravity"})
     sim = BipedSimulation(params, GaitCommand(0.6, 9.5, 0.06, 0.5))
-    assert sim.ankle_spring.offset == 0.06
+    spring = sim.handles.ankle_springs[1]
+    assert sim.mbs.GetObjectParameter(spring, "offset") == 0.06
     sim.set_slope(math.radians(6))
-    assert sim.ankle_spring.offset == pytest.approx(0.06 + math.radians(6), abs=1e-15)
-    offset = sim.mbs.GetObjectParameter(sim.handles.legs[1].ankle_spring, "offset")
-    assert offset == pytest.approx(0.06 + math.radians(6), abs=1e-15)
+    assert sim.mbs.GetObjectParameter(spring, "offset") == pytest.approx(0.06 + math.radians(6), abs=1e-15)

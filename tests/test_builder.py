@@ -1,7 +1,6 @@
 """The multibody model itself: mobility, statics, standing still, the counterbalance of section 2."""
 import math
 
-import exudyn as exu
 import numpy as np
 import pytest
 

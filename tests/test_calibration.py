@@ -5,7 +5,7 @@ import pytest
 
 from tailwalker.model.config import load_model
 from tailwalker.model.parameters import ModelParameters
-from tailwalker.studies import calibrate, calibration
+from tailwalker.studies import calibrate
 from tailwalker.studies.calibration import OPEN_QUANTITIES, SEARCHED, TARGETS, WALKS, candidate, cost, terms
 
 

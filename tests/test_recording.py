@@ -30,5 +30,6 @@ def test_energy_is_the_integral_of_absolute_power():
     p = np.abs(s["tail_power"])
     assert s["tail_energy"][-1] == pytest.approx(np.sum(0.5 * (p[1:] + p[:-1]) * np.diff(s["t"])))
     assert s["tail_energy"][-1] > 0
-    com, _ = sim.center_of_mass()
+    masses = sim.handles.masses
+    com = sum(m * sim.body_position(name) for name, m in masses.items()) / sum(masses.values())
     assert s["com_x"][-1] == pytest.approx(com[0]) and s["com_y"][-1] == pytest.approx(com[1])

@@ -17,14 +17,14 @@ def test_paper_reversed_is_the_staircase_backwards_in_time():
     assert s.duration == paper.duration == 25.0
     for t in (0.0, 2.5, 7.5, 12.5, 17.5, 22.5):
         assert s.slope(t) == pytest.approx(paper.slope(paper.duration - t))
-    assert math.degrees(s.start_slope) == pytest.approx(8)
+    assert math.degrees(s.slope(0.0)) == pytest.approx(8)
 
 
 def test_post_evaluation_scenarios():
     a, b = get_scenario("scenario-a"), get_scenario("scenario-b")
-    assert a.duration == 35.0 and math.degrees(a.start_slope) == pytest.approx(10)
+    assert a.duration == 35.0 and math.degrees(a.slope(0.0)) == pytest.approx(10)
     assert math.degrees(a.slope(34.9)) == pytest.approx(-2)
-    assert b.duration == 40.0 and math.degrees(b.start_slope) == pytest.approx(-2)
+    assert b.duration == 40.0 and math.degrees(b.slope(0.0)) == pytest.approx(-2)
     assert math.degrees(b.slope(39.9)) == pytest.approx(12)
     assert math.degrees(get_scenario("constant:-3.5").slope(7)) == pytest.approx(-3.5)
 

@@ -101,14 +101,15 @@ def test_a_fall_is_a_result():
 
 
 def test_fall_check_reads_the_torso_as_the_measurements_do():
-    """The fall check's one-call torso reading (Euler parameters) gives the height and roll that
+    """The fall check's one-call torso reading (Euler parameters) gives the position and roll that
     body_position and roll() (Exudyn's rotation matrix) give, while the torso rolls by +-0.4 rad."""
     sim = BipedSimulation(ModelParameters().replace(solver={"variant": "minimal"}), WALK)
     rolls = []
     for k in range(1, 31):
         assert sim.advance_to(0.1 * k)
-        height, roll = sim.torso_height_and_roll()
-        assert height == float(sim.body_position("torso")[1])
+        x, height, z, roll = sim._torso_state()  # what the fall check reads
+        assert [x, height, z] == [float(v) for v in sim.body_position("torso")]
+        assert sim.torso_ground_position == (x, z)
         assert roll == pytest.approx(sim.roll(), abs=1e-14)
         rolls.append(roll)
     assert max(rolls) > 0.3 and min(rolls) < -0.3
@@ -122,7 +123,7 @@ def test_a_solver_failure_is_a_result(monkeypatch):
         raise RuntimeError("Newton: maximum number of iterations reached\nmore detail")
 
     monkeypatch.setattr(sim, "solver", type("S", (), {"it": sim.solver.it, "SolveSteps": staticmethod(explode)})())
-    assert sim.advance(0.01) is False
+    assert sim.advance_to(sim.time + 0.01) is False
     assert sim.status == "solver-failed" and "Newton" in sim.message
 
 
