@@ -22,7 +22,7 @@ import exudyn as exu
 import exudyn.utilities as eu
 import numpy as np
 
-from .geometry import SIDES, gravity_vector, pose, tail_com_distance, tail_direction
+from .geometry import SIDES, Pose, gravity_vector, pose, tail_com_distance, tail_direction
 from .parameters import ModelParameters, RobotParameters
 from .tail import TailReference, symbolic_servo_torque
 
@@ -112,116 +112,171 @@ def _roll_stop_torque(robot: RobotParameters):
     return springTorqueUserFunction
 
 
+class _Assembly:
+    """Adds bodies and joints to ``mbs`` and keeps the indices the simulation needs on the way: each
+    body's object, mass and gravity load, and every joint."""
+
+    def __init__(self, mbs: exu.MainSystem, slope: float, minimal: bool) -> None:
+        self.mbs = mbs
+        self.gravity = list(gravity_vector(slope))
+        self.minimal = minimal
+        self.bodies: dict[str, int] = {}
+        self.masses: dict[str, float] = {}
+        self.loads: dict[str, int] = {}
+        self.joints: list[int] = []
+
+    def body(self, name: str, inertia: eu.RigidBodyInertia, ref_pos: np.ndarray, start_pos: np.ndarray,
+             rotation: np.ndarray | None = None) -> int:
+        """A rigid body with its weight, defined at ``ref_pos`` (the upright robot) and starting at
+        ``start_pos`` with ``rotation``."""
+        info = self.mbs.CreateRigidBody(name=name, referencePosition=list(ref_pos), inertia=inertia,
+                                        initialDisplacement=list(start_pos - ref_pos),
+                                        initialRotationMatrix=(rotation if rotation is not None else np.eye(3)).tolist(),
+                                        gravity=self.gravity, returnDict=True)
+        self.bodies[name], self.masses[name], self.loads[name] = info["bodyNumber"], inertia.Mass(), info["loadNumber"]
+        return info["bodyNumber"]
+
+    def revolute(self, b0: int, b1: int, position: np.ndarray, axis: list[float], closing: bool = False) -> None:
+        """A revolute joint; with ``closing`` in the minimal variant, only the translations in the
+        loop's plane (the plane normal to ``axis``) are fixed."""
+        mbs = self.mbs
+        if closing and self.minimal:
+            normal = np.abs(np.asarray(axis)) > 0.5
+            constrained = [0 if n else 1 for n in normal] + [0, 0, 0]
+            self.joints.append(mbs.CreateGenericJoint(itemNumbers=[b0, b1], position=list(position),
+                                                      constrainedAxes=constrained, useGlobalFrame=True, show=False))
+        else:
+            self.joints.append(mbs.CreateRevoluteJoint(itemNumbers=[b0, b1], position=list(position), axis=axis,
+                                                       useGlobalFrame=True, show=False))
+
+
+def _ground(mbs: exu.MainSystem) -> tuple[int, exu.Vector3DList]:
+    """The ground object and one ground triangle that covers the whole strip x in GROUND_X,
+    |z| <= GROUND_Z (normal +y): each sole corner needs one sphere-triangle contact (a quad needs
+    two, and its diagonal crosses the walking strip); its edges lie far outside the strip, so edge
+    contact is switched off."""
+    ground = mbs.CreateGround(referencePosition=[0, 0, 0])
+    x0, x1 = GROUND_X
+    triangle = exu.Vector3DList([[x0, 0.0, 2.0 * GROUND_Z], [2.0 * x1 - x0, 0.0, 0.0], [x0, 0.0, -2.0 * GROUND_Z]])
+    return ground, triangle
+
+
+def _sole_contacts(mbs: exu.MainSystem, foot: int, ground: tuple[int, exu.Vector3DList], params: ModelParameters,
+                   sole: float) -> None:
+    """A sphere-triangle contact with friction at each of the sole's four corners; each starts in
+    contact at the static penetration ``sole``, so the first step does not have to discover the
+    contact by a discontinuous iteration."""
+    robot, contact = params.robot, params.contact
+    r = contact.sphere_radius
+    for cx in (-1, 1):
+        for cz in (-1, 1):
+            local = [cx * (robot.foot_length / 2 - r), -robot.h_foot / 2 + r, cz * (robot.foot_width / 2 - r)]
+            mbs.CreateSphereTriangleContact(
+                itemNumbers=[foot, ground[0]], localPosition0=local, sphereRadius=r,
+                trianglePoints=ground[1], includeEdges=0,
+                contactStiffness=contact.stiffness, contactDamping=contact.damping,
+                dynamicFriction=contact.friction, frictionProportionalZone=contact.friction_zone,
+                dataInitialCoordinates=[sole, 0.0, 0.0, 0.0])
+
+
+def _leg(a: _Assembly, side: int, ref: Pose, start: Pose, inertias: dict[str, eu.RigidBodyInertia],
+         lean: float, spring: tuple[float, float, float]) -> tuple[int, int, int]:
+    """One leg: foot, the two bars of its parallelogram (leaning by ``lean``), the top link, their four
+    joints (the front hip closes the loop) and the ankle spring (``spring``: stiffness, damping,
+    offset). Returns the foot, the top link and the ankle spring."""
+    name = "left" if side < 0 else "right"
+    lr, ls = ref.legs[side], start.legs[side]
+    bar_rotation = _rotation_about(np.array([0.0, 0.0, -1.0]), lean)
+    foot = a.body(f"foot_{name}", inertias["foot"], lr.foot_center, ls.foot_center)
+    rear = a.body(f"rear_bar_{name}", inertias["bar"], lr.rear_bar_center, ls.rear_bar_center, bar_rotation)
+    front = a.body(f"front_bar_{name}", inertias["bar"], lr.front_bar_center, ls.front_bar_center, bar_rotation)
+    top = a.body(f"top_{name}", inertias["top"], lr.top_center, ls.top_center)
+    a.revolute(foot, rear, lr.rear_ankle, [0, 0, 1])
+    a.revolute(foot, front, lr.front_ankle, [0, 0, 1])
+    a.revolute(rear, top, lr.rear_hip, [0, 0, 1])
+    a.revolute(front, top, lr.front_hip, [0, 0, 1], closing=True)
+    stiffness, damping, offset = spring
+    ankle = a.mbs.CreateTorsionalSpringDamper(itemNumbers=[foot, rear], position=list(lr.rear_ankle),
+                                              axis=[0, 0, -1], stiffness=stiffness, damping=damping,
+                                              offset=offset, useGlobalFrame=True, show=False)
+    return foot, top, ankle
+
+
+def _frontal_chain(a: _Assembly, ref: Pose, start: Pose, inertias: dict[str, eu.RigidBodyInertia],
+                   tops: dict[int, int]) -> int:
+    """The torso and the paral link on the two top links (the right paral joint closes the frontal
+    loop); returns the torso."""
+    torso = a.body("torso", inertias["torso"], ref.torso_center, start.torso_center)
+    paral = a.body("paral", inertias["paral"], ref.paral_center, start.paral_center)
+    for side in SIDES:
+        a.revolute(tops[side], torso, ref.legs[side].top_center, [1, 0, 0])
+        a.revolute(tops[side], paral, ref.legs[side].paral_joint, [1, 0, 0], closing=side > 0)
+    return torso
+
+
+def _tail(a: _Assembly, params: ModelParameters, ref: Pose, start: Pose, tail_i: eu.RigidBodyInertia,
+          torso: int, tail: TailReference) -> tuple[int, float, object]:
+    """The tail on its vertical pivot and its PD servo following ``tail`` (a symbolic user function,
+    read at every Newton iteration). Returns the servo, the tail's inertia about its pivot axis and
+    the user function (to keep alive)."""
+    robot, actuator = params.robot, params.actuator
+    ref_tail_com = ref.tail_pivot + tail_com_distance(robot) * tail_direction(robot, 0.0)
+    tail_body = a.body("tail", tail_i, ref_tail_com, start.tail_pivot + (ref_tail_com - ref.tail_pivot))
+    a.revolute(torso, tail_body, ref.tail_pivot, [0, 1, 0])
+    # inertia about the pivot's vertical axis: the COM inertia shifted back to the pivot
+    d = tail_com_distance(robot)
+    pivot_inertia = float(tail_i.InertiaCOM()[1, 1]) + robot.m_tail * d * d
+    servo_fn = eu.CreateSymbolicUserFunction(
+        a.mbs, symbolic_servo_torque(tail, actuator.tail_kp, actuator.tail_kd,
+                                     pivot_inertia if actuator.tail_feedforward else 0.0),
+        "springTorqueUserFunction", itemTypeName="ObjectConnectorTorsionalSpringDamper")
+    servo = a.mbs.CreateTorsionalSpringDamper(itemNumbers=[torso, tail_body], position=list(ref.tail_pivot),
+                                              axis=[0, 1, 0], stiffness=actuator.tail_kp, damping=actuator.tail_kd,
+                                              springTorqueUserFunction=servo_fn, useGlobalFrame=True, show=False)
+    return servo, pivot_inertia, servo_fn
+
+
+def _roll_stop(mbs: exu.MainSystem, robot: RobotParameters, left_top: int, torso: int, position: np.ndarray) -> object | None:
+    """The torso's roll stop and roll damping between the left top link and the torso (none when the
+    robot has neither); returns its user function (to keep alive), or None."""
+    if not (robot.roll_stop or robot.roll_damping > 0):
+        return None
+    user = _roll_stop_torque(robot if robot.roll_stop else _no_stop(robot))
+    fn = eu.CreateSymbolicUserFunction(mbs, user, "springTorqueUserFunction",
+                                       itemTypeName="ObjectConnectorTorsionalSpringDamper")
+    mbs.CreateTorsionalSpringDamper(itemNumbers=[left_top, torso], position=list(position),
+                                    axis=[1, 0, 0], springTorqueUserFunction=fn, useGlobalFrame=True, show=False)
+    return fn
+
+
 def build(mbs: exu.MainSystem, params: ModelParameters, lean: float, theta0: float, stiffness: float,
           damping: float, tail: TailReference, slope: float = 0.0) -> BipedHandles:
     """Add the robot to an empty ``mbs`` standing at ankle angle ``lean`` on ground of ``slope``.
 
     The ankle springs start with ``stiffness``, ``theta0`` and ``damping``; the tail servo follows
     ``tail`` (its symbolic variables are read at every Newton iteration), starting at rest on the
-    centre line. Returns the handles; ``mbs`` is not yet assembled.
+    centre line. Returns the handles; ``mbs`` is not yet assembled. The parts are added in a fixed
+    order (ground, each leg with its sole contacts, frontal chain, tail, roll stop): the objects'
+    numbering, and so the solver's, follows it.
     """
-    robot, contact, actuator = params.robot, params.contact, params.actuator
-    minimal = params.solver.variant == "minimal"
+    robot = params.robot
     # the soles sink to the static penetration of the corner contacts, so the start is at rest
-    sole = -robot.m_total * 9.81 * math.cos(slope) / (8 * contact.stiffness)
+    sole = -robot.m_total * 9.81 * math.cos(slope) / (8 * params.contact.stiffness)
     ref, start = pose(robot, 0.0, sole_height=sole), pose(robot, lean, sole_height=sole)
-    g = gravity_vector(slope)
     inertias = body_inertias(robot)
-    ground = mbs.CreateGround(referencePosition=[0, 0, 0])
-    bar_rotation = _rotation_about(np.array([0.0, 0.0, -1.0]), lean)
-    bodies: dict[str, int] = {}
-    masses: dict[str, float] = {}
-    loads: dict[str, int] = {}
-
-    def add(name: str, inertia: eu.RigidBodyInertia, ref_pos: np.ndarray, start_pos: np.ndarray,
-            rotation: np.ndarray | None = None) -> int:
-        info = mbs.CreateRigidBody(name=name, referencePosition=list(ref_pos), inertia=inertia,
-                                   initialDisplacement=list(start_pos - ref_pos),
-                                   initialRotationMatrix=(rotation if rotation is not None else np.eye(3)).tolist(),
-                                   gravity=list(g), returnDict=True)
-        bodies[name], masses[name], loads[name] = info["bodyNumber"], inertia.Mass(), info["loadNumber"]
-        return info["bodyNumber"]
-
-    joints: list[int] = []
-
-    def revolute(b0: int, b1: int, position: np.ndarray, axis: list[float], closing: bool = False) -> None:
-        """A revolute joint; with ``closing`` in the minimal variant, only the translations in the
-        loop's plane (the plane normal to ``axis``) are fixed."""
-        if closing and minimal:
-            normal = np.abs(np.asarray(axis)) > 0.5
-            constrained = [0 if n else 1 for n in normal] + [0, 0, 0]
-            joints.append(mbs.CreateGenericJoint(itemNumbers=[b0, b1], position=list(position),
-                                                 constrainedAxes=constrained, useGlobalFrame=True, show=False))
-        else:
-            joints.append(mbs.CreateRevoluteJoint(itemNumbers=[b0, b1], position=list(position), axis=axis,
-                                                  useGlobalFrame=True, show=False))
-
-    # one ground triangle that covers the whole strip x in GROUND_X, |z| <= GROUND_Z (normal +y), so
-    # each sole corner needs one sphere-triangle contact (a quad needs two, and its diagonal crosses
-    # the walking strip); its edges lie far outside the strip, so edge contact is switched off
-    x0, x1 = GROUND_X
-    ground_triangle = exu.Vector3DList([[x0, 0.0, 2.0 * GROUND_Z], [2.0 * x1 - x0, 0.0, 0.0], [x0, 0.0, -2.0 * GROUND_Z]])
-    r = contact.sphere_radius
+    a = _Assembly(mbs, slope, minimal=params.solver.variant == "minimal")
+    ground = _ground(mbs)
     tops: dict[int, int] = {}
     springs: dict[int, int] = {}
     for side in SIDES:
-        name = "left" if side < 0 else "right"
-        lr, ls = ref.legs[side], start.legs[side]
-        foot = add(f"foot_{name}", inertias["foot"], lr.foot_center, ls.foot_center)
-        rear = add(f"rear_bar_{name}", inertias["bar"], lr.rear_bar_center, ls.rear_bar_center, bar_rotation)
-        front = add(f"front_bar_{name}", inertias["bar"], lr.front_bar_center, ls.front_bar_center, bar_rotation)
-        top = add(f"top_{name}", inertias["top"], lr.top_center, ls.top_center)
-        revolute(foot, rear, lr.rear_ankle, [0, 0, 1])
-        revolute(foot, front, lr.front_ankle, [0, 0, 1])
-        revolute(rear, top, lr.rear_hip, [0, 0, 1])
-        revolute(front, top, lr.front_hip, [0, 0, 1], closing=True)
-        spring = mbs.CreateTorsionalSpringDamper(itemNumbers=[foot, rear], position=list(lr.rear_ankle),
-                                                 axis=[0, 0, -1], stiffness=stiffness, damping=damping,
-                                                 offset=theta0, useGlobalFrame=True, show=False)
-        tops[side], springs[side] = top, spring
-        for cx in (-1, 1):
-            for cz in (-1, 1):
-                local = [cx * (robot.foot_length / 2 - r), -robot.h_foot / 2 + r, cz * (robot.foot_width / 2 - r)]
-                # the data node starts in contact at the static penetration, so the first step
-                # does not have to discover the contact by a discontinuous iteration
-                mbs.CreateSphereTriangleContact(
-                    itemNumbers=[foot, ground], localPosition0=local, sphereRadius=r,
-                    trianglePoints=ground_triangle, includeEdges=0,
-                    contactStiffness=contact.stiffness, contactDamping=contact.damping,
-                    dynamicFriction=contact.friction, frictionProportionalZone=contact.friction_zone,
-                    dataInitialCoordinates=[sole, 0.0, 0.0, 0.0])
-
-    torso = add("torso", inertias["torso"], ref.torso_center, start.torso_center)
-    paral = add("paral", inertias["paral"], ref.paral_center, start.paral_center)
-    for side in SIDES:
-        top = tops[side]
-        revolute(top, torso, ref.legs[side].top_center, [1, 0, 0])
-        revolute(top, paral, ref.legs[side].paral_joint, [1, 0, 0], closing=side > 0)
-
-    tail_i = inertias["tail"]
-    ref_tail_com = ref.tail_pivot + tail_com_distance(robot) * tail_direction(robot, 0.0)
-    tail_body = add("tail", tail_i, ref_tail_com, start.tail_pivot + (ref_tail_com - ref.tail_pivot))
-    revolute(torso, tail_body, ref.tail_pivot, [0, 1, 0])
-    # inertia about the pivot's vertical axis: the COM inertia shifted back to the pivot
-    d = tail_com_distance(robot)
-    tail_pivot_inertia = float(tail_i.InertiaCOM()[1, 1]) + robot.m_tail * d * d
-    servo_fn = eu.CreateSymbolicUserFunction(
-        mbs, symbolic_servo_torque(tail, actuator.tail_kp, actuator.tail_kd,
-                                   tail_pivot_inertia if actuator.tail_feedforward else 0.0),
-        "springTorqueUserFunction", itemTypeName="ObjectConnectorTorsionalSpringDamper")
-    servo = mbs.CreateTorsionalSpringDamper(itemNumbers=[torso, tail_body], position=list(ref.tail_pivot), axis=[0, 1, 0],
-                                            stiffness=actuator.tail_kp, damping=actuator.tail_kd,
-                                            springTorqueUserFunction=servo_fn, useGlobalFrame=True, show=False)
-    symbolic: list = [servo_fn]
-    if robot.roll_stop or robot.roll_damping > 0:
-        user = _roll_stop_torque(robot if robot.roll_stop else _no_stop(robot))
-        fn = eu.CreateSymbolicUserFunction(mbs, user, "springTorqueUserFunction",
-                                           itemTypeName="ObjectConnectorTorsionalSpringDamper")
-        symbolic.append(fn)
-        mbs.CreateTorsionalSpringDamper(itemNumbers=[tops[-1], torso], position=list(ref.legs[-1].top_center),
-                                        axis=[1, 0, 0], springTorqueUserFunction=fn, useGlobalFrame=True, show=False)
-    return BipedHandles(ankle_springs=springs, tail_servo=servo, bodies=bodies, masses=masses, gravity_loads=loads,
-                        joints=joints, tail_inertia=tail_pivot_inertia, symbolic_functions=symbolic)
+        foot, tops[side], springs[side] = _leg(a, side, ref, start, inertias, lean, (stiffness, damping, theta0))
+        _sole_contacts(mbs, foot, ground, params, sole)
+    torso = _frontal_chain(a, ref, start, inertias, tops)
+    servo, tail_pivot_inertia, servo_fn = _tail(a, params, ref, start, inertias["tail"], torso, tail)
+    roll_fn = _roll_stop(mbs, robot, tops[-1], torso, ref.legs[-1].top_center)
+    return BipedHandles(ankle_springs=springs, tail_servo=servo, bodies=a.bodies, masses=a.masses,
+                        gravity_loads=a.loads, joints=a.joints, tail_inertia=tail_pivot_inertia,
+                        symbolic_functions=[servo_fn] + ([roll_fn] if roll_fn is not None else []))
 
 
 def _no_stop(robot: RobotParameters) -> RobotParameters:
