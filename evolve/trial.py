@@ -8,17 +8,17 @@ from __future__ import annotations
 
 import functools
 import math
-from dataclasses import asdict, dataclass, field
+from dataclasses import dataclass, field
 from typing import Literal, Sequence
 
 from tailwalker.controller.genome import check_genome
 from tailwalker.controller.interface import Controller, ControllerSettings
 from tailwalker.controller.reference import ReferenceController
-from tailwalker.fmu.master import cosimulate
 from tailwalker.model.engine import engine
 from tailwalker.model.gait import summarize
 from tailwalker.model.parameters import ModelParameters
 
+from .loop import cosimulate
 from .scenarios import Scenario
 
 ControllerKind = Literal["fmu", "reference"]

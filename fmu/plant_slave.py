@@ -5,7 +5,7 @@ imports tailwalker absolutely) inside the host's Python; tailwalker and Exudyn m
 there. The slave reads its setup from ``resources/plant.json`` (:mod:`tailwalker.fmu.plant_setup`).
 
 Each ``do_step(t, dt)`` is one communication step of tailwalker's own master
-(:func:`~tailwalker.fmu.master.cosimulate`): the inputs f, K, theta0, b and the slope at t are applied,
+(:func:`~tailwalker.evolve.loop.cosimulate`): the inputs f, K, theta0, b and the slope at t are applied,
 then the biped advances to t + dt. Times within a nanosecond of a multiple of the first step size
 count as that multiple (:func:`~tailwalker.fmu.plant_setup.communication_time`): a master that sums
 its steps in floating point, or steps by differences of its time grid (fmpy: 0.01 s, then
@@ -28,7 +28,8 @@ try:
     from tailwalker.fmu.plant_setup import RESOURCE_NAME, PlantSetup, communication_time, parse_scenario
     from tailwalker.fmu.plant_variables import (COMMAND_INPUTS, PLANT_IDENTIFIER, PLANT_VARIABLES,
                                                 SLOPE_FROM_INPUT, STATUS_CODES)
-    from tailwalker.model.simulation import OK, SOLVER_FAILED, BipedSimulation, GaitCommand
+    from tailwalker.model.simulation import BipedSimulation, GaitCommand
+    from tailwalker.model.status import OK, SOLVER_FAILED
 except ImportError as exc:  # the host's Python lacks tailwalker or Exudyn: say so in the FMU's log
     raise ImportError(f"the tailwalker plant FMU runs in the host's Python ({sys.executable}), which needs "
                       f"tailwalker and Exudyn installed: {exc}") from None

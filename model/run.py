@@ -1,7 +1,7 @@
 """One open-loop run: the biped with a given (constant or scheduled) gait command on a slope profile.
 
 This is what ``tailwalker simulate`` does, and the physics tests' workhorse. The closed loop with the
-CTRNN controller (fmu/master.py) drives :class:`~.simulation.BipedSimulation` the same way, with the
+CTRNN controller (evolve/loop.py) drives :class:`~.simulation.BipedSimulation` the same way, with the
 controller in place of the schedule.
 """
 from __future__ import annotations
@@ -17,6 +17,7 @@ from .gait import summarize
 from .parameters import ModelParameters, to_dict
 from .recording import Recorder
 from .simulation import BipedSimulation, GaitCommand
+from .status import SOLVER_FAILED
 from .slope import SlopeProfile
 
 Schedule = Callable[[float], GaitCommand]
@@ -54,7 +55,7 @@ def run(params: ModelParameters, schedule: GaitCommand | Schedule, slope: SlopeP
         sim.apply(plan(t))
         sim.set_slope(slope(t))
         alive = sim.advance_to((k + 1) * dt)
-        if sim.status != "solver-failed":
+        if sim.status != SOLVER_FAILED:
             rec.sample(sim)
         if progress is not None:
             progress(sim.time)

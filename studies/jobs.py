@@ -8,6 +8,7 @@ that were running.
 """
 from __future__ import annotations
 
+import argparse
 import concurrent.futures as cf
 import json
 import multiprocessing
@@ -18,7 +19,14 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Callable
 
+from tailwalker.model.status import ERROR
+
 RESULTS = "results.jsonl"
+
+
+def rerun_hint(args: argparse.Namespace) -> str:
+    """For commands that continue where they stopped when run again (``reproduce``, ``study``)."""
+    return f"to continue, run the same command again ({args.command_line}): finished work is not redone"
 
 
 @dataclass(frozen=True)
@@ -32,7 +40,7 @@ def _call(job: Job) -> dict[str, Any]:
     try:
         return {"key": job.key, **job.function(**job.kwargs)}
     except Exception as exc:  # one broken job is a recorded result, not a crashed study
-        return {"key": job.key, "status": "error",
+        return {"key": job.key, "status": ERROR,
                 "message": traceback.format_exception_only(type(exc), exc)[-1].strip()}
 
 
