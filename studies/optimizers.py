@@ -16,15 +16,12 @@ import json
 from pathlib import Path
 from typing import Any
 
-import matplotlib
 import numpy as np
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
+from tailwalker.model.plotting import plt, save
+from tailwalker.studies import paper_numbers
 
-from tailwalker.studies import paper_numbers  # noqa: E402
-
-from .seeds import run_row  # noqa: E402
+from .seeds import run_row
 
 NAMES = {"ga": "the paper's GA", "cmaes": "CMA-ES"}
 
@@ -98,8 +95,7 @@ def figure(rows: list[dict[str, Any]], budget: int, target: float, path: Path) -
     ax.set_title("best fitness found against trials spent", fontsize=10)
     ax.grid(alpha=0.3)
     ax.legend(fontsize=8, loc="lower right")
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    save(fig, path)
 
 
 def study(runs: list[Path], out: Path, budget: int = 1055, target: float = paper_numbers.PLATEAU.value) -> list[dict[str, Any]]:
