@@ -15,9 +15,24 @@ from tailwalker.controller.interface import ControllerSettings
 from tailwalker.controller.network import Integrator
 from tailwalker.model.config import load_model
 
-from .config import EvolutionConfig, config_of_genome_file
+from .config import EvolutionConfig, config_of_genome_file, load_config
 from .scenarios import Scenario, get_scenario
 from .trial import TrialSettings
+
+#: where a genome file's settings come from, as the commands report it
+GIVEN, RECORDED, DEFAULTS = "the config given", "the genome file's run config", "the defaults"
+
+
+def read_genome_file(genome: Path, config: Path | None = None) -> tuple[tuple[float, ...], EvolutionConfig | None, str]:
+    """Genes, run config and where the config came from, for a genome file: every command that takes
+    a genome file resolves it here, with one precedence: an evolution config given (``config``, TOML
+    with [evolution], [trial], [ranges], [model.*]) over the run config the file records (an
+    evolution's ``best.json``) over none (the caller's defaults). The genes are checked here, once."""
+    genes = load_genome(genome)
+    if config is not None:
+        return genes, load_config(config), GIVEN
+    recorded = config_of_genome_file(genome)
+    return genes, recorded, RECORDED if recorded is not None else DEFAULTS
 
 
 def genome_settings(genome: Path | None, integrator: str | None = None, internal_step: float | None = None
@@ -27,12 +42,8 @@ def genome_settings(genome: Path | None, integrator: str | None = None, internal
     A genome file that records its run's config (an evolution's ``best.json``) gives the controller
     settings the genome was evolved with (output ranges, integrator, internal step, slope unit,
     time-constant map); ``integrator`` and ``internal_step`` override their part."""
-    genes = load_genome(genome) if genome else None
-    settings, run_cfg, source = ControllerSettings(), None, "the defaults"
-    if genome:
-        run_cfg = config_of_genome_file(genome)
-        if run_cfg is not None:
-            settings, source = run_cfg.trial_settings().controller_settings, "the genome file's run config"
+    genes, run_cfg, source = read_genome_file(genome) if genome else (None, None, DEFAULTS)
+    settings = run_cfg.trial_settings().controller_settings if run_cfg is not None else ControllerSettings()
     overrides = {k: v for k, v in (("integrator", Integrator[integrator.upper()] if integrator else None),
                                    ("internal_step", internal_step)) if v is not None}
     return genes, dataclasses.replace(settings, **overrides), run_cfg, source
@@ -49,8 +60,7 @@ def trial_inputs(genome: Path, scenario: str | None = None, duration: float | No
     argument given (not None) overrides its part. Without one, the defaults (redundant variant, the
     paper's ranges) apply, and a GA-written file from before configs were recorded gets a note, since
     its run most likely used other settings (the GA's default is the minimal variant)."""
-    genes = load_genome(genome)
-    run_cfg = config_of_genome_file(genome)
+    genes, run_cfg, source = read_genome_file(genome)
     if run_cfg is None and "code_version" in json.loads(genome.read_text(encoding="utf-8")):
         print(f"trial: note: {genome} does not record the settings its run scored it with; using the "
               "defaults and the options given (see the run's checkpoint.json for its config)", file=sys.stderr)
@@ -63,4 +73,4 @@ def trial_inputs(genome: Path, scenario: str | None = None, duration: float | No
         model = model.replace(solver={"variant": variant})
     given = {"controller": controller, "fmi_version": fmi_version, "communication_step": communication_step}
     settings = dataclasses.replace(base, model=model, **{k: v for k, v in given.items() if v is not None})
-    return genes, chosen, settings, "the genome file's run config" if run_cfg else "the defaults"
+    return genes, chosen, settings, source

@@ -8,7 +8,7 @@ from typing import Any, Sequence
 
 from tailwalker.controller.interface import ControllerSettings
 from tailwalker.controller.reference import ReferenceController
-from tailwalker.evolve.replay import genome_settings, trial_inputs
+from tailwalker.evolve.replay import genome_settings, read_genome_file, trial_inputs
 from tailwalker.evolve.scenarios import BUILT_IN, recorded_spec
 from tailwalker.model.arguments import positive
 from tailwalker.model.config import load_model
@@ -99,13 +99,11 @@ def run_export_plant(args: argparse.Namespace) -> int:
 def run_export_loop(args: argparse.Namespace) -> int:
     """The package runs what ``tailwalker trial`` runs for the same options: the same genome, model,
     controller settings, scenario, duration and communication step (:func:`~tailwalker.evolve.replay.trial_inputs`)."""
-    from tailwalker.evolve.config import config_of_genome_file
-
     from .ssp import Loop, export_loop_ssp
 
     genes, scenario, settings, source = trial_inputs(args.genome, args.scenario, args.duration, args.config,
                                                      args.variant)
-    spec = scenario_spec(args.scenario, config_of_genome_file(args.genome))
+    spec = scenario_spec(args.scenario, read_genome_file(args.genome)[1])
     cs = settings.controller_settings
     setup = PlantSetup(model=settings.model, command=start_command(genes, cs), scenario=scenario_text(spec))
     loop = Loop(genes=genes, controller_settings=cs, plant=setup, duration=scenario.duration,

@@ -13,8 +13,9 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from tailwalker.controller.genome import check_genome, load_genome
-from tailwalker.evolve.config import EvolutionConfig, config_of_genome_file, load_config
+from tailwalker.evolve.config import EvolutionConfig, load_config
 from tailwalker.evolve.evolution import config_of_run
+from tailwalker.evolve.replay import read_genome_file
 from tailwalker.evolve.trial import TrialSettings
 
 
@@ -57,6 +58,5 @@ def from_args(args: argparse.Namespace) -> ControllerSource:
         if not args.run.is_dir():
             raise FileNotFoundError(f"run folder {args.run} does not exist")
         return ControllerSource(best_of_run(args.run), config_of_run(args.run), str(args.run))
-    genes = load_genome(args.genome)
-    cfg = load_config(args.config) if args.config is not None else config_of_genome_file(args.genome)
+    genes, cfg, _ = read_genome_file(args.genome, args.config)
     return ControllerSource(genes, cfg or load_config(None), str(args.genome))

@@ -26,3 +26,24 @@ def test_genome_file_brings_its_run_config(tmp_path):
     assert source(plain).config.digest() == load_config(None).digest()
     assert source(recorded, toml).config.trial.duration == 2.0  # an explicit --config wins
     assert source(recorded).genes == tuple(genes)
+
+
+def test_every_command_resolves_a_genome_file_with_one_precedence(tmp_path):
+    """A config given beats the run config the file records, which beats none; trial, the FMU
+    exports and the studies all read genome files through read_genome_file."""
+    import json
+
+    from tailwalker.evolve.config import load_config
+    from tailwalker.evolve.replay import DEFAULTS, GIVEN, RECORDED, genome_settings, read_genome_file
+
+    recorded = load_config(None).to_dict()
+    recorded["ranges"]["f"] = [0.4, 0.6]
+    with_config, plain = tmp_path / "best.json", tmp_path / "plain.json"
+    with_config.write_text(json.dumps({"genes": [0.5] * 24, "config": recorded}))
+    plain.write_text(json.dumps({"genes": [0.5] * 24}))
+    given = tmp_path / "c.toml"
+    given.write_text("[ranges]\nf = [0.55, 0.65]\n")
+    assert read_genome_file(with_config)[1].ranges.f == (0.4, 0.6) and read_genome_file(with_config)[2] == RECORDED
+    assert read_genome_file(with_config, given)[1].ranges.f == (0.55, 0.65) and read_genome_file(with_config, given)[2] == GIVEN
+    assert read_genome_file(plain)[1:] == (None, DEFAULTS)
+    assert genome_settings(with_config)[1].ranges.f == (0.4, 0.6)
