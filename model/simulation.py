@@ -2,28 +2,30 @@
 
 :class:`BipedSimulation` owns one Exudyn system and its implicit solver. The solver is initialised
 once and then advanced with ``SolveSteps`` to successive end times, so its state (step size, Jacobian,
-contact data) carries across steps: an outer loop (a fixed schedule, or the co-simulation master
-driving the FMU controller) can change the ankle springs, the tail frequency and the slope between
+contact data) carries across steps: an outer loop (a fixed schedule, or the co-simulation loop
+driving a controller) can change the ankle springs, the tail frequency and the slope between
 any two steps without restarting anything.
 
 The tail servo's reference follows :class:`~.tail.TailReference` continuously inside the solver (a
 symbolic user function), so no Python runs within a communication step. A fall or a solver failure
-never raises: it sets :attr:`status` and the run stops.
+never raises: it sets :attr:`status` and the run stops. What can be read off the state
+(bodies, ankles, tail, roll) is in :mod:`.readings`, the solver's settings and counts in
+:mod:`.solver`, the recording of a run in :mod:`.recording`.
 """
 from __future__ import annotations
 
-import contextlib
 import math
 import time
 from dataclasses import dataclass
 
 import exudyn as exu
-import numpy as np
 
 from .ankle import ankle_spring
 from .builder import build, set_slope
 from .geometry import SIDES, static_lean
 from .parameters import ModelParameters
+from .readings import BipedReadings
+from .solver import StepCounts, quiet, solver_settings
 from .status import FELL, OK, SOLVER_FAILED
 from .tail import TailReference
 
@@ -49,44 +51,7 @@ class GaitCommand:
                 raise ValueError(f"{name} = {getattr(self, name)!r}: expected a non-negative number")
 
 
-def solver_settings(params: ModelParameters) -> exu.SimulationSettings:
-    """Exudyn settings for a variant: dense full-pivot LU for the redundant joints, sparse otherwise."""
-    sp = params.solver
-    s = exu.SimulationSettings()
-    s.solution.file.write = False
-    s.solution.sensors.active = False
-    s.timeIntegration.verboseMode = 0
-    s.timeIntegration.numberOfSteps = 1
-    s.timeIntegration.endTime = sp.step_size
-    s.timeIntegration.newton.relativeTolerance = sp.newton_relative_tolerance
-    s.timeIntegration.newton.absoluteTolerance = sp.newton_absolute_tolerance
-    s.timeIntegration.generalizedAlpha.spectralRadius = sp.spectral_radius
-    s.timeIntegration.newton.useModifiedNewton = True
-    s.timeIntegration.newton.maxIterations = sp.newton_max_iterations
-    if sp.variant == "redundant":
-        s.linearSolver.solverType = exu.LinearSolverType.EigenDense
-        s.linearSolver.ignoreSingularJacobian = True
-    else:
-        s.linearSolver.solverType = exu.LinearSolverType.EigenSparse
-        s.linearSolver.reuseAnalyzedPattern = True
-    return s
-
-
-@contextlib.contextmanager
-def quiet():
-    """Keep Exudyn's console messages (Newton warnings, step reductions) out of the user's terminal.
-
-    :meth:`BipedSimulation.advance_to` silences Exudyn by itself; a loop of many short steps can
-    wrap itself in this once, which saves the switching at every step."""
-    before = exu.config.printToConsole
-    exu.config.printToConsole = False
-    try:
-        yield
-    finally:
-        exu.config.printToConsole = before
-
-
-class BipedSimulation:
+class BipedSimulation(BipedReadings):
     """One robot in one Exudyn system, advanced step by step.
 
     ``command`` sets the ankle springs and tail frequency at the start (and the standing lean:
@@ -125,9 +90,7 @@ class BipedSimulation:
         self._kff = self.handles.tail_inertia if params.actuator.tail_feedforward else 0.0
         self.time = 0.0
         self.wall_time = 0.0
-        self._steps = 0    # accepted solver steps over all calls (Exudyn counts per SolveSteps call)
-        self._nominal = 0  # steps the calls would take without any step cut
-        self._retries = 0  # communication steps solved again without the contacts' step cuts
+        self._counts = StepCounts()
         with quiet():
             ok = self.solver.InitializeSolver(self.mbs, self.settings)
         self._it = self.solver.it  # a view of the solver's own counters (no copy): kept for the step loop
@@ -206,7 +169,7 @@ class BipedSimulation:
         finally:
             if console:
                 config.printToConsole = True
-        self._nominal += max(int(math.ceil((end - self.time) / self._step_size - 1e-9)), 0)
+        self._counts.nominal += max(int(math.ceil((end - self.time) / self._step_size - 1e-9)), 0)
         if not ok:
             self._fail(self.message or "the Newton iteration did not converge, even at the smallest step")
             return False
@@ -228,7 +191,7 @@ class BipedSimulation:
             self.message = (str(exc).strip().splitlines() or [type(exc).__name__])[0]
         finally:
             self.wall_time += time.perf_counter() - t_wall
-        self._steps += max(int(self._it.currentStepIndex) - 1, 0)
+        self._counts.steps += max(int(self._it.currentStepIndex) - 1, 0)
         return ok
 
     def _retry_without_contact_step_cuts(self) -> bool:
@@ -236,20 +199,18 @@ class BipedSimulation:
         step sizes, once.
 
         Exudyn refuses a step when a sole corner's contact state keeps switching however small the
-        step: each discontinuous iteration asks for a smaller step, down to the minimum, while Newton
-        converges at every one (Exudyn's verbose log, docs/performance.md). Measured with
-        benchmarks/rerun_failures.py: all 18 solver failures of the seed-1 paper run went on when
-        solved again this way, most had the torso at the roll stop, and 16 walked the full 25 s. Without the recommended step sizes the solver iterates the contact
-        state (at most ``discontinuous.maxIterations`` times) and goes on, Exudyn's own behaviour for
-        contacts that give no recommendation. Only the refused communication step runs this way, so
-        a run that never fails is not changed."""
+        step, while Newton converges at every one. Without the recommended step sizes the solver
+        iterates the contact state (at most ``discontinuous.maxIterations`` times) and goes on,
+        Exudyn's own behaviour for contacts that give no recommendation. Only the refused
+        communication step runs this way, so a run that never fails is not changed; what the retry
+        did to the runs that failed is measured in docs/model.md ("Runs")."""
         disc = self.settings.timeIntegration.discontinuous  # read at every step by Exudyn, not copied
         disc.useRecommendedStepSize = False
         try:
             ok = self._solve()
         finally:
             disc.useRecommendedStepSize = True
-        self._retries += 1
+        self._counts.retries += 1
         return bool(ok)
 
     def _is_up(self) -> bool:
@@ -281,71 +242,12 @@ class BipedSimulation:
         # in the form Exudyn's RotationMatrix output uses (they differ from others by the norm's error)
         return x, y, z, math.atan2(2 * (e2 * e3 + e0 * e1), 1 - 2 * (e1 * e1 + e3 * e3))
 
-    # ---- measurements -------------------------------------------------------------------------
-    def body_position(self, name: str) -> np.ndarray:
-        return self.mbs.GetNodeOutput(self._nodes[name], _OUT.Position)
-
-    def body_velocity(self, name: str) -> np.ndarray:
-        return self.mbs.GetNodeOutput(self._nodes[name], _OUT.Velocity)
-
-    def body_rotation(self, name: str) -> np.ndarray:
-        return self.mbs.GetNodeOutput(self._nodes[name], _OUT.RotationMatrix).reshape(3, 3)
-
-    def foot_corner_heights(self, side: int) -> np.ndarray:
-        """Heights above the ground of the four sole corners of one foot."""
-        robot = self.params.robot
-        name = "foot_left" if side < 0 else "foot_right"
-        p, R = self.body_position(name), self.body_rotation(name)
-        corners = np.array([[cx * robot.foot_length / 2, -robot.h_foot / 2, cz * robot.foot_width / 2]
-                            for cx in (-1, 1) for cz in (-1, 1)])
-        return p[1] + corners @ R[1, :]
-
-    def ankle(self, side: int) -> tuple[float, float, float]:
-        """(q, qdot, torque) of one ankle: q the joint angle from the foot, the torque eq. 1's as
-        :mod:`.ankle` reads it, -k (q - offset) - d qdot, with the spring's k, offset and d in force."""
-        handle = self.handles.ankle_springs[side]
-        q = self.mbs.GetObjectOutput(handle, _OUT.Rotation)
-        qd = self.mbs.GetObjectOutput(handle, _OUT.AngularVelocityLocal)
-        spring = self._spring
-        return q, qd, -spring.stiffness * (q - spring.offset) - spring.damping * qd
-
-    def tail_state(self) -> tuple[float, float, float, float]:
-        """(q, qdot, q_ref, servo torque on the tail) of the tail joint."""
-        q = self.mbs.GetObjectOutput(self._servo, _OUT.Rotation)
-        qd = self.mbs.GetObjectOutput(self._servo, _OUT.AngularVelocityLocal)
-        qr, qdr, qddr = self.tail.reference(self.time)
-        a = self.params.actuator
-        torque = a.tail_kp * (qr - q) + a.tail_kd * (qdr - qd) + self._kff * qddr
-        return q, qd, qr, torque
-
-    def roll(self) -> float:
-        """Roll of the torso about x [rad]: positive when its top leans toward +z."""
-        return self.roll_and_heading()[0]
-
-    def roll_and_heading(self) -> tuple[float, float]:
-        """:meth:`roll`, and the heading of the torso in the ground plane [rad] (the angle of its
-        forward axis from +x, positive when it turns toward +z, the robot's right), from one read of
-        the torso's rotation."""
-        R = self.body_rotation("torso")
-        return math.atan2(R[2, 1], R[1, 1]), math.atan2(R[2, 0], R[0, 0])
-
     @property
     def realtime_factor(self) -> float:
         """Simulated seconds per wall-clock second spent stepping so far."""
         return self.time / self.wall_time if self.wall_time > 0 else float("nan")
 
     def solver_statistics(self) -> dict[str, int]:
-        """Counts since the start: accepted steps, Newton iterations, Jacobians (each one a
-        factorization), steps beyond the nominal ``time / step_size`` (the step cuts after a failed
-        Newton or at a contact's recommended step size), discontinuous iterations, switches to full
-        Newton; ``rejected_steps`` is Exudyn's error-controlled step counter (0 for this solver);
-        ``contact_retries``: communication steps solved again without the contacts' recommended step
-        sizes after Exudyn refused them (:meth:`_retry_without_contact_step_cuts`)."""
-        it = self.solver.it
-        return {"steps": self._steps, "newton_iterations": int(it.newtonStepsCount),
-                "jacobians": int(it.newtonJacobiCount),
-                "rejected_steps": int(it.rejectedAutomaticStepSizeSteps),
-                "cut_steps": max(self._steps - self._nominal, 0),
-                "discontinuous_iterations": int(it.discontinuousIterationsCount),
-                "full_newton_switches": int(it.rejectedModifiedNewtonSteps),
-                "contact_retries": self._retries}
+        """The solver's counts since the start (:meth:`~.solver.StepCounts.statistics`;
+        ``contact_retries`` are the steps :meth:`_retry_without_contact_step_cuts` solved again)."""
+        return self._counts.statistics(self.solver.it)
