@@ -31,7 +31,8 @@ from tailwalker.evolve.scenarios import get_scenario
 from tailwalker.evolve.trial import TrialSettings, run_trial, worker_controller
 from tailwalker.model.engine import engine
 from tailwalker.model.parameters import ModelParameters
-from tailwalker.model.simulation import BipedSimulation, GaitCommand, quiet
+from tailwalker.model.simulation import BipedSimulation, GaitCommand
+from tailwalker.model.solver import quiet
 
 #: the flat walk of the benchmarks without a controller (bench_model.py's, inside Table 2's ranges)
 FLAT_WALK = GaitCommand(0.6, 9.5, 0.06, 0.5)

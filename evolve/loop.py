@@ -24,7 +24,8 @@ from tailwalker.controller.interface import Controller
 from tailwalker.controller.outputs import ControllerOutputs
 from tailwalker.model.parameters import ModelParameters
 from tailwalker.model.recording import Recorder
-from tailwalker.model.simulation import BipedSimulation, GaitCommand, quiet
+from tailwalker.model.simulation import BipedSimulation, GaitCommand
+from tailwalker.model.solver import quiet
 from tailwalker.model.slope import SlopeProfile
 from tailwalker.model.status import SOLVER_FAILED
 

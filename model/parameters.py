@@ -58,7 +58,7 @@ class RobotParameters:
     tail_pivot_height: float = _p(0.067, "m", "calibrated (docs/model.md): height of the tail pivot above the hip roll axes, on the torso that reaches to H_T (negative: below)")
     tail_tip_mass_fraction: float = _p(0.24, "1", "calibrated (docs/model.md): share of the tail's mass lumped at its tip (0: uniform rod)", minimum=0.0, maximum=0.95)
     tail_backward: bool = field(default=True, metadata={"unit": "-", "source": "assumed: at q_tail = 0 the tail points backward (-x); forward barely walks (docs/model.md)"})
-    roll_stop: bool = field(default=True, metadata={"unit": "-", "source": "assumed: a mechanical stop limits the frontal roll, so single support cannot flip about the stance hip (docs/model.md); without it, hang the tail below the roll axes"})
+    roll_stop: bool = field(default=True, metadata={"unit": "-", "source": "assumed: a mechanical stop limits the frontal roll, so single support cannot flip about the stance hip (docs/model.md)"})
     roll_stop_angle: float = _p(0.54, "rad", "calibrated (docs/model.md): frontal roll at which the hip hits its stop", minimum=0.01, maximum=1.2)
     roll_stop_stiffness: float = _p(22.0, "N m/rad", "calibrated (docs/model.md): stiffness of the roll stop beyond its angle", minimum=0.0)
     roll_stop_damping: float = _p(0.83, "N m s/rad", "calibrated (docs/model.md): damping of the roll stop while engaged", minimum=0.0)
@@ -99,7 +99,7 @@ class ContactParameters:
     stiffness: float = _p(3.0e4, "N/m", "assumed: about 0.08 mm static penetration per corner, both feet down (its sensitivity: docs/model.md)", minimum=1.0)
     damping: float = _p(100.0, "N s/m", "assumed: well damped, no bouncing at touch-down", minimum=0.0)
     friction: float = _p(0.8, "1", "assumed: rubber-like sole on a board (its sensitivity: docs/model.md)", minimum=0.0)
-    friction_zone: float = _p(5.0e-3, "m/s", "assumed: regularisation speed of Coulomb friction; 1e-3 made Newton cycle at touch-downs; 5e-3 keeps stance slip under 0.1 mm per step (docs/performance.md)", minimum=1e-6)
+    friction_zone: float = _p(5.0e-3, "m/s", "assumed: regularisation speed of Coulomb friction (docs/model.md, Solver settings)", minimum=1e-6)
     sphere_radius: float = _p(0.004, "m", "assumed: radius of the contact sphere at each sole corner", minimum=1e-4)
 
 
@@ -124,12 +124,12 @@ class SolverParameters:
     """Exudyn formulation and time integration."""
 
     variant: Variant = field(default="redundant", metadata={"unit": "-", "source": "design card: redundant joints for the parallel linkages (reference); 'minimal' closes each loop with a planar joint"})
-    step_size: float = _p(1.0e-3, "s", "assumed: largest step of the implicit integrator; with the tip-mass tail, halving 1 ms moves the torso by 0.096 mm over 2 s and the 25 s speed by 0.05 %; 2 ms moved it 0.2 mm at touch-downs (docs/performance.md)", minimum=1e-5, maximum=0.01)
+    step_size: float = _p(1.0e-3, "s", "assumed: largest step of the implicit integrator (docs/model.md, Step size)", minimum=1e-5, maximum=0.01)
     record_step: float = _p(0.01, "s", "assumed: sampling period of the recorded time series", minimum=1e-4, maximum=1.0)
     newton_relative_tolerance: float = _p(1.0e-3, "1", "assumed: the main lever on speed (docs/performance.md)", minimum=1e-12, maximum=1.0)
     newton_absolute_tolerance: float = _p(1.0e-5, "1", "assumed: with the relative tolerance above", minimum=1e-14, maximum=1.0)
-    spectral_radius: float = _p(0.6, "1", "assumed: generalized-alpha numerical damping; 0.6 damps the contact modes, 12 % fewer Newton iterations than 0.8, 0.95 needs 70 % more (docs/performance.md)", minimum=0.0, maximum=1.0)
-    newton_max_iterations: int = field(default=10, metadata={"unit": "-", "source": "assumed: Newton iterations before the step is halved; solves still open after 10 were cycling at contact switches and failed at 25 as well, so halving after 10 saves 23 % of the Jacobians (docs/performance.md)", "min": 2, "max": 100})
+    spectral_radius: float = _p(0.6, "1", "assumed: generalized-alpha numerical damping; 0.6 damps the contact modes (docs/model.md, Solver settings)", minimum=0.0, maximum=1.0)
+    newton_max_iterations: int = field(default=10, metadata={"unit": "-", "source": "assumed: Newton iterations before the step is halved (docs/model.md, Solver settings)", "min": 2, "max": 100})
 
     def __post_init__(self) -> None:
         if self.variant not in VARIANTS:
