@@ -22,6 +22,7 @@ from .trial import run_trial
 
 
 def register(sub: argparse._SubParsersAction) -> None:
+    """Add the ``trial`` and ``evolve`` commands to the command line."""
     p = sub.add_parser("trial", help="one genome on one scenario (closed loop, FMU controller)",
                        description="tailwalker trial: one genome on one scenario, closed loop through the FMU "
                                    "controller (paper Fig. 9). Writes summary.json (fitness, how it ended, gait "
@@ -78,6 +79,7 @@ def resume_hint(args: argparse.Namespace) -> str:
 
 
 def evolve_main(args: argparse.Namespace) -> int:
+    """Start or resume an evolution as the options say; returns the exit status."""
     import os
 
     from .config import load_config, with_overrides
@@ -109,6 +111,7 @@ def evolve_main(args: argparse.Namespace) -> int:
 
 
 def main(args: argparse.Namespace) -> int:
+    """Run one trial as the options say and write its summary, series and figures; returns the exit status."""
     genes, scenario, settings, source = trial_inputs(args.genome, args.scenario, args.duration, args.config,
                                                      args.variant, args.controller, args.fmi_version,
                                                      args.communication_step)

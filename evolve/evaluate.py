@@ -26,6 +26,8 @@ from .trial import TrialSettings, run_trial
 
 @dataclass(frozen=True)
 class Score:
+    """A genome's score: the fitness the GA ranks by, how the trial ended and why."""
+
     fitness: float
     status: str        #: ok, fell, solver-failed, or error (the trial itself raised)
     message: str = ""
@@ -63,13 +65,17 @@ def _ignore(n: int) -> None:
 
 
 class Evaluator(Protocol):
+    """What the evolution needs from a way of running trials: score genomes, say how, release the workers."""
+
     #: how the trials run, for the evolution's header, e.g. "2 worker processes"
     description: str
 
     def evaluate(self, genomes: Sequence[Sequence[float]], scenario: Scenario | Sequence[Scenario],
-                 settings: TrialSettings, done: Done | None = None) -> list[Score]: ...
+                 settings: TrialSettings, done: Done | None = None) -> list[Score]:
+        """The scores of ``genomes`` in their order, calling ``done`` with the count scored after each."""
 
-    def close(self) -> None: ...
+    def close(self) -> None:
+        """Release the workers."""
 
 
 class SerialEvaluator:
@@ -78,6 +84,7 @@ class SerialEvaluator:
     description = "1 process (serial)"
 
     def evaluate(self, genomes, scenario, settings, done: Done | None = None) -> list[Score]:
+        """Score the genomes one after the other in this process."""
         done = done or _ignore
         scores = []
         for g in genomes:
@@ -86,7 +93,7 @@ class SerialEvaluator:
         return scores
 
     def close(self) -> None:
-        pass
+        """Nothing to release: no workers."""
 
 
 class PoolEvaluator:
@@ -102,6 +109,7 @@ class PoolEvaluator:
 
     @property
     def description(self) -> str:
+        """How the trials run, for the evolution's header."""
         return f"{self.workers} worker processes"
 
     def _executor(self) -> cf.ProcessPoolExecutor:
@@ -110,6 +118,7 @@ class PoolEvaluator:
         return self._pool
 
     def evaluate(self, genomes, scenario, settings, done: Done | None = None) -> list[Score]:
+        """Score the genomes on the process pool; what a dead worker lost runs again on a new pool."""
         done = done or _ignore
         results: dict[int, Score] = {}
         for attempt in range(self.max_restarts + 1):
@@ -131,6 +140,7 @@ class PoolEvaluator:
         return [results[i] for i in range(len(genomes))]
 
     def close(self) -> None:
+        """Shut the process pool down."""
         if self._pool is not None:
             self._pool.shutdown()
             self._pool = None
@@ -156,6 +166,7 @@ class DaskEvaluator:
         self.retries = retries
 
     def evaluate(self, genomes, scenario, settings, done: Done | None = None) -> list[Score]:
+        """Score the genomes on the Dask cluster (each retried on a lost worker)."""
         from dask.distributed import as_completed
 
         futures = self.client.map(score, [list(g) for g in genomes], scenario=scenario, settings=settings,
@@ -165,6 +176,7 @@ class DaskEvaluator:
         return list(self.client.gather(futures))
 
     def close(self) -> None:
+        """Close the client, and the local cluster if this evaluator started one."""
         self.client.close()
         if self._cluster is not None:
             self._cluster.close()

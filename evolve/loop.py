@@ -37,6 +37,9 @@ def command(out: ControllerOutputs) -> GaitCommand:
 
 @dataclass
 class CosimulationResult:
+    """One closed-loop trial: its series, how it ended, where the wall time went, the solver's counts and
+    eq. 15's distance."""
+
     series: dict
     status: str
     message: str

@@ -40,15 +40,20 @@ class Scenario:
             raise ValueError(f"scenario {self.name!r}: duration {self.duration!r}, expected a positive number of seconds")
 
     def with_duration(self, duration: float) -> "Scenario":
+        """The same slope profile for ``duration`` seconds (quick runs shorten a scenario)."""
         return Scenario(self.name, self.slope, duration)
 
     def describe(self) -> dict[str, object]:
+        """The scenario as a summary records it: name, duration, slope times and values [deg],
+        interpolation."""
         return {"name": self.name, "duration_s": self.duration, "times_s": list(self.slope.times),
                 "slopes_deg": [math.degrees(v) for v in self.slope.values],
                 "interpolation": self.slope.interpolation}
 
 
 def staircase(name: str, start_deg: float, step_deg: float, count: int, period: float = 5.0) -> Scenario:
+    """A staircase scenario: ``count`` slopes from ``start_deg`` in steps of ``step_deg``, each for
+    ``period`` s."""
     degrees = [start_deg + i * step_deg for i in range(count)]
     return Scenario(name, SlopeProfile.staircase(degrees, period), count * period)
 

@@ -39,10 +39,13 @@ def body_axes(robot: RobotParameters) -> dict[str, tuple[np.ndarray, np.ndarray,
 
 
 def kind(name: str) -> str:
+    """The body kind (foot, bar, top, torso, paral, tail) of a recorded body's name, for its axis and
+    colour."""
     return next(k for k in ("foot", "bar", "top", "torso", "paral", "tail") if k in name)
 
 
 def segments(series: dict[str, np.ndarray], robot: RobotParameters, i: int) -> list[tuple[np.ndarray, np.ndarray, str]]:
+    """The drawn segment (start, end, colour) of every body at sample ``i``, from the recorded poses."""
     axes = body_axes(robot)
     names = sorted(k[len("pose_"):-len("_p0")] for k in series if k.startswith("pose_") and k.endswith("_p0"))
     out = []
@@ -94,6 +97,7 @@ def animate(series: dict[str, np.ndarray], robot: RobotParameters, path: Path, f
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
+    """The animation's options: the controller, the scenario, how long and how many frames a second."""
     controller_source.add_arguments(p)
     p.add_argument("--scenario", default="paper", help="scenario to walk (a name or a .toml/.csv profile)")
     p.add_argument("--duration", type=float, default=10.0, help="seconds to animate")
@@ -101,6 +105,8 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
 
 
 def main(args: argparse.Namespace) -> int:
+    """Walk the scenario with poses recorded and write ``poses.npz`` and ``walk.gif``; returns the exit
+    status."""
     source = controller_source.from_args(args)
     scenario = get_scenario(args.scenario).with_duration(args.duration)
     args.out.mkdir(parents=True, exist_ok=True)

@@ -273,6 +273,7 @@ def study(out: Path, workers: int, budget: int, seed: int, popsize: int | None =
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
+    """The calibration's options: the search's budget, seed and population, Dask, the walks' length."""
     p.add_argument("--budget", type=int, default=104, help="candidates to evaluate (each walks %d walks of %g s)"
                    % (len(WALKS), WALKS[0].duration))
     p.add_argument("--seed", type=int, default=1, help="seed of the search")
@@ -296,6 +297,8 @@ def _dask_client(address: str):
 
 
 def main(args: argparse.Namespace) -> int:
+    """Check the options, run the calibration (locally or on Dask) and say what it chose; returns the exit
+    status."""
     if args.budget < 2:
         raise ValueError(f"--budget {args.budget}: expected at least 2 candidates")
     if not (math.isfinite(args.walk_duration) and args.walk_duration > 0):

@@ -47,6 +47,7 @@ class OpenQuantity:
 
     @property
     def key(self) -> str:
+        """The quantity's key in a model config, ``group.name`` (e.g. ``robot.foot_width``)."""
         return f"{self.group}.{self.name}"
 
     def value(self, u: float) -> float:

@@ -26,6 +26,9 @@ STUDIES = "studies"
 
 @dataclass(frozen=True)
 class Claim:
+    """One row of the report's comparison: what was measured, the paper's number, this run's, and whether
+    it holds."""
+
     what: str    #: what was measured, on which slope and part of the trial
     paper: str   #: the paper's number and where it is stated
     ours: str    #: this run's number
@@ -33,10 +36,12 @@ class Claim:
 
 
 def read_json(path: Path) -> dict[str, Any] | None:
+    """A JSON file's content, or None when a study did not write it (the report then leaves the claim out)."""
     return json.loads(path.read_text()) if path.is_file() else None
 
 
 def read_csv(path: Path) -> list[dict[str, str]]:
+    """A CSV table's rows, or none when a study did not write it."""
     if not path.is_file():
         return []
     with open(path, newline="") as fh:
@@ -44,6 +49,7 @@ def read_csv(path: Path) -> list[dict[str, str]]:
 
 
 def fmt(x: Any, digits: int = 3) -> str:
+    """A number for the report with ``digits`` decimals; ``n/a`` for a missing or non-finite one."""
     if x is None or (isinstance(x, float) and not math.isfinite(x)):
         return "n/a"
     return f"{x:.{digits}f}" if isinstance(x, float) else str(x)
@@ -167,6 +173,7 @@ SLOPE_STUDIES = (("slope-range", "constant slopes walked onto after level ground
 
 
 def slope_claims(run: Path) -> list[Claim]:
+    """The paper's slope-range claims against the slope-range and initial-conditions studies of ``run``."""
     out = []
     for name, what, up_ok, down_ok in SLOPE_STUDIES:
         rows = read_csv(run / STUDIES / name / f"{name}.csv")
@@ -193,6 +200,7 @@ SCENARIOS = {"scenario-a": paper.SCENARIO_A_DURATION, "scenario-b": paper.SCENAR
 
 
 def scenario_claims(run: Path) -> list[Claim]:
+    """The paper's Fig. 18 claims against the scenarios study of ``run``: does each scenario walk through."""
     out = []
     for row in read_csv(run / STUDIES / "scenarios" / "scenarios.csv"):
         number = SCENARIOS.get(row["scenario"])

@@ -20,16 +20,22 @@ from tailwalker.evolve.trial import TrialSettings
 
 @dataclass(frozen=True)
 class ControllerSource:
+    """The controller a study runs: the genes, the evolution config that sets the trial, and where they
+    came from."""
+
     genes: tuple[float, ...]
     config: EvolutionConfig
     origin: str
 
     @property
     def settings(self) -> TrialSettings:
+        """The trial settings of the config (model, controller, output ranges, communication step)."""
         return self.config.trial_settings()
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
+    """The options that choose a study's controller: ``--run`` or ``--genome`` with an optional
+    ``--config``."""
     g = p.add_mutually_exclusive_group(required=True)
     g.add_argument("--run", type=Path, help="evolution run folder: its best genome and its settings")
     g.add_argument("--genome", type=Path, help='genome file {"genes": [24 numbers in [0, 1]]}')
@@ -38,6 +44,8 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
 
 
 def best_of_run(run: Path) -> tuple[float, ...]:
+    """The best genome of an evolution run: its ``best.json``, or the best so far in its checkpoint when
+    unfinished."""
     best = run / "best.json"
     if best.is_file():
         return load_genome(best)
@@ -53,6 +61,8 @@ def best_of_run(run: Path) -> tuple[float, ...]:
 
 
 def from_args(args: argparse.Namespace) -> ControllerSource:
+    """The controller the options chose; a ``--genome`` gets ``--config``, else the config it records, else
+    the paper's."""
     if args.run is not None:
         if not args.run.is_dir():
             raise FileNotFoundError(f"run folder {args.run} does not exist")

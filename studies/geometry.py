@@ -43,6 +43,8 @@ def walk(robot: dict[str, Any], scenario: str, duration: float, variant: str = "
 
 
 def grid(quick: bool) -> list[dict[str, Any]]:
+    """The geometries swept (every combination of the open quantities' values); ``quick`` gives two, for
+    tests."""
     if quick:
         axes = {"tail_pivot_height": [0.03, 0.09], "tail_tip_mass_fraction": [0.0], "roll_stop_angle": [0.35],
                 "foot_width": [0.1]}
@@ -53,10 +55,13 @@ def grid(quick: bool) -> list[dict[str, Any]]:
 
 
 def key(robot: dict[str, Any], scenario: str) -> str:
+    """The results key of one geometry on one walk, so a rerun finds the walks already done."""
     return scenario + ":" + ",".join(f"{k}={v:g}" for k, v in robot.items())
 
 
 def study(out: Path, workers: int, quick: bool = False, flat_duration: float = 15.0) -> list[dict[str, Any]]:
+    """Walk every geometry on flat ground and on the paper's staircase; write ``geometry.csv`` and its
+    figure."""
     geometries = grid(quick)
     jobs = [Job(key(g, s), walk, {"robot": g, "scenario": s, "duration": d})
             for g in geometries for s, d in (("flat", flat_duration), ("stairs", 25.0))]
@@ -97,11 +102,13 @@ def _figure(rows: list[dict[str, Any]], path: Path) -> None:
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
+    """The sweep's options: the quick grid and the flat walk's length."""
     p.add_argument("--quick", action="store_true", help="a 2-point grid (seconds, for tests)")
     p.add_argument("--flat-duration", type=float, default=15.0, help="duration of the flat-ground walk [s]")
 
 
 def main(args: argparse.Namespace) -> int:
+    """Run the geometry sweep as the options say; returns the exit status."""
     rows = study(args.out, args.workers, args.quick, args.flat_duration)
     print(f"geometry: {len(rows)} geometries; wrote {args.out / 'geometry.csv'} and geometry.png")
     return 0

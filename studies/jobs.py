@@ -31,6 +31,8 @@ def rerun_hint(args: argparse.Namespace) -> str:
 
 @dataclass(frozen=True)
 class Job:
+    """One independent simulation of a study: its results key and the top-level function call that runs it."""
+
     key: str
     function: Callable[..., dict[str, Any]]
     kwargs: dict[str, Any] = field(default_factory=dict)
@@ -45,6 +47,8 @@ def _call(job: Job) -> dict[str, Any]:
 
 
 def load_results(out: Path) -> dict[str, dict[str, Any]]:
+    """The results finished so far in ``out``, by key; a line cut short by an interruption is skipped, so
+    its job runs again."""
     path = Path(out) / RESULTS
     done: dict[str, dict[str, Any]] = {}
     if path.is_file():

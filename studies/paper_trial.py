@@ -29,6 +29,7 @@ from .walking import Progress, trial_title
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
+    """The paper trial's options: the controller and the scenario."""
     controller_source.add_arguments(p)
     p.add_argument("--scenario", default="paper", help="scenario (default: the paper's)")
 
@@ -64,6 +65,7 @@ def analyse(series: dict, out: Path, title: str, base: dict[str, Any]) -> dict[s
 
 
 def study(source: controller_source.ControllerSource, out: Path, scenario_name: str = "paper") -> dict[str, Any]:
+    """Run the trial once (a finished one is read back) and write the paper's figures and ``summary.json``."""
     out.mkdir(parents=True, exist_ok=True)
     scenario = get_scenario(scenario_name)
     if (out / "series.csv").is_file() and (out / "summary.json").is_file():
@@ -81,6 +83,7 @@ def study(source: controller_source.ControllerSource, out: Path, scenario_name: 
 
 
 def main(args: argparse.Namespace) -> int:
+    """Run the paper trial as the options say; returns the exit status."""
     source = controller_source.from_args(args)
     get_scenario(args.scenario)
     s = study(source, args.out, args.scenario)

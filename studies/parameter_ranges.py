@@ -31,6 +31,8 @@ from .jobs import Job, run_jobs
 
 def constant_run(f: float, K: float, b: float, theta0: float, slope_deg: float, duration: float,
                  variant: str) -> dict[str, Any]:
+    """One open-loop run with constant f, K, b and theta0 on a constant slope: how it ended and its gait
+    numbers."""
     params = ModelParameters().replace(solver={"variant": variant})
     r = run(params, GaitCommand(f, K, theta0, b), SlopeProfile.constant(math.radians(slope_deg)), duration)
     s = r.summary
@@ -39,6 +41,7 @@ def constant_run(f: float, K: float, b: float, theta0: float, slope_deg: float, 
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
+    """The grid's options: the values of f, K, b and theta0, the slopes, the runs' length and the variant."""
     p.add_argument("--f", default="0.5,0.6,0.7", help="tail frequencies [Hz]")
     p.add_argument("--K", default="9.5", help="ankle stiffnesses [N m/rad]")
     p.add_argument("--b", default="0.5", help="ankle dampings [N m s/rad]")
@@ -59,11 +62,14 @@ def _floats(name: str, text: str) -> list[float]:
 
 
 def walks(row: dict[str, Any]) -> bool:
+    """Whether a grid point walked: ended ``ok`` with at least the minimum forward speed."""
     return walking.walks(row.get("status"), row.get("steady_speed_mps"))
 
 
 def study(out: Path, grid: dict[str, list[float]], slopes: list[float], duration: float, variant: str,
           workers: int) -> list[dict[str, Any]]:
+    """Run every combination of the grid on every slope (resumable) and write the table and figure of Table
+    2."""
     for K in grid["K"]:
         GaitCommand(grid["f"][0], K, grid["theta0"][0], grid["b"][0])
     combos = [dict(zip(("f", "K", "b", "theta0"), c)) for c in itertools.product(grid["f"], grid["K"], grid["b"],
@@ -119,6 +125,7 @@ def _heatmaps(rows, slopes, grid, path: Path) -> None:
 
 
 def main(args: argparse.Namespace) -> int:
+    """Run the parameter-ranges grid as the options say; returns the exit status."""
     grid = {k: _floats(k, getattr(args, k)) for k in ("f", "K", "b", "theta0")}
     slopes = _floats("slopes", args.slopes)
     rows = study(args.out, grid, slopes, args.duration, args.variant, args.workers)

@@ -104,6 +104,8 @@ def scale_notes(run: Path) -> list[str]:
 
 
 def provenance(run: Path) -> dict[str, str]:
+    """Where the report's numbers come from: when it was written, the commands run on the folder, the
+    versions."""
     info: dict[str, str] = {"report written": datetime.now(timezone.utc).strftime("%Y-%m-%d %H:%M UTC")}
     for k, entry in enumerate(read_log(run), 1):
         info[f"command {k}"] = (f"{entry['started']}: {entry['command']} ({entry['ended']} after "
@@ -209,6 +211,8 @@ def _html(run: Path, notes: list[str], table: list[Claim], figs: list[Figure], p
 
 
 def write_report(run: Path) -> tuple[Path, Path]:
+    """Write ``report.md`` and ``report.html`` from what the evolution and the studies left in ``run``;
+    returns both paths."""
     run = Path(run)
     if not run.is_dir():
         raise FileNotFoundError(f"run folder {run} does not exist")

@@ -32,6 +32,9 @@ from .report import __doc__ as report_doc
 
 @dataclass(frozen=True)
 class Preset:
+    """The scale of a reproduction: the GA's size and trial length, and each study's slopes, grid and
+    durations."""
+
     population: int | None
     generations: int | None
     trial_duration: float | None
@@ -62,6 +65,7 @@ PRESETS: dict[str, Preset] = {
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
+    """The options of ``reproduce``: the folder, the preset, the config, the seed, the generations."""
     p.add_argument("--out", "-o", type=Path, required=True, help="run folder (rerun to continue)")
     g = p.add_mutually_exclusive_group()
     g.add_argument("--quick", action="store_const", const="quick", dest="preset",
@@ -76,6 +80,8 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
 
 def reproduce(out: Path, preset: Preset, config: Path | None = None, seed: int | None = None, workers: int = 1,
               console: ConsoleProgress | None = None) -> tuple[Path, Path]:
+    """The evolution (resumed if the folder holds one), every study on its best genome and the report;
+    returns the report's paths."""
     out = Path(out)
     cfg = with_overrides(load_config(config), population=preset.population, generations=preset.generations,
                          seed=seed, duration=preset.trial_duration)
@@ -119,6 +125,7 @@ def reproduce(out: Path, preset: Preset, config: Path | None = None, seed: int |
 
 
 def main(args: argparse.Namespace) -> int:
+    """Run ``tailwalker reproduce`` as the options say; returns the exit status."""
     preset = PRESETS[args.preset]
     if args.generations is not None:
         preset = dataclasses.replace(preset, generations=args.generations)
@@ -129,12 +136,14 @@ def main(args: argparse.Namespace) -> int:
 
 
 def report_main(args: argparse.Namespace) -> int:
+    """Run ``tailwalker report RUN``: write the report of a run folder; returns the exit status."""
     md, page = write_report(args.run)
     print(f"report: wrote {page} and {md}")
     return 0
 
 
 def register(sub: argparse._SubParsersAction) -> None:
+    """Add the ``reproduce`` and ``report`` commands to the command line."""
     p = sub.add_parser("reproduce", help="evolution, every study and the report", description=__doc__)
     add_arguments(p)
     p.set_defaults(func=main, resume_hint=rerun_hint)

@@ -58,6 +58,7 @@ def walked_through(row: dict[str, Any]) -> bool:
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
+    """The scenarios study's options: the controller, extra profiles, a shorter duration for quick runs."""
     controller_source.add_arguments(p)
     p.add_argument("--profile", action="append", default=[], help="extra slope profile (.toml/.csv); repeatable")
     p.add_argument("--duration", type=float, help="shorten every scenario to this many seconds (quick runs)")
@@ -65,6 +66,8 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
 
 def study(source: controller_source.ControllerSource, out: Path, specs: list[str], workers: int,
           duration: float | None = None) -> list[dict[str, Any]]:
+    """Run the controller on each scenario (resumable) and write each one's series, figure and per-slope
+    table and ``scenarios.csv``."""
     for spec in specs:
         get_scenario(spec)  # every profile is checked before any trial
     out.mkdir(parents=True, exist_ok=True)
@@ -91,6 +94,7 @@ def study(source: controller_source.ControllerSource, out: Path, specs: list[str
 
 
 def main(args: argparse.Namespace) -> int:
+    """Run the scenarios study as the options say and say how each scenario went; returns the exit status."""
     source = controller_source.from_args(args)
     rows = study(source, args.out, ["scenario-a", "scenario-b", *args.profile], args.workers, args.duration)
     for r in rows:

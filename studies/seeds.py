@@ -21,6 +21,7 @@ from tailwalker.model.plotting import plt, save
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
+    """The seeds study's option: the evolution runs to compare."""
     p.add_argument("--runs", type=Path, nargs="+", required=True, help="evolution run folders")
 
 
@@ -46,6 +47,7 @@ def run_row(run: Path) -> dict[str, Any]:
 
 
 def figure(rows: list[dict[str, Any]], path: Path) -> None:
+    """Best and mean fitness per generation of every run in one plot (``seeds.png``)."""
     fig, ax = plt.subplots(figsize=(8, 4.5), layout="constrained")
     for k, r in enumerate(rows):
         color = f"C{k}"
@@ -67,6 +69,7 @@ def figure(rows: list[dict[str, Any]], path: Path) -> None:
 
 
 def study(runs: list[Path], out: Path) -> list[dict[str, Any]]:
+    """Read every run, then write ``seeds.csv``, ``seeds.json`` and ``seeds.png``; nothing is simulated."""
     rows = [run_row(run) for run in runs]  # every run is read before anything is written
     out.mkdir(parents=True, exist_ok=True)
     with open(out / "seeds.csv", "w", newline="") as fh:
@@ -80,6 +83,7 @@ def study(runs: list[Path], out: Path) -> list[dict[str, Any]]:
 
 
 def main(args: argparse.Namespace) -> int:
+    """Compare the runs as the options say and print each one's best; returns the exit status."""
     for r in study(args.runs, args.out):
         print(f"{r['run']} (seed {r['seed']}): best {r['best_m']:.3f} m, first in generation "
               f"{r['reached_in_generation']} of 0-{r['generations'] - 1}{'' if r['finished'] else ' (unfinished)'}")

@@ -45,6 +45,8 @@ TITLES = {"slope-range": "walking onto a constant slope after {settle:g} s on le
 
 
 def scenario_for(study: str, slope_deg: float, duration: float, settle: float) -> Scenario:
+    """The trial's scenario: flat for ``settle`` s then the slope (slope-range), or the slope from the
+    start (initial-conditions)."""
     gamma = math.radians(slope_deg)
     if study == "slope-range":
         return Scenario(f"flat-then-{slope_deg:g}", SlopeProfile((0.0, settle), (0.0, gamma)), duration)
@@ -74,6 +76,7 @@ def walked(row: dict[str, Any]) -> bool:
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
+    """The slope studies' options: the controller, the slopes, the trial's length and the flat start."""
     controller_source.add_arguments(p)
     p.add_argument("--from", dest="lo", type=float, default=-6.0, help="lowest slope [deg]")
     p.add_argument("--to", dest="hi", type=float, default=14.0, help="highest slope [deg]")
@@ -84,6 +87,7 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
 
 def study(study_name: str, source: controller_source.ControllerSource, out: Path, slopes: list[float],
           duration: float, settle: float, workers: int) -> list[dict[str, Any]]:
+    """Run the controller on each slope (resumable) and write the study's table and figure."""
     if settle >= duration and study_name == "slope-range":
         raise ValueError(f"--settle {settle} s must be shorter than --duration {duration} s")
     genes = list(source.genes)
@@ -164,8 +168,10 @@ def _main(study_name: str, args: argparse.Namespace) -> int:
 
 
 def main_slope_range(args: argparse.Namespace) -> int:
+    """Run ``study slope-range``: each slope reached from flat ground; returns the exit status."""
     return _main("slope-range", args)
 
 
 def main_initial_conditions(args: argparse.Namespace) -> int:
+    """Run ``study initial-conditions``: each slope from the start; returns the exit status."""
     return _main("initial-conditions", args)

@@ -37,6 +37,7 @@ STUDIES: dict[str, Study] = {
 
 
 def register(sub: argparse._SubParsersAction) -> None:
+    """Add ``study`` and one subcommand per study, each with its module's options and description."""
     p = sub.add_parser("study", help="run a study (parameter sweeps, post-evaluations)", description=__doc__)
     studies = p.add_subparsers(dest="study", metavar="NAME", parser_class=type(p))
     studies.required = True

@@ -29,6 +29,8 @@ class Progress:
 
     @classmethod
     def of(cls, series: dict[str, Any]) -> "Progress":
+        """The progress of a recorded run: the torso's last sample less its first (NaN for an empty
+        series)."""
         x, z = series["torso_x"], series["torso_z"]
         if len(x) == 0:
             return cls(math.nan, math.nan)
