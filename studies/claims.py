@@ -200,7 +200,7 @@ SCENARIOS = {"scenario-a": paper.SCENARIO_A_DURATION, "scenario-b": paper.SCENAR
 
 
 def scenario_claims(run: Path) -> list[Claim]:
-    """The paper's Fig. 18 claims against the scenarios study of ``run``: does each scenario walk through."""
+    """Scenarios A and B of Fig. 18, walked through."""
     out = []
     for row in read_csv(run / STUDIES / "scenarios" / "scenarios.csv"):
         number = SCENARIOS.get(row["scenario"])
