@@ -24,7 +24,8 @@ from tailwalker.controller.interface import Controller
 from tailwalker.controller.outputs import ControllerOutputs
 from tailwalker.model.parameters import ModelParameters
 from tailwalker.model.recording import Recorder
-from tailwalker.model.simulation import BipedSimulation, GaitCommand, quiet
+from tailwalker.model.simulation import BipedSimulation, GaitCommand
+from tailwalker.model.solver import quiet
 from tailwalker.model.slope import SlopeProfile
 from tailwalker.model.status import SOLVER_FAILED
 
@@ -36,6 +37,9 @@ def command(out: ControllerOutputs) -> GaitCommand:
 
 @dataclass
 class CosimulationResult:
+    """One closed-loop trial: its series, how it ended, where the wall time went, the solver's counts and
+    eq. 15's distance."""
+
     series: dict
     status: str
     message: str
