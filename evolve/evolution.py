@@ -26,6 +26,7 @@ from typing import Callable
 import numpy as np
 
 from tailwalker.controller.genome import GENES, decode
+from tailwalker.model.status import OK
 
 from . import checkpoint as ckpt
 from .config import EvolutionConfig, from_mapping
@@ -51,7 +52,7 @@ def _stats(generation: int, population: np.ndarray, fitness: np.ndarray, status:
     order = ranking(fitness)
     b = int(order[0])
     return {"generation": generation, "best": float(fitness[b]), "mean": float(np.mean(fitness)),
-            "worst": float(np.min(fitness)), "ok": sum(s == "ok" for s in status), "trials": trials,
+            "worst": float(np.min(fitness)), "ok": sum(s == OK for s in status), "trials": trials,
             "elapsed_s": elapsed, "best_genes": [float(x) for x in population[b]]}
 
 
@@ -87,7 +88,7 @@ def _write_tables(run: Path, history: list[dict], cfg: EvolutionConfig) -> None:
 
 
 def _log_failures(run: Path, generation: int, genomes: np.ndarray, scores: list[Score]) -> None:
-    bad = [(g, s) for g, s in zip(genomes, scores) if s.status != "ok"]
+    bad = [(g, s) for g, s in zip(genomes, scores) if s.status != OK]
     if bad:
         with open(run / "failures.jsonl", "a") as fh:
             for g, s in bad:

@@ -1,6 +1,7 @@
 """Evolution runs: one seed, one result (serial, pool, Dask, resumed, killed and resumed); bad
 trials and dead workers do not stop a run; a changed config or Exudyn module is refused on resume."""
 import json
+import os
 import signal
 import subprocess
 import sys
