@@ -20,7 +20,7 @@ from tailwalker.evolve.trial import run_trial
 
 def rerun(run: Path) -> collections.Counter:
     cfg = from_mapping(json.loads((run / "config.json").read_text()), recorded=True)
-    settings, scenario = cfg.trial_settings(), cfg.scenario()
+    settings, scenario = cfg.settings, cfg.scenario()
     rows = [json.loads(line) for line in (run / "failures.jsonl").read_text().splitlines() if line.strip()]
     count: collections.Counter = collections.Counter()
     for row in rows:

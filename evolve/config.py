@@ -31,9 +31,19 @@ from .scenarios import Scenario, get_scenario, recorded_spec
 from .trial import TrialSettings
 
 
+#: the [trial] keys that say how a trial runs (:class:`~.trial.TrialSettings`), and those that set the
+#: controller's numerics (:class:`~tailwalker.controller.interface.ControllerSettings`); the rest of
+#: the table (scenario, extra_scenarios, duration) is :class:`TrialConfig`
+LOOP_KEYS = ("controller", "fmi_version", "communication_step")
+CONTROLLER_KEYS = ("internal_step", "integrator", "slope_unit", "tau_map")
+#: [trial] keys a config records only when they differ from these (so runs from before them keep their digest)
+UNRECORDED_DEFAULTS = {"slope_unit": "rad", "tau_map": "linear"}
+
+
 @dataclass(frozen=True)
 class TrialConfig:
-    """Which trial every genome is scored on."""
+    """What every genome is scored on: the scenarios and their duration. How each trial runs is the
+    config's :class:`~.trial.TrialSettings`; the ``[trial]`` table holds both (docs/evolution.md)."""
 
     #: a built-in scenario's name, or a scenario table (a profile file's content: a config loaded from
     #: TOML records a file as its table, :func:`~.scenarios.recorded_spec`)
@@ -41,15 +51,6 @@ class TrialConfig:
     #: more scenarios every genome is scored on; the fitness is then the mean distance over all
     extra_scenarios: tuple[str | dict, ...] = ()
     duration: float | None = None      #: override the scenarios' duration [s]
-    controller: str = "fmu"
-    fmi_version: int = 2
-    communication_step: float = 0.01
-    internal_step: float = 1e-3
-    integrator: str = "rk4"
-    #: the unit the network reads the slope in (eq. 8): "rad" or "deg" (ControllerSettings.slope_unit)
-    slope_unit: str = "rad"
-    #: how the time-constant genes map onto [0.1, 100] s: "linear" or "log" (ControllerSettings.tau_map)
-    tau_map: str = "linear"
 
     def __post_init__(self) -> None:
         d = self.duration
@@ -68,12 +69,33 @@ def evolution_model() -> ModelParameters:
     return ModelParameters().replace(solver={"variant": "minimal"})
 
 
+def evolution_settings() -> TrialSettings:
+    """How the GA's trials run by default: the evolution's robot, the FMU controller, Table 2's ranges."""
+    return TrialSettings(model=evolution_model())
+
+
 @dataclass(frozen=True)
 class EvolutionConfig:
+    """Everything a run depends on: the optimizer, what genomes are scored on, and how trials run."""
+
     ga: GAParameters = field(default_factory=GAParameters)
     trial: TrialConfig = field(default_factory=TrialConfig)
-    ranges: OutputRanges = field(default_factory=OutputRanges)
-    model: ModelParameters = field(default_factory=evolution_model)
+    settings: TrialSettings = field(default_factory=evolution_settings)
+
+    @property
+    def model(self) -> ModelParameters:
+        """The robot the trials simulate."""
+        return self.settings.model
+
+    @property
+    def ranges(self) -> OutputRanges:
+        """The controller's output ranges (Table 2)."""
+        return self.settings.controller_settings.ranges
+
+    @property
+    def tau_map(self) -> str:
+        """How the time-constant genes map (generation 0's spans and the decoding depend on it)."""
+        return self.settings.controller_settings.tau_map
 
     def scenario(self) -> Scenario:
         """The (first) scenario genomes are scored on."""
@@ -84,30 +106,22 @@ class EvolutionConfig:
         found = [get_scenario(name) for name in (self.trial.scenario, *self.trial.extra_scenarios)]
         return tuple(s.with_duration(self.trial.duration) if self.trial.duration else s for s in found)
 
-    def trial_settings(self) -> TrialSettings:
-        from tailwalker.controller.network import Integrator
-
-        integrators = {i.name.lower(): i for i in Integrator}
-        if self.trial.integrator not in integrators:
-            raise ValueError(f"trial.integrator = {self.trial.integrator!r}: expected one of {', '.join(integrators)}")
-        try:
-            cs = ControllerSettings(integrator=integrators[self.trial.integrator], internal_step=self.trial.internal_step,
-                                    ranges=self.ranges, slope_unit=self.trial.slope_unit,
-                                    tau_map=self.trial.tau_map)
-        except ControllerInputError as exc:  # it names the setting; the config's key is trial.<setting>
-            raise ValueError(f"trial.{exc}") from None
-        return TrialSettings(model=self.model, controller=self.trial.controller, fmi_version=self.trial.fmi_version,
-                             controller_settings=cs, communication_step=self.trial.communication_step)
+    def trial_table(self) -> dict[str, Any]:
+        """The ``[trial]`` table as a config file and a run's record hold it."""
+        cs, loop = self.settings.controller_settings, self.settings
+        table: dict[str, Any] = {"scenario": self.trial.scenario, "extra_scenarios": list(self.trial.extra_scenarios),
+                                 "duration": self.trial.duration,
+                                 **{k: getattr(loop, k) for k in LOOP_KEYS},
+                                 "internal_step": cs.internal_step, "integrator": cs.integrator.name.lower(),
+                                 "slope_unit": cs.slope_unit, "tau_map": cs.tau_map}
+        if not table["extra_scenarios"]:  # absent when unused, so runs from before it keep their digest
+            del table["extra_scenarios"]
+        for key, default in UNRECORDED_DEFAULTS.items():  # the same for these
+            if table[key] == default:
+                del table[key]
+        return table
 
     def to_dict(self) -> dict[str, Any]:
-        trial = dataclasses.asdict(self.trial)
-        if not trial["extra_scenarios"]:  # absent when unused, so runs from before it keep their digest
-            del trial["extra_scenarios"]
-        else:
-            trial["extra_scenarios"] = list(trial["extra_scenarios"])
-        for key, default in (("slope_unit", "rad"), ("tau_map", "linear")):  # the same for these
-            if trial[key] == default:
-                del trial[key]
         evolution = dataclasses.asdict(self.ga)
         if evolution["algorithm"] == "ga":  # absent for the paper's GA, so runs from before it keep their
             del evolution["algorithm"], evolution["sigma0"]  # digest (sigma0 does not apply to the GA)
@@ -115,7 +129,7 @@ class EvolutionConfig:
             del evolution["initial_ranges"]
         else:
             evolution["initial_ranges"] = {k: [float(v) for v in span] for k, span in sorted(evolution["initial_ranges"].items())}
-        return {"evolution": evolution, "trial": trial,
+        return {"evolution": evolution, "trial": self.trial_table(),
                 "ranges": {k: list(v) for k, v in dataclasses.asdict(self.ranges).items()},
                 "model": recorded_dict(self.model)}
 
@@ -124,17 +138,14 @@ class EvolutionConfig:
         return hashlib.sha256(json.dumps(self.to_dict(), sort_keys=True).encode()).hexdigest()[:16]
 
     def validate(self) -> "EvolutionConfig":
-        """Build the scenarios and trial settings once, so a bad value fails before any trial."""
+        """Build the scenarios once, so a bad one fails before any trial (the settings check themselves)."""
         self.scenarios()
-        self.trial_settings()
         return self
 
 
-def _trial_config(table: Any, base: Path | None) -> TrialConfig:
-    """``[trial]`` with its scenario specs as a run records them (a profile file becomes its table)."""
-    if not isinstance(table, dict):
-        return dataclass_from_table(TrialConfig, table, "trial")  # raises, naming the table
-    table = dict(table)
+def _trial_config(table: dict[str, Any], base: Path | None) -> TrialConfig:
+    """The scoring part of ``[trial]``, with its scenario specs as a run records them (a profile file
+    becomes its table)."""
     specs: dict[str, Any] = {}
     if "scenario" in table:
         specs["scenario"] = recorded_spec(table.pop("scenario"), base)
@@ -142,6 +153,50 @@ def _trial_config(table: Any, base: Path | None) -> TrialConfig:
         extra = table.pop("extra_scenarios")
         specs["extra_scenarios"] = tuple(recorded_spec(x, base) for x in extra) if isinstance(extra, list) else extra
     return dataclasses.replace(dataclass_from_table(TrialConfig, table, "trial"), **specs)  # checks the specs' types
+
+
+def _controller_settings(table: dict[str, Any], ranges: OutputRanges) -> ControllerSettings:
+    """The controller's part of ``[trial]`` with the ``[ranges]`` table; a bad value names its key."""
+    from tailwalker.controller.network import Integrator
+
+    integrators = {i.name.lower(): i for i in Integrator}
+    values = dict(table)
+    if "integrator" in values:
+        name = values["integrator"]
+        if not isinstance(name, str) or name not in integrators:
+            raise ValueError(f"trial.integrator = {name!r}: expected one of {', '.join(integrators)}")
+        values["integrator"] = integrators[name]
+    for key in ("slope_unit", "tau_map"):
+        if key in values and not isinstance(values[key], str):
+            raise ValueError(f"trial.{key} = {values[key]!r}: expected a str")
+    if "internal_step" in values:
+        v = values["internal_step"]
+        if isinstance(v, bool) or not isinstance(v, (int, float)):
+            raise ValueError(f"trial.internal_step = {v!r}: expected a float")
+        values["internal_step"] = float(v)
+    try:
+        return ControllerSettings(ranges=ranges, **values)
+    except ControllerInputError as exc:  # it names the setting; the config's key is trial.<setting>
+        raise ValueError(f"trial.{exc}") from None
+
+
+def _trial_settings(table: dict[str, Any], model: ModelParameters, controller: ControllerSettings) -> TrialSettings:
+    """The loop's part of ``[trial]``: the controller implementation, FMI version, communication step."""
+    loop = dataclass_from_table(TrialSettings, table, "trial")  # checks types, names the key
+    return dataclasses.replace(loop, model=model, controller_settings=controller)
+
+
+def _split_trial(table: Any) -> tuple[dict[str, Any], dict[str, Any], dict[str, Any]]:
+    """``[trial]`` into its scoring, loop and controller keys; an unknown key names every known one."""
+    if not isinstance(table, dict):
+        raise ValueError(f"[trial]: expected a table of parameters, got {table!r}")
+    scoring_keys = tuple(f.name for f in dataclasses.fields(TrialConfig))
+    known = (*scoring_keys, *LOOP_KEYS, *CONTROLLER_KEYS)
+    unknown = sorted(set(table) - set(known))
+    if unknown:
+        raise ValueError(f"[trial] has unknown key(s) {', '.join(unknown)}; expected some of {', '.join(known)}")
+    part = lambda keys: {k: v for k, v in table.items() if k in keys}  # noqa: E731
+    return part(scoring_keys), part(LOOP_KEYS), part(CONTROLLER_KEYS)
 
 
 def from_mapping(data: dict[str, Any], base: Path | None = None, recorded: bool = False) -> EvolutionConfig:
@@ -156,10 +211,12 @@ def from_mapping(data: dict[str, Any], base: Path | None = None, recorded: bool 
     unknown = sorted(set(data) - {"evolution", "trial", "ranges", "model"})
     if unknown:
         raise ValueError(f"unknown config table(s) {', '.join(unknown)}; expected evolution, trial, ranges, model")
+    scoring, loop, controller = _split_trial(data.get("trial", {}))
+    model = (from_record if recorded else _from_defaults)(data.get("model", {}), evolution_model())
+    ranges = dataclass_from_table(OutputRanges, data.get("ranges", {}), "ranges")
     cfg = EvolutionConfig(ga=dataclass_from_table(GAParameters, data.get("evolution", {}), "evolution"),
-                          trial=_trial_config(data.get("trial", {}), base),
-                          ranges=dataclass_from_table(OutputRanges, data.get("ranges", {}), "ranges"),
-                          model=(from_record if recorded else _from_defaults)(data.get("model", {}), evolution_model()))
+                          trial=_trial_config(scoring, base),
+                          settings=_trial_settings(loop, model, _controller_settings(controller, ranges)))
     return cfg.validate()
 
 

@@ -160,7 +160,7 @@ def _resume(cfg: EvolutionConfig, run: Path, force: bool, progress: Callable[[st
         raise ValueError(f"{run} was run with evolution.algorithm = {started.ga.algorithm!r}, not "
                          f"{cfg.ga.algorithm!r}: an optimizer cannot continue another's run")
     try:
-        optimizer = restored(cfg.ga, cfg.trial.tau_map, cp.rng_state, cp.optimizer)
+        optimizer = restored(cfg.ga, cfg.tau_map, cp.rng_state, cp.optimizer)
     except ValueError as exc:
         raise ValueError(f"checkpoint {run / ckpt.CHECKPOINT}: {exc}") from None
     state = RunState(optimizer, cp.generation, np.array(cp.population), np.array(cp.fitness), list(cp.status),
@@ -180,7 +180,7 @@ def _start(cfg: EvolutionConfig, run: Path, force: bool) -> RunState:
     if (run / ckpt.CHECKPOINT).exists() and not force:
         raise ValueError(f"{run} already holds a run: use --resume {run}, or another --out")
     (run / "failures.jsonl").unlink(missing_ok=True)
-    optimizer = fresh(cfg.ga, cfg.trial.tau_map)
+    optimizer = fresh(cfg.ga, cfg.tau_map)
     population = optimizer.first()
     return RunState(optimizer, -1, population, np.zeros(len(population)), [""] * len(population), [])
 
@@ -203,7 +203,7 @@ def _next_generation(state: RunState) -> np.ndarray:
 def _score(state: RunState, new: np.ndarray, cfg: EvolutionConfig, evaluator: Evaluator,
            trials: Callable[[int, int, int], None] | None) -> list[Score]:
     """Score the new genomes of the state's generation (telling ``trials`` how far it got)."""
-    scenarios, settings = cfg.scenarios(), cfg.trial_settings()
+    scenarios, settings = cfg.scenarios(), cfg.settings
     per_genome, generation = len(scenarios), state.generation
     if trials is not None:
         trials(generation, 0, len(new) * per_genome)
@@ -220,7 +220,7 @@ def _write_best(run: Path, state: RunState, cfg: EvolutionConfig, version: dict,
     """``best.json`` (genome, network, fitness, scenarios, config) and ``best.fmu``."""
     scenarios = cfg.scenarios()
     genes, fitness, status = state.optimizer.best_of(state.population, state.fitness, state.status)
-    net = decode(genes, cfg.trial.tau_map)
+    net = decode(genes, cfg.tau_map)
     network = {f.name: np.asarray(getattr(net, f.name)).tolist() for f in dataclasses.fields(net)}
     (run / "best.json").write_text(json.dumps({"genes": genes, "fitness_m": fitness,
                                                "status": status, "generation": state.generation,
@@ -232,7 +232,7 @@ def _write_best(run: Path, state: RunState, cfg: EvolutionConfig, version: dict,
     if export_best:
         from tailwalker.fmu.export import export_fmu
 
-        export_fmu(run / "best.fmu", cfg.trial.fmi_version, genes, cfg.trial_settings().controller_settings)
+        export_fmu(run / "best.fmu", cfg.settings.fmi_version, genes, cfg.settings.controller_settings)
     return genes, fitness
 
 

@@ -43,7 +43,7 @@ def genome_settings(genome: Path | None, integrator: str | None = None, internal
     settings the genome was evolved with (output ranges, integrator, internal step, slope unit,
     time-constant map); ``integrator`` and ``internal_step`` override their part."""
     genes, run_cfg, source = read_genome_file(genome) if genome else (None, None, DEFAULTS)
-    settings = run_cfg.trial_settings().controller_settings if run_cfg is not None else ControllerSettings()
+    settings = run_cfg.settings.controller_settings if run_cfg is not None else ControllerSettings()
     overrides = {k: v for k, v in (("integrator", Integrator[integrator.upper()] if integrator else None),
                                    ("internal_step", internal_step)) if v is not None}
     return genes, dataclasses.replace(settings, **overrides), run_cfg, source
@@ -67,7 +67,7 @@ def trial_inputs(genome: Path, scenario: str | None = None, duration: float | No
     chosen = get_scenario(scenario) if scenario else run_cfg.scenario() if run_cfg else get_scenario("paper")
     if duration:
         chosen = chosen.with_duration(duration)
-    base = run_cfg.trial_settings() if run_cfg else TrialSettings()
+    base = run_cfg.settings if run_cfg else TrialSettings()
     model = load_model(config) if config else base.model
     if variant:
         model = model.replace(solver={"variant": variant})

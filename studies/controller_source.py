@@ -31,7 +31,7 @@ class ControllerSource:
     @property
     def settings(self) -> TrialSettings:
         """The trial settings of the config (model, controller, output ranges, communication step)."""
-        return self.config.trial_settings()
+        return self.config.settings
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:

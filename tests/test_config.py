@@ -144,7 +144,7 @@ def test_controller_setting_keys(tmp_path, key, value):
     path = tmp_path / "c.toml"
     path.write_text(f'[trial]\n{key} = "{value}"\n')
     cfg = load_config(path)
-    assert getattr(cfg.trial_settings().controller_settings, key) == value
+    assert getattr(cfg.settings.controller_settings, key) == value
     assert cfg.to_dict()["trial"][key] == value and cfg.digest() != load_config(None).digest()
     assert key not in load_config(None).to_dict()["trial"]
 
@@ -155,5 +155,33 @@ def test_initial_ranges_follow_the_tau_map(tmp_path):
     path = tmp_path / "log.toml"
     path.write_text('[evolution]\ninitial_ranges = {tau_1 = [0.1, 10.0]}\n[trial]\ntau_map = "log"\n')
     cfg = load_config(path)
-    assert cfg.ga.initial_gene_spans(cfg.trial.tau_map)[14] == pytest.approx((0.0, 2.0 / 3.0), abs=1e-15)
+    assert cfg.ga.initial_gene_spans(cfg.tau_map)[14] == pytest.approx((0.0, 2.0 / 3.0), abs=1e-15)
     assert cfg.ga.initial_gene_spans()[14] == pytest.approx((0.0, 9.9 / 99.9), abs=1e-15)
+
+
+def test_one_settings_type_per_concern_and_the_record_unchanged():
+    """[trial] is read into what is scored (TrialConfig), how a trial runs (TrialSettings) and the
+    controller's numerics (ControllerSettings) with no copy in between, and written back as the same
+    table, so a committed run's config reads back key for key and keeps its digest."""
+    import json
+    from pathlib import Path
+
+    from tailwalker.controller.network import Integrator
+    from tailwalker.evolve.config import from_mapping
+
+    cfg = from_mapping({"trial": {"scenario": "paper", "duration": 10, "controller": "reference", "fmi_version": 3,
+                                  "communication_step": 0.005, "internal_step": 0.0005, "integrator": "euler",
+                                  "slope_unit": "deg", "tau_map": "log"}, "ranges": {"f": [0.4, 0.6]}})
+    assert (cfg.trial.scenario, cfg.trial.duration) == ("paper", 10.0)
+    assert (cfg.settings.controller, cfg.settings.fmi_version, cfg.settings.communication_step) == ("reference", 3, 0.005)
+    cs = cfg.settings.controller_settings
+    assert (cs.internal_step, cs.integrator, cs.slope_unit, cs.tau_map, cs.ranges.f) == (0.0005, Integrator.EULER, "deg", "log", (0.4, 0.6))
+    assert cfg.model is cfg.settings.model and cfg.model.solver.variant == "minimal"
+    assert from_mapping(cfg.to_dict(), recorded=True) == cfg
+    root = Path(__file__).resolve().parents[1]
+    best = json.loads((root / "docs" / "figures" / "results" / "three-profiles-deg-fast" / "best.json").read_text())
+    assert from_mapping(best["config"], recorded=True).to_dict()["trial"] == best["config"]["trial"]
+    with pytest.raises(ValueError, match="trial.integrator = 'rk5'"):
+        from_mapping({"trial": {"integrator": "rk5"}})
+    with pytest.raises(ValueError, match=r"\[trial\] has unknown key\(s\) step"):
+        from_mapping({"trial": {"step": 1}})

@@ -170,7 +170,7 @@ def test_fitness_over_several_scenarios_is_the_mean(tmp_path):
     """Scored on two scenarios, a genome's fitness is the mean of its two single-scenario scores; a
     trial that is not ok gives the pair its status, with the scenario's name in the message."""
     cfg = tiny()
-    settings = cfg.trial_settings()
+    settings = cfg.settings
     genes = np.random.default_rng(3).random(24)
     flat, fall = (with_overrides(load_config(None), duration=1.0).scenario(),
                   get_scenario("constant:45").with_duration(1.0))
@@ -241,13 +241,11 @@ def test_a_run_on_a_profile_file_records_it(serial_run, tmp_path):
 def test_a_log_tau_run_records_its_map(tmp_path):
     """[trial] tau_map = "log": best.json's network holds the log-decoded time constants, its config
     the map, and replaying it with ``tailwalker trial`` gives the GA's fitness to the last bit."""
-    import dataclasses
-
     from tailwalker.controller.genome import decode
+    from tailwalker.evolve.config import from_mapping
     from tailwalker.studies.cli import main
 
-    cfg = tiny(generations=1)
-    cfg = dataclasses.replace(cfg, trial=dataclasses.replace(cfg.trial, tau_map="log"))
+    cfg = with_overrides(from_mapping({"trial": {"tau_map": "log"}}), generations=1, population=4, seed=5, duration=0.3)
     evolve(cfg, tmp_path / "run", SerialEvaluator(), progress=lambda s: None)
     best = json.loads((tmp_path / "run" / "best.json").read_text())
     assert best["config"]["trial"]["tau_map"] == "log"

@@ -100,7 +100,7 @@ def test_export_plant_of_a_run_genome_starts_at_its_controller_outputs(tmp_path,
     assert main(["fmu", "export-plant", "--genome", str(genome), "-o", str(out)]) == 0
     assert "minimal variant" in capsys.readouterr().out
     starts = {v.name: v.start for v in read_model_description(str(out)).modelVariables}
-    settings = config_of_genome_file(genome).trial_settings().controller_settings
+    settings = config_of_genome_file(genome).settings.controller_settings
     expected = ReferenceController(settings).reset(json.loads(genome.read_text())["genes"])
     assert [float(starts[n]) for n in ("f", "K", "theta0", "b")] == list(expected)
     with zipfile.ZipFile(out) as zf:

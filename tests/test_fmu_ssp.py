@@ -57,7 +57,7 @@ def test_libcosim_runs_the_loop_as_tailwalker_does(package):
     """The same controller outputs and torso trajectory, to the bit, as evolve/loop.py's cosimulate
     with the settings `tailwalker trial` takes from the genome file."""
     cfg = config_of_genome_file(READER)
-    settings = cfg.trial_settings()
+    settings = cfg.settings
     genes = json.loads(READER.read_text())["genes"]
     own = cosimulate(FmuController(settings=settings.controller_settings), genes, settings.model,
                      get_scenario("paper").slope, DURATION, dt=settings.communication_step)
@@ -84,7 +84,7 @@ def test_fmpy_simulate_ssp_runs_it_with_its_own_scheme(package):
     result = simulate_ssp(str(package), stop_time=DURATION, step_size=0.01)
     assert len(result) == 100 and set(result["plant.status"]) == {0}
     cfg = config_of_genome_file(READER)
-    settings = cfg.trial_settings()
+    settings = cfg.settings
     genes = json.loads(READER.read_text())["genes"]
     own = cosimulate(FmuController(settings=settings.controller_settings), genes, settings.model,
                      get_scenario("paper").slope, DURATION, dt=0.01)

@@ -202,7 +202,7 @@ def test_a_refused_contact_step_is_solved_again_not_a_solver_failure(monkeypatch
 
     # the trial was found on the robot before the calibration, and is kept on it
     root = Path(__file__).resolve().parents[1]
-    settings = load_config(root / "studies" / "configs" / "robot-foot-reading.toml").trial_settings()
+    settings = load_config(root / "studies" / "configs" / "robot-foot-reading.toml").settings
     scenario = get_scenario("paper").with_duration(2.0)
     rescued = run_trial(CHATTER_GENES, scenario, settings, keep_series=False)
     assert rescued.status == "ok" and rescued.summary["solver"]["contact_retries"] == 1

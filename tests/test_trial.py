@@ -66,7 +66,7 @@ def test_the_slope_reader_answers_the_slope_through_the_whole_loop():
     genes = json.loads(path.read_text())["genes"]
     scenario = cfg.scenarios()[1].with_duration(8.0)
     assert scenario.name == "flat-steep"
-    settings = cfg.trial_settings()
+    settings = cfg.settings
     assert settings.controller_settings.slope_unit == "deg"
     deg = run_trial(genes, scenario, settings)
     level, steep = segments(deg.series)[:2]
