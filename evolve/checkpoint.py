@@ -20,6 +20,8 @@ CHECKPOINT = "checkpoint.json"
 
 @dataclass
 class Checkpoint:
+    """Everything a run needs to continue exactly where it stopped (``checkpoint.json``)."""
+
     generation: int                 #: index of the last evaluated generation (0 = the random start)
     population: list[list[float]]
     fitness: list[float]
@@ -65,12 +67,14 @@ def _installed() -> bool:
 
 
 def save(run: Path, cp: Checkpoint) -> None:
+    """Write the checkpoint atomically: a temporary file renamed over the old one."""
     tmp = run / (CHECKPOINT + ".tmp")
     tmp.write_text(json.dumps(cp.__dict__, indent=1) + "\n")
     os.replace(tmp, run / CHECKPOINT)
 
 
 def load(run: Path) -> Checkpoint:
+    """The run folder's checkpoint; a missing or damaged one is an error naming the file."""
     path = run / CHECKPOINT
     if not path.is_file():
         raise FileNotFoundError(f"no checkpoint in {run}: expected {path} (is it a run folder?)")

@@ -122,6 +122,7 @@ class EvolutionConfig:
         return table
 
     def to_dict(self) -> dict[str, Any]:
+        """The config as a run records it (checkpoint, config.json, best.json) and its digest hashes."""
         evolution = dataclasses.asdict(self.ga)
         if evolution["algorithm"] == "ga":  # absent for the paper's GA, so runs from before it keep their
             del evolution["algorithm"], evolution["sigma0"]  # digest (sigma0 does not apply to the GA)

@@ -41,6 +41,8 @@ from .progress import minutes
 
 @dataclasses.dataclass(frozen=True)
 class EvolutionResult:
+    """What a finished run gives back: its best genome and fitness, the history, the folder."""
+
     best_genes: list[float]
     best_fitness: float
     history: list[dict]

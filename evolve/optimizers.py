@@ -16,12 +16,23 @@ from .parameters import GAParameters
 
 
 class Optimizer(Protocol):
-    def first(self) -> Population: ...
-    def tell(self, population: Population, fitness: np.ndarray, status: list[str]) -> None: ...
-    def next(self, population: Population, fitness: np.ndarray) -> tuple[Population, np.ndarray]: ...
+    """What the run loop asks of an optimizer (the GA's and CMA-ES's classes)."""
+
+    def first(self) -> Population:
+        """Generation 0."""
+
+    def tell(self, population: Population, fitness: np.ndarray, status: list[str]) -> None:
+        """Learn from a scored generation."""
+
+    def next(self, population: Population, fitness: np.ndarray) -> tuple[Population, np.ndarray]:
+        """The next generation, and per genome the index it copies unscored or -1."""
+
     def best_of(self, population: Population, fitness: np.ndarray,
-                status: list[str]) -> tuple[list[float], float, str]: ...
-    def state(self) -> dict[str, Any]: ...
+                status: list[str]) -> tuple[list[float], float, str]:
+        """The run's best genome, its fitness and status."""
+
+    def state(self) -> dict[str, Any]:
+        """What the checkpoint keeps (``rng_state`` and ``optimizer``)."""
 
 
 def fresh(params: GAParameters, tau_map: str = "linear") -> Optimizer:

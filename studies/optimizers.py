@@ -27,6 +27,7 @@ NAMES = {"ga": "the paper's GA", "cmaes": "CMA-ES"}
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
+    """The study's options: the runs, the trial budget, the target fitness."""
     p.add_argument("--runs", type=Path, nargs="+", required=True, help="evolution run folders (any optimizers)")
     p.add_argument("--budget", type=int, default=1055,
                    help="trials each optimizer is judged at (default: the paper's GA run, 1055)")
@@ -72,6 +73,7 @@ def on_grid(rows: list[dict[str, Any]], grid: np.ndarray) -> np.ndarray:
 
 
 def figure(rows: list[dict[str, Any]], budget: int, target: float, path: Path) -> None:
+    """The best fitness found against trials: per optimizer the median and range over its runs."""
     fig, ax = plt.subplots(figsize=(8, 4.5), layout="constrained")
     grid = np.arange(1, max(budget, max(int(curve(r)[0][-1]) for r in rows)) + 1)
     for k, algorithm in enumerate(sorted({r["algorithm"] for r in rows})):
@@ -118,6 +120,7 @@ def study(runs: list[Path], out: Path, budget: int = 1055, target: float = paper
 
 
 def main(args: argparse.Namespace) -> int:
+    """``tailwalker study optimizers``: write the files, print a line per run."""
     for s in study(args.runs, args.out, args.budget, args.target):
         reach = ("not reached" if s["trials_to_target"] is None else
                  f"reached after {s['trials_to_target']} trials"
