@@ -34,6 +34,7 @@ STUDIES: dict[str, Study] = {
     "animation": Study("tailwalker.studies.animation", "main", parallel=False),
     "seeds": Study("tailwalker.studies.seeds", "main", parallel=False),
     "optimizers": Study("tailwalker.studies.optimizers", "main", parallel=False),
+    "claims": Study("tailwalker.studies.claims_table", "main", parallel=False),
 }
 
 

@@ -1,0 +1,98 @@
+"""``claims``: which of the paper's claims (and the ones beyond it) hold, per run, side by side.
+
+Reads each run folder's results as its report does (:func:`~.claims.claims`; nothing is simulated)
+and writes ``claims.csv`` (one row per claim: what it measures, the paper's number, then per run its
+number and whether it holds), ``claims.json`` and ``claims.png`` (the verdicts as a grid: a row per
+claim, a column per run; held, not held, not measured). For several seeds of one config this is
+the table of which claims each seed's controller holds.
+"""
+from __future__ import annotations
+
+import argparse
+import csv
+import json
+from pathlib import Path
+from typing import Any
+
+from tailwalker.model.plotting import plt, save, wrapped_title
+
+from .claims import claims
+
+#: the grid's colours: held, not held, not measured (or not run)
+COLOURS = {"yes": "#4caf50", "no": "#e57373", "other": "#d0d0d0"}
+
+
+def add_arguments(p: argparse.ArgumentParser) -> None:
+    """The study's options: the run folders."""
+    p.add_argument("--runs", type=Path, nargs="+", required=True, help="run folders with their studies (reproduce)")
+
+
+def verdict(holds: str) -> str:
+    """``yes``, ``no`` or ``other`` (not measured) from a claim's ``holds`` text."""
+    return "yes" if holds.startswith("yes") else "no" if holds.startswith("no") else "other"
+
+
+def table(runs: list[Path]) -> list[dict[str, Any]]:
+    """One row per claim, in the order the first run that has it lists it, with every run's number
+    and verdict (None where a run has no such row)."""
+    found = []
+    for run in runs:
+        if not run.is_dir():
+            raise FileNotFoundError(f"run folder {run} does not exist")
+        found.append({c.what: c for c in claims(run)})
+    order: list[str] = []
+    for per_run in found:
+        order += [w for w in per_run if w not in order]
+    rows = []
+    for what in order:
+        first = next(per_run[what] for per_run in found if what in per_run)
+        rows.append({"what": what, "paper": first.paper,
+                     "runs": [{"run": run.name, "ours": per_run[what].ours if what in per_run else None,
+                               "holds": per_run[what].holds if what in per_run else None}
+                              for run, per_run in zip(runs, found)]})
+    return rows
+
+
+def figure(rows: list[dict[str, Any]], path: Path) -> None:
+    """The verdicts as a grid, a row per claim and a column per run."""
+    runs = [r["run"] for r in rows[0]["runs"]] if rows else []
+    fig, ax = plt.subplots(figsize=(6.5 + 0.9 * len(runs), 1.4 + 0.3 * len(rows)), layout="constrained")
+    for i, row in enumerate(rows):
+        for j, cell in enumerate(row["runs"]):
+            v = verdict(cell["holds"]) if cell["holds"] else "other"
+            ax.add_patch(plt.Rectangle((j, i), 1, 1, facecolor=COLOURS[v], edgecolor="white"))
+            ax.text(j + 0.5, i + 0.5, {"yes": "yes", "no": "no", "other": "-"}[v], ha="center", va="center", fontsize=7)
+    ax.set_xlim(0, len(runs))
+    ax.set_ylim(len(rows), 0)
+    ax.set_xticks([j + 0.5 for j in range(len(runs))], runs, fontsize=8)
+    ax.set_yticks([i + 0.5 for i in range(len(rows))],
+                  [r["what"] if len(r["what"]) <= 60 else r["what"][:58] + "..." for r in rows], fontsize=7)
+    ax.xaxis.tick_top()
+    wrapped_title(fig, "the paper's claims and those beyond it, per run: yes (holds), no, - (not measured); "
+                       "claims.csv has each number", fontsize=9)
+    save(fig, path)
+
+
+def study(runs: list[Path], out: Path) -> list[dict[str, Any]]:
+    """Read every run, then write the table, its JSON and the grid."""
+    rows = table(runs)
+    out.mkdir(parents=True, exist_ok=True)
+    with open(out / "claims.csv", "w", newline="") as fh:
+        w = csv.writer(fh)
+        w.writerow(["claim", "paper"] + [f"{r['run']}: {k}" for r in (rows[0]["runs"] if rows else []) for k in ("ours", "holds")])
+        for row in rows:
+            w.writerow([row["what"], row["paper"]] + [v for cell in row["runs"] for v in (cell["ours"], cell["holds"])])
+    (out / "claims.json").write_text(json.dumps(rows, indent=1) + "\n")
+    figure(rows, out / "claims.png")
+    return rows
+
+
+def main(args: argparse.Namespace) -> int:
+    """``tailwalker study claims``: write the files, print per run how many claims hold."""
+    rows = study(args.runs, args.out)
+    for j, run in enumerate(args.runs):
+        cells = [row["runs"][j]["holds"] for row in rows if row["runs"][j]["holds"]]
+        held = sum(verdict(h) == "yes" for h in cells)
+        failed = [row["what"] for row in rows if row["runs"][j]["holds"] and verdict(row["runs"][j]["holds"]) == "no"]
+        print(f"{run}: {held} of {len(cells)} claims hold" + (f"; not: {'; '.join(failed)}" if failed else ""))
+    return 0

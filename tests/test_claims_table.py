@@ -1,0 +1,39 @@
+"""studies/claims_table.py: which claims hold, per run, read from the runs' studies (no simulation)."""
+import csv
+
+import pytest
+
+from tailwalker.studies.claims_table import study, verdict
+
+from test_report import scenarios_csv, slope_csv
+
+
+def runs(tmp_path):
+    a, b = tmp_path / "seed1", tmp_path / "seed2"
+    slope_csv(a / "studies" / "slope-range" / "slope-range.csv", {s: True for s in range(-2, 13)})
+    slope_csv(b / "studies" / "slope-range" / "slope-range.csv", {s: s < 10 for s in range(-2, 13)})
+    scenarios_csv(a, ["scenario-a,True,ok,4.8,4.8,0.1,35,35,-2,0.14,0.11", "level-60,True,ok,9.9,9.9,0.1,60,60,0,0.16,0.12"])
+    scenarios_csv(b, ["scenario-a,False,fell,1.1,1.0,0.1,35,12.5,6,0.1,0.08"])
+    return [a, b]
+
+
+def test_one_row_per_claim_and_a_column_pair_per_run(tmp_path):
+    rows = study(runs(tmp_path), tmp_path / "out")
+    by_what = {r["what"].split(" (")[0].split(":")[0]: r for r in rows}
+    slopes = by_what["constant slopes walked onto after level ground"]["runs"]
+    assert [verdict(c["holds"]) for c in slopes] == ["yes", "no"]
+    scen = by_what["scenario-a"]["runs"]
+    assert scen[0]["holds"] == "yes" and scen[1]["holds"].startswith("no (fell at 12.5 s")
+    level = by_what["level-60"]["runs"]
+    assert level[0]["holds"] == "yes" and level[1] == {"run": "seed2", "ours": None, "holds": None}  # not run there
+    with open(tmp_path / "out" / "claims.csv", newline="") as fh:
+        table = list(csv.reader(fh))
+    assert table[0] == ["claim", "paper", "seed1: ours", "seed1: holds", "seed2: ours", "seed2: holds"]
+    assert len(table) == 1 + len(rows)
+    for name in ("claims.csv", "claims.json", "claims.png"):
+        assert (tmp_path / "out" / name).stat().st_size > 0
+
+
+def test_a_missing_run_folder_is_named(tmp_path):
+    with pytest.raises(FileNotFoundError, match="nowhere"):
+        study([tmp_path / "nowhere"], tmp_path / "out")
