@@ -18,8 +18,6 @@ from typing import Any
 import cma
 import numpy as np
 
-from tailwalker.controller.genome import GENE_COUNT
-
 from .ga import Population, initial_population, ranking
 from .parameters import GAParameters
 
@@ -65,10 +63,7 @@ class CMAES:
         return new, np.full(len(new), -1)
 
     def _ask(self) -> Population:
-        pop = np.array(self.es.ask(), dtype=float)
-        if pop.shape[1] != GENE_COUNT:
-            raise RuntimeError(f"cma asked for genomes of {pop.shape[1]} genes, expected {GENE_COUNT}")
-        return pop
+        return np.array(self.es.ask(), dtype=float)
 
     def best_of(self, population: Population, fitness: np.ndarray, status: list[str]) -> tuple[list[float], float, str]:
         """The run's best: the best genome scored in any generation."""

@@ -220,7 +220,7 @@ class FmuController(StateProperties):
 
     def reset(self, genes: Sequence[float], y0: Sequence[float] | None = None) -> ControllerOutputs:
         """fmiReset, set settings, genes and y0, initialise at t = 0; return the outputs at t = 0."""
-        if len(genes) != GENE_COUNT:
+        if len(genes) != GENE_COUNT:  # the parameter array's shape; the values are the FMU's to check
             raise ValueError(f"genome has {len(genes)} genes, expected {GENE_COUNT}")
         y0 = (0.0, 0.0) if y0 is None else tuple(y0)
         if len(y0) != 2:
