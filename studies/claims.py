@@ -290,8 +290,12 @@ def slope_reading_claims(run: Path) -> list[Claim]:
     found = slope_or_clock(pt.get("segments", []), rev)
     what = "theta0 on the same slopes of paper and paper-reversed (does it answer the slope or the time?)"
     if found is None:
-        return [Claim(what, "rises with the slope (Fig. 12c)", "a trial ended before its last slope",
-                      "not measured (a trial ended early)")]
+        row = next((r for r in read_csv(run / STUDIES / "scenarios" / "scenarios.csv") if r["scenario"] == "paper-reversed"), {})
+        full = get_scenario("paper-reversed").duration
+        why = (f"paper-reversed shortened to {float(row['duration_s']):g} s" if row and float(row["duration_s"]) < full - 1e-6
+               else f"paper-reversed {row['status']} at {float(row['time_s']):.1f} s" if row and row["status"] != OK
+               else "the paper trial ended before its last slope")
+        return [Claim(what, "rises with the slope (Fig. 12c)", f"not every slope reached: {why}", f"not measured ({why})")]
     ours = (f"{', '.join(f'{v:.3f}' for v in found['paper'])} rad on {found['slopes'][0]:g}-{found['slopes'][-1]:g} deg "
             f"(paper); differs by {found['slope_error']:.4f} rad on the same slope, {found['time_error']:.4f} at the "
             f"same time of paper-reversed")

@@ -215,3 +215,16 @@ def test_the_slope_reading_row_reads_the_paper_trial_and_its_reverse(tmp_path):
 
     (row,) = slope_reading_claims(tmp_path)
     assert row.holds == "yes (follows the slope)" and "0.060, 0.080, 0.100, 0.120, 0.140 rad on 0-8 deg" in row.ours
+
+
+def test_a_shortened_reverse_is_not_measured_and_says_why(tmp_path):
+    from tailwalker.studies.claims import slope_reading_claims
+
+    (tmp_path / "studies" / "paper-trial").mkdir(parents=True)
+    segs = [{"slope_deg": s, "mean_theta0": 0.06} for s in (0, 2, 4, 6, 8)]
+    (tmp_path / "studies" / "paper-trial" / "summary.json").write_text(json.dumps({"status": "ok", "segments": segs}))
+    scenarios_csv(tmp_path, ["paper-reversed,True,ok,1.5,1.5,0.0,12,12,4,0.12,0.1"])
+    (tmp_path / "studies" / "scenarios" / "paper-reversed_segments.csv").write_text(
+        "slope_deg,mean_theta0\n8,0.06\n6,0.06\n4,0.06\n")
+    (row,) = slope_reading_claims(tmp_path)
+    assert row.holds == "not measured (paper-reversed shortened to 12 s)"
