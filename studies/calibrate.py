@@ -28,6 +28,7 @@ from concurrent.futures import Executor
 from pathlib import Path
 from typing import Any, Callable
 
+from tailwalker.model.ankle import ANKLE_REFERENCES
 from tailwalker.model.plotting import plt, save
 from tailwalker.model.status import OK
 
@@ -85,7 +86,7 @@ def _walks(duration: float) -> list[Walk]:
 
 def search(out: Path, workers: int, budget: int, seed: int, popsize: int | None = None,
            duration: float = DURATION, say: Callable[[str], None] | None = None,
-           executor: Executor | None = None) -> list[dict[str, Any]]:
+           executor: Executor | None = None, reading: str = "gravity") -> list[dict[str, Any]]:
     """Run (or replay and continue) the CMA-ES search; one row per candidate, in order; the walks on
     ``executor`` when given (a Dask client's), else on ``workers`` processes."""
     import cma
@@ -102,7 +103,7 @@ def search(out: Path, workers: int, budget: int, seed: int, popsize: int | None 
         iteration += 1
         points = es.ask()
         values = [{q.key: q.value(u) for q, u in zip(SEARCHED, x)} for x in points]
-        jobs = [_jobs(_searched(candidate(v)), _walks(duration)) for v in values]
+        jobs = [_jobs(_searched(candidate(v, reading)), _walks(duration)) for v in values]
         t0 = time.perf_counter()
         results = run_jobs([j for js in jobs for j in js], out, workers, label="calibrate", progress=lambda s: None,
                            executor=executor)
@@ -125,12 +126,12 @@ def search(out: Path, workers: int, budget: int, seed: int, popsize: int | None 
 
 
 def check(out: Path, workers: int, values: dict[str, float], duration: float = DURATION,
-          executor: Executor | None = None) -> list[dict[str, Any]]:
+          executor: Executor | None = None, reading: str = "gravity") -> list[dict[str, Any]]:
     """The chosen candidate's checks: the cost walks again (at the model's step, and from the tail's
     other side), constant slopes with Table 2's theta0, flat ground at 0.5 and 0.6 Hz, the paper
     staircase with Table 2 schedules, and the cost walks with each quantity the search held moved to
     either end of its bounds."""
-    overrides = candidate(values)
+    overrides = candidate(values, reading)
     plan: list[tuple[str, list[Job]]] = [("checked: " + w.name, _jobs(overrides, [w])) for w in _walks(duration)]
     plan += [("other side: " + w.name, _jobs(overrides, [w], -1.0)) for w in _walks(duration)]
     plan += [(f"{s:g} deg, theta0 {th:g}", _jobs(overrides, [Walk(f"up{s}", s, th, duration=duration)]))
@@ -178,9 +179,9 @@ def targets_met(checks: list[dict[str, Any]]) -> dict[str, bool]:
     }
 
 
-def write_config(values: dict[str, float], path: Path, header: str) -> None:
+def write_config(values: dict[str, float], path: Path, header: str, reading: str = "gravity") -> None:
     """The chosen robot as a TOML config (``[model.<group>]`` tables), read by every ``--config``."""
-    groups = candidate(values)
+    groups = candidate(values, reading)
     groups.pop("solver", None)  # the variant stays the command's own choice
     lines = [f"# {line}" for line in header.splitlines()]
     for group, table in groups.items():
@@ -242,14 +243,15 @@ def _speed_figure(checks: list[dict[str, Any]], path: Path) -> None:
 
 
 def study(out: Path, workers: int, budget: int, seed: int, popsize: int | None = None,
-          duration: float = DURATION, executor: Executor | None = None) -> dict[str, Any]:
-    """Search, check the best candidate, and write every output; returns calibrate.json's content."""
+          duration: float = DURATION, executor: Executor | None = None, reading: str = "gravity") -> dict[str, Any]:
+    """Search, check the best candidate, and write every output; returns calibrate.json's content.
+    ``reading``: the reading of eq. 1 every candidate has (gravity, the default robot's, or foot)."""
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
-    rows = search(out, workers, budget, seed, popsize, duration, executor=executor)
+    rows = search(out, workers, budget, seed, popsize, duration, executor=executor, reading=reading)
     best = min(rows, key=lambda r: r["cost"])
     values = {q.key: best[q.key] for q in SEARCHED}
-    checks = check(out, workers, values, duration, executor)
+    checks = check(out, workers, values, duration, executor, reading)
     write_rows(checks, out / "chosen.csv")
     _speed_figure(checks, out / "speed.png")
     met = targets_met(checks)
@@ -261,14 +263,14 @@ def study(out: Path, workers: int, budget: int, seed: int, popsize: int | None =
             for q in OPEN_QUANTITIES if not q.searched for bound in (q.low, q.high)}
 
     summary = {"seed": seed, "budget": budget, "walk_duration_s": duration, "candidates": len(rows), "chosen_evaluation": best["evaluation"],
-               "cost": best["cost"], "values": values, "fixed": candidate({})["robot"] | candidate({})["actuator"],
+               "cost": best["cost"], "values": values, "fixed": candidate({}, reading)["robot"] | candidate({}, reading)["actuator"],
                "search_step_s": SEARCH_STEP, "targets_met": met,
                "checked_cost": cost(checked("checked: ")), "other_side_cost": cost(checked("other side: ")),
                "held_quantities_cost": held}
     (out / "calibrate.json").write_text(json.dumps(summary, indent=2) + "\n")
     write_config(values, out / "chosen.toml",
                  f"robot identified by `tailwalker study calibrate` (seed {seed}, {len(rows)} candidates, "
-                 f"candidate {best['evaluation']}, cost {best['cost']:.3g})")
+                 f"candidate {best['evaluation']}, cost {best['cost']:.3g})", reading)
     return summary
 
 
@@ -280,6 +282,9 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--popsize", type=int, default=None, help="candidates per CMA-ES iteration (default: cma's, 10 here)")
     p.add_argument("--dask", metavar="ADDRESS", help="run the walks on the Dask scheduler at ADDRESS "
                    "(its workers need tailwalker installed) instead of --workers local processes")
+    p.add_argument("--ankle-reference", choices=ANKLE_REFERENCES, default="gravity",
+                   help="the reading of eq. 1 every candidate has: theta0 from gravity's vertical (the default "
+                        "robot's) or from the foot (docs/model.md)")
     p.add_argument("--walk-duration", type=float, default=DURATION,
                    help="seconds per walk; shorter than 10 s only for a smoke test (the statistics skip 5 s)")
 
@@ -306,7 +311,7 @@ def main(args: argparse.Namespace) -> int:
     client = _dask_client(args.dask) if args.dask else None
     try:
         summary = study(args.out, args.workers, args.budget, args.seed, args.popsize, args.walk_duration,
-                        client.get_executor() if client else None)
+                        client.get_executor() if client else None, args.ankle_reference)
     finally:
         if client is not None:
             client.close()

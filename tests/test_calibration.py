@@ -107,3 +107,11 @@ def test_a_dask_address_nobody_answers_is_named():
     pytest.importorskip("dask.distributed")
     with pytest.raises(ValueError, match="no Dask scheduler answered"):
         calibrate._dask_client("tcp://127.0.0.1:1")
+
+
+def test_the_reading_of_eq_1_is_the_calibrations_choice():
+    """--ankle-reference foot: every candidate (and the chosen config) measures theta0 from the foot."""
+    from tailwalker.studies.calibration import candidate
+
+    assert candidate([0.5] * len(SEARCHED), "foot")["actuator"]["ankle_reference"] == "foot"
+    assert candidate([0.5] * len(SEARCHED))["actuator"]["ankle_reference"] == "gravity"
