@@ -11,7 +11,7 @@ from tailwalker.model.arguments import positive
 from tailwalker.model.parameters import VARIANTS
 from tailwalker.model.recording import json_ready, save_series
 
-from tailwalker.studies.walking import Progress, ending, trial_title
+from .walking import Progress, ending, trial_title
 
 from .figures import ankle_figure, hidden_figure, outputs_figure
 from .progress import ConsoleProgress

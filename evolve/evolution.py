@@ -31,7 +31,7 @@ from tailwalker.model.status import OK
 from . import checkpoint as ckpt
 from .config import EvolutionConfig, from_mapping
 from .evaluate import Evaluator, Score
-from tailwalker.studies import paper_numbers
+from . import paper_numbers
 
 from .figures import fitness_figure
 from .ga import ranking

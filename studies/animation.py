@@ -14,12 +14,12 @@ from matplotlib.animation import FuncAnimation, PillowWriter
 
 from tailwalker.evolve.scenarios import get_scenario
 from tailwalker.evolve.trial import run_trial
+from tailwalker.evolve.walking import trial_title
 from tailwalker.model.geometry import tail_com_distance
 from tailwalker.model.parameters import RobotParameters
 from tailwalker.model.plotting import plt, wrapped_title
 
 from . import controller_source
-from .walking import trial_title
 
 COLOURS = {"foot": "tab:brown", "bar": "tab:blue", "top": "tab:cyan", "torso": "k", "paral": "tab:green",
            "tail": "tab:red"}

@@ -2,7 +2,7 @@
 evolution and the studies wrote (nothing is simulated here).
 
 Each row says what was measured, over which part of which trial (slope and time), the paper's
-number with where it is stated (studies/paper_numbers.py), this run's number, and whether the
+number with where it is stated (evolve/paper_numbers.py), this run's number, and whether the
 claim holds. A trial that fell shows as a fall, with the time and slope it fell on; a number
 measured on a slope the trial never reached is not measured; a run that went backwards does not walk.
 """
@@ -17,11 +17,10 @@ from typing import Any
 
 import numpy as np
 
+from tailwalker.evolve import paper_numbers as paper
 from tailwalker.evolve.scenarios import UNSEEN, get_scenario, spec_name
+from tailwalker.evolve.walking import contiguous_limits
 from tailwalker.model.status import OK
-
-from . import paper_numbers as paper
-from .walking import contiguous_limits
 
 STUDIES = "studies"
 

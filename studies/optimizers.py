@@ -18,8 +18,8 @@ from typing import Any
 
 import numpy as np
 
+from tailwalker.evolve import paper_numbers
 from tailwalker.model.plotting import plt, save
-from tailwalker.studies import paper_numbers
 
 from .seeds import run_row
 

@@ -18,6 +18,7 @@ from typing import Any
 from tailwalker.evolve.figures import ankle_figure, hidden_figure, outputs_figure
 from tailwalker.evolve.scenarios import get_scenario
 from tailwalker.evolve.trial import run_trial
+from tailwalker.evolve.walking import Progress, trial_title
 from tailwalker.model.gait import steps
 from tailwalker.model.recording import json_ready, load_csv, save_series
 
@@ -25,7 +26,6 @@ from . import controller_source
 from .paper_figures import (limit_cycle_figure, power_figure, segments, segments_figure,
                             velocity_steps_figure)
 from .tables import write_rows
-from .walking import Progress, trial_title
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:

@@ -17,14 +17,14 @@ from typing import Any
 
 import numpy as np
 
+from tailwalker.evolve import walking
+from tailwalker.evolve.paper_numbers import TABLE_2
 from tailwalker.model.parameters import ModelParameters
 from tailwalker.model.plotting import plt, save
 from tailwalker.model.run import run
 from tailwalker.model.simulation import GaitCommand
 from tailwalker.model.slope import SlopeProfile
 
-from . import walking
-from .paper_numbers import TABLE_2
 from .jobs import Job, run_jobs
 
 

@@ -21,7 +21,7 @@ from typing import Any
 from tailwalker.evolve.runlog import read_log
 from tailwalker.evolve.scenarios import get_scenario
 
-from . import paper_numbers as paper
+from tailwalker.evolve import paper_numbers as paper
 from .claims import STUDIES, Claim, claims, read_csv, read_json
 
 PACKAGES = ("tailwalker", "exudyn", "fmpy", "numpy", "scipy", "matplotlib")

@@ -22,12 +22,12 @@ from tailwalker.evolve.evolution import config_of_run, evolve
 from tailwalker.evolve.progress import ConsoleProgress
 from tailwalker.evolve.runlog import logged
 from tailwalker.evolve.scenarios import UNSEEN
+from tailwalker.evolve.walking import trial_title
 
 from . import animation, paper_trial, parameter_ranges, scenarios, slopes
 from .controller_source import ControllerSource, best_of_run
 from .jobs import rerun_hint
 from .report import STUDIES, write_report
-from .walking import trial_title
 from .report import __doc__ as report_doc
 
 

@@ -19,6 +19,7 @@ from typing import Any
 
 from tailwalker.evolve.scenarios import get_scenario
 from tailwalker.evolve.trial import TrialSettings, run_trial
+from tailwalker.evolve.walking import Progress, trial_title, walks
 from tailwalker.model.recording import load_csv, save_series
 from tailwalker.model.status import ERROR
 
@@ -26,7 +27,6 @@ from . import controller_source
 from .jobs import Job, run_jobs
 from .paper_figures import segments, slope_trial_figure
 from .tables import write_rows
-from .walking import Progress, trial_title, walks
 
 
 def scenario_trial(genes: list[float], settings: TrialSettings, spec: str, out: str,

@@ -12,13 +12,13 @@ import numpy as np
 
 from tailwalker.evolve.scenarios import Scenario
 from tailwalker.evolve.trial import TrialSettings, run_trial
+from tailwalker.evolve.walking import MIN_SPEED, Progress, contiguous_limits, walks
 from tailwalker.model.plotting import plt, save
 from tailwalker.model.slope import SlopeProfile
 from tailwalker.model.status import ERROR, FELL, OK, SOLVER_FAILED
 
 from . import controller_source
 from .jobs import Job, run_jobs
-from .walking import MIN_SPEED, Progress, contiguous_limits, walks
 
 _COMMON = """
 A slope counts as walked when the trial ends ok, the torso ends ahead of where it started, and it

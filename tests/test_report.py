@@ -4,7 +4,7 @@ import json
 
 import pytest
 
-from tailwalker.studies import paper_numbers as paper
+from tailwalker.evolve import paper_numbers as paper
 from tailwalker.studies.claims import claims, limits, walked_ranges
 from tailwalker.studies.report import config_rows, figures, scale_notes, write_report
 

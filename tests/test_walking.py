@@ -1,7 +1,7 @@
-"""studies/walking.py: the slope limits counted outward from 0."""
+"""evolve/walking.py: the slope limits counted outward from 0."""
 import pytest
 
-from tailwalker.studies.walking import contiguous_limits
+from tailwalker.evolve.walking import contiguous_limits
 
 
 @pytest.mark.parametrize("walks, expected", [

@@ -1,5 +1,6 @@
 """The paper's numbers, each with the section, table or figure it comes from: the one place the
-report's claims, the studies' figures and the tests read them from.
+report's claims, the studies' figures, the evolution's fitness figure (the plateau) and the tests
+read them from.
 
 Slopes are in degrees as the paper gives them (they are compared with the studies' tables, which
 are in degrees too); everything else is SI.

@@ -1,13 +1,14 @@
-"""What the studies count as walking, the signed progress it is measured by, and the slope limits
-that follow from it.
+"""What counts as walking, the signed progress it is measured by, and the slope limits that follow
+from it.
 
 Eq. 15's distance (the GA's fitness) has no sign: a torso that slid backwards or drifted sideways
 scores as much as one that walked forward. Beside it the studies report the forward progress (along
 +x, the walking direction, signed) and the lateral drift (along z, signed); a run walks only when it
 ends ``ok`` and went forward.
 
-Shared by the slope studies (studies/slopes.py), the parameter-ranges study and the report, which
-reads the studies' CSV files; light on purpose (no simulation imports), so the report stays quick.
+Shared by ``tailwalker trial``, the slope studies (studies/slopes.py), the parameter-ranges study and
+the report, which reads the studies' CSV files; light on purpose (no simulation imports), so the
+report stays quick. It sits with the trial, below the studies, so the layers import downwards only.
 """
 from __future__ import annotations
 
