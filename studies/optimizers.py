@@ -19,17 +19,20 @@ from typing import Any
 import numpy as np
 
 from tailwalker.evolve import paper_numbers
+from tailwalker.evolve.parameters import ALGORITHMS, GAParameters
 from tailwalker.model.plotting import plt, save
 
 from .seeds import run_row
 
 NAMES = {"ga": "the paper's GA", "cmaes": "CMA-ES"}
+#: trials of the paper's GA run: 20 genomes, then 69 generations of 15 new ones
+PAPER_TRIALS = GAParameters().trials_after(-1)
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
     """The study's options: the runs, the trial budget, the target fitness."""
     p.add_argument("--runs", type=Path, nargs="+", required=True, help="evolution run folders (any optimizers)")
-    p.add_argument("--budget", type=int, default=1055,
+    p.add_argument("--budget", type=int, default=PAPER_TRIALS,
                    help="trials each optimizer is judged at (default: the paper's GA run, 1055)")
     p.add_argument("--target", type=float, default=paper_numbers.PLATEAU.value,
                    help="fitness whose first reaching is timed [m] (default: the paper's plateau, Fig. 10)")
@@ -76,7 +79,8 @@ def figure(rows: list[dict[str, Any]], budget: int, target: float, path: Path) -
     """The best fitness found against trials: per optimizer the median and range over its runs."""
     fig, ax = plt.subplots(figsize=(8, 4.5), layout="constrained")
     grid = np.arange(1, max(budget, max(int(curve(r)[0][-1]) for r in rows)) + 1)
-    for k, algorithm in enumerate(sorted({r["algorithm"] for r in rows})):
+    present = {r["algorithm"] for r in rows}
+    for k, algorithm in enumerate([a for a in ALGORITHMS if a in present] + sorted(present - set(ALGORITHMS))):
         group = [r for r in rows if r["algorithm"] == algorithm]
         values = on_grid(group, grid)
         color = f"C{k}"
@@ -89,8 +93,10 @@ def figure(rows: list[dict[str, Any]], budget: int, target: float, path: Path) -
         ax.step(grid[full], np.median(values[:, full], axis=0), where="post", color=color, lw=2,
                 label=f"{NAMES.get(algorithm, algorithm)}: median and range of {len(group)} "
                       f"run{'s' if len(group) > 1 else ''} (seeds {', '.join(str(r['seed']) for r in group)})")
-    ax.axhline(target, color="k", ls="--", lw=0.8, label=f"target {target:g} m (the paper's plateau, Fig. 10)")
-    ax.axvline(budget, color="0.4", ls=":", lw=0.8, label=f"{budget} trials (the paper's GA run)")
+    plateau = " (the paper's plateau, Fig. 10)" if target == paper_numbers.PLATEAU.value else ""
+    ax.axhline(target, color="k", ls="--", lw=0.8, label=f"target {target:g} m{plateau}")
+    paper_run = " (the paper's GA run)" if budget == PAPER_TRIALS else ""
+    ax.axvline(budget, color="0.4", ls=":", lw=0.8, label=f"{budget} trials{paper_run}")
     labels = {r["fitness_label"] for r in rows}
     ax.set_xlabel("trials (genomes scored)")
     ax.set_ylabel("best " + (labels.pop() if len(labels) == 1 else "fitness (the runs' trials differ) [m]"))
@@ -100,7 +106,7 @@ def figure(rows: list[dict[str, Any]], budget: int, target: float, path: Path) -
     save(fig, path)
 
 
-def study(runs: list[Path], out: Path, budget: int = 1055, target: float = paper_numbers.PLATEAU.value) -> list[dict[str, Any]]:
+def study(runs: list[Path], out: Path, budget: int = PAPER_TRIALS, target: float = paper_numbers.PLATEAU.value) -> list[dict[str, Any]]:
     """Read every run, then write the table, the curves and the figure."""
     if budget < 1:
         raise ValueError(f"--budget {budget}: expected a positive number of trials")
@@ -124,7 +130,7 @@ def main(args: argparse.Namespace) -> int:
     for s in study(args.runs, args.out, args.budget, args.target):
         reach = ("not reached" if s["trials_to_target"] is None else
                  f"reached after {s['trials_to_target']} trials"
-                 + ("" if s["wall_s_to_target"] is None else f", {s['wall_s_to_target'] / 60:.1f} min"))
+                 + ("" if s["wall_s_to_target"] is None else f", {s['wall_s_to_target']:.0f} s of its run"))
         print(f"{s['run']} ({NAMES.get(s['algorithm'], s['algorithm'])}, seed {s['seed']}): best "
               f"{s['best_within_budget_m']:.3f} m within {args.budget} trials; {s['target_m']:g} m {reach}")
     return 0
