@@ -117,10 +117,11 @@ def study(runs: list[Path], out: Path, budget: int = PAPER_TRIALS, target: float
         w = csv.DictWriter(fh, fieldnames=list(lines[0]))
         w.writeheader()
         w.writerows(lines)
+    curves = [(r, *curve(r)) for r in rows]
     (out / "optimizers.json").write_text(json.dumps(
         {"budget": budget, "target_m": target, "runs": lines,
-         "curves": [{"run": r["run"], "trials": curve(r)[0].tolist(), "best_m": curve(r)[1].tolist(),
-                     "elapsed_s": r["elapsed_per_generation"]} for r in rows]}, indent=1) + "\n")
+         "curves": [{"run": r["run"], "trials": trials.tolist(), "best_m": best.tolist(),
+                     "elapsed_s": r["elapsed_per_generation"]} for r, trials, best in curves]}, indent=1) + "\n")
     figure(rows, budget, target, out / "optimizers.png")
     return lines
 
