@@ -9,7 +9,10 @@ The paper's eq. 1, tau = -K (q - theta0) - b qdot, leaves two things open:
   from its foot stands q - gamma from the vertical, so the spring's rest angle from the foot is
   theta0 + gamma;
 - whether **K and b** are each ankle's (``"each"``) or the pair's together (``"shared"``: each ankle
-  carries half).
+  carries half);
+- the **zero of q**: the joint angle from the foot at which the ankle reads q = 0 (``zero``; 0 when
+  q = 0 is the leg square to its foot). A sensor's zero is set where the robot's builder put it; the
+  paper does not give it, so it is one more quantity identified from the paper's gait numbers.
 
 :func:`ankle_spring` turns the commanded K, theta0, b and the slope into what each ankle's
 torsional spring-damper holds: its stiffness, damping and rest angle measured from the foot.
@@ -32,10 +35,11 @@ class AnkleSpring:
 
 
 def ankle_spring(reference: str, split: str, stiffness: float, theta0: float, damping: float,
-                 slope: float) -> AnkleSpring:
-    """Each ankle's spring for the commanded K, theta0, b on ground of ``slope`` [rad]."""
+                 slope: float, zero: float = 0.0) -> AnkleSpring:
+    """Each ankle's spring for the commanded K, theta0, b on ground of ``slope`` [rad], with q's zero
+    ``zero`` [rad] from the foot."""
     share = 0.5 if split == "shared" else 1.0
-    offset = theta0 + slope if reference == "gravity" else theta0
+    offset = theta0 + zero + (slope if reference == "gravity" else 0.0)
     return AnkleSpring(stiffness=share * stiffness, damping=share * damping, offset=offset)
 
 

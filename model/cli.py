@@ -38,6 +38,8 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--tail-direction", type=int, choices=(-1, 1), default=1, help="side the tail swings to first")
     p.add_argument("--ankle-reference", choices=ANKLE_REFERENCES,
                    help="what eq. 1's q and theta0 are measured from (default: the config's, else gravity's vertical)")
+    p.add_argument("--ankle-zero", type=float, metavar="RAD",
+                   help="the joint angle from the foot at which q reads 0 [rad] (default: the config's)")
     p.add_argument("--format", choices=("csv", "npz"), default="csv", help="time-series file format")
     p.add_argument("--out", "-o", type=Path, required=True, help="output folder")
     p.set_defaults(func=main)
@@ -78,8 +80,13 @@ def main(args: argparse.Namespace) -> int:
     if args.step:
         solver["step_size"] = args.step
     overrides = {"solver": solver}
+    actuator = {}
     if args.ankle_reference:
-        overrides["actuator"] = {"ankle_reference": args.ankle_reference}
+        actuator["ankle_reference"] = args.ankle_reference
+    if args.ankle_zero is not None:
+        actuator["ankle_zero"] = args.ankle_zero
+    if actuator:
+        overrides["actuator"] = actuator
     params = load_model(args.config, overrides=overrides)
     plan = schedule(args)
     slope = SlopeProfile(tuple(i * args.slope_period for i in range(len(args.slopes))),

@@ -112,8 +112,9 @@ class ActuatorParameters:
     tail_feedforward: bool = field(default=True, metadata={"unit": "-", "source": "assumed: add the reference's inertial torque I_tail qddot_ref"})
     tail_amplitude: float = _p(math.pi / 2.0, "rad", "paper eq. 2: amplitude pi/2", minimum=0.0, maximum=math.pi)
     tail_ramp_time: float = _p(1.0, "s", "assumed: the amplitude rises along a smoothstep over this time, so the tail starts from rest without a jerk", minimum=0.0)
-    ankle_reference: str = field(default="gravity", metadata={"unit": "-", "source": "reading of eq. 1: q and theta0 measured from gravity's vertical ('gravity') or from the foot ('foot'); only the first makes Table 2 walk the paper's slopes (docs/model.md)"})
+    ankle_reference: str = field(default="foot", metadata={"unit": "-", "source": "reading of eq. 1: q and theta0 measured from the foot ('foot', section 3) or from gravity's vertical ('gravity', whose springs follow the slope by themselves; docs/model.md)"})
     ankle_split: str = field(default="each", metadata={"unit": "-", "source": "reading of eq. 1: K and b are each ankle's ('each') or the pair's, half per ankle ('shared'; docs/model.md)"})
+    ankle_zero: float = _p(0.08, "rad", "calibrated (docs/model.md): the joint angle from the foot, leaning forward, at which eq. 1's q reads 0 (the ankle sensor's zero)", minimum=-0.5, maximum=0.5)
 
     def __post_init__(self) -> None:
         check_reading(self.ankle_reference, self.ankle_split)
@@ -230,7 +231,7 @@ def from_dict(data: dict[str, Any], overrides: dict[str, dict[str, Any]] | None 
 #: holds) and :func:`from_record` gives it back to a record that lacks it
 LEGACY: dict[str, dict[str, Any]] = {
     "robot": {"h_t": 0.510, "foot_offset": 0.0, "torso_to_h_t": False},
-    "actuator": {"ankle_reference": "foot", "ankle_split": "each"},
+    "actuator": {"ankle_reference": "foot", "ankle_split": "each", "ankle_zero": 0.0},
 }
 
 

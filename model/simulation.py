@@ -73,7 +73,9 @@ class BipedSimulation(BipedReadings):
         self.container = exu.SystemContainer()
         self.mbs = self.container.AddSystem()
         self._reading = (params.actuator.ankle_reference, params.actuator.ankle_split)
-        spring = self._spring = ankle_spring(*self._reading, command.stiffness, command.theta0, command.damping, slope)
+        self._zero = params.actuator.ankle_zero
+        spring = self._spring = ankle_spring(*self._reading, command.stiffness, command.theta0, command.damping, slope,
+                                             self._zero)
         lean = static_lean(params.robot, spring.stiffness, spring.offset, slope)
         self.handles = build(self.mbs, params, lean, spring.offset, spring.stiffness, spring.damping, self.tail, slope)
         self.mbs.Assemble()
@@ -125,7 +127,7 @@ class BipedSimulation(BipedReadings):
     def _set_springs(self) -> None:
         """Pass eq. 1, as :mod:`.ankle` reads it for the inputs and slope in force, to both ankles."""
         _, K, theta0, b = self._inputs
-        spring = self._spring = ankle_spring(*self._reading, K, theta0, b, self.slope)
+        spring = self._spring = ankle_spring(*self._reading, K, theta0, b, self.slope, self._zero)
         mbs = self.mbs
         for handle in self._springs:
             mbs.SetObjectParameter(handle, "stiffness", spring.stiffness)

@@ -29,10 +29,12 @@ from pathlib import Path
 from typing import Any, Callable
 
 from tailwalker.model.ankle import ANKLE_REFERENCES
+from tailwalker.model.parameters import ModelParameters
 from tailwalker.model.plotting import plt, save
 from tailwalker.model.status import OK
 
-from .calibration import DURATION, OPEN_QUANTITIES, SEARCH_STEP, SEARCHED, TARGETS, WALKS, Walk, candidate, cost, terms, walk
+from .calibration import (DURATION, OPEN_QUANTITIES, SEARCH_STEP, SEARCHED, TARGETS, WALKS, Walk, candidate, cost,
+                          searched, terms, walk)
 from .jobs import Job, run_jobs
 from .tables import write_rows
 
@@ -41,7 +43,7 @@ SIGMA0 = 0.15          #: initial step of the search, in the unit box of the ope
 START: dict[str, float] = {"robot.foot_length": 0.24, "robot.foot_width": 0.135, "robot.foot_offset": 0.0,
                            "robot.tail_pivot_height": 0.074, "robot.tail_tip_mass_fraction": 0.45,
                            "robot.roll_stop_angle": 0.45, "robot.roll_stop_stiffness": 50.0,
-                           "robot.roll_stop_damping": 0.5}
+                           "robot.roll_stop_damping": 0.5, "actuator.ankle_zero": 0.08}
 #: the held-out walks of the chosen robot: the paper staircase with Table 2 schedules of theta0
 STAIRCASES: tuple[tuple[float, ...], ...] = ((0.06, 0.06, 0.06, 0.07, 0.10), (0.06, 0.06, 0.06, 0.10, 0.10),
                                              (0.05, 0.05, 0.06, 0.10, 0.12))
@@ -86,13 +88,16 @@ def _walks(duration: float) -> list[Walk]:
 
 def search(out: Path, workers: int, budget: int, seed: int, popsize: int | None = None,
            duration: float = DURATION, say: Callable[[str], None] | None = None,
-           executor: Executor | None = None, reading: str = "gravity") -> list[dict[str, Any]]:
+           executor: Executor | None = None, reading: str = "gravity",
+           search_zero: bool = False) -> list[dict[str, Any]]:
     """Run (or replay and continue) the CMA-ES search; one row per candidate, in order; the walks on
-    ``executor`` when given (a Dask client's), else on ``workers`` processes."""
+    ``executor`` when given (a Dask client's), else on ``workers`` processes; the ankle's zero is
+    searched too when ``search_zero``."""
+    quantities = searched(search_zero)
     import cma
 
     say = say or (lambda s: print(s, file=sys.stderr, flush=True))
-    x0 = [q.unit(START.get(q.key, 0.5 * (q.low + q.high))) for q in SEARCHED]
+    x0 = [q.unit(START.get(q.key, 0.5 * (q.low + q.high))) for q in quantities]
     options = {"seed": seed, "bounds": [0.0, 1.0], "verbose": -9, "maxfevals": budget}
     if popsize:
         options["popsize"] = popsize
@@ -102,7 +107,7 @@ def search(out: Path, workers: int, budget: int, seed: int, popsize: int | None 
     while not es.stop() and len(rows) + es.popsize <= budget:
         iteration += 1
         points = es.ask()
-        values = [{q.key: q.value(u) for q, u in zip(SEARCHED, x)} for x in points]
+        values = [{q.key: q.value(u) for q, u in zip(quantities, x)} for x in points]
         jobs = [_jobs(_searched(candidate(v, reading)), _walks(duration)) for v in values]
         t0 = time.perf_counter()
         results = run_jobs([j for js in jobs for j in js], out, workers, label="calibrate", progress=lambda s: None,
@@ -122,6 +127,48 @@ def search(out: Path, workers: int, budget: int, seed: int, popsize: int | None 
         write_rows(rows, out / "calibrate.csv")
         _cost_figure(rows, out / "calibrate.png")
     say(f"calibrate: search done after {len(rows)} candidates ({(time.perf_counter() - started) / 60:.1f} min)")
+    return rows
+
+
+def default_values() -> dict[str, float]:
+    """The default robot's value of every searched quantity (physical units)."""
+    params = ModelParameters()
+    return {q.key: float(getattr(getattr(params, q.group), q.name)) for q in searched(True)}
+
+
+def parse_scan(text: str) -> tuple[str, list[float]]:
+    """``group.name=V1,V2,...`` of ``--scan``: a parameter of the model and the values to walk it at."""
+    key, sep, rest = text.partition("=")
+    group, dot, name = key.strip().partition(".")
+    groups = {g: type(v) for g, v in vars(ModelParameters()).items()}
+    if not sep or not dot or group not in groups or name not in {f.name for f in dataclasses.fields(groups[group])}:
+        raise ValueError(f"--scan {text!r}: expected group.name=V1,V2,... with a model parameter "
+                         "(e.g. actuator.ankle_zero=0.06,0.08)")
+    try:
+        values = [float(v) for v in rest.split(",") if v.strip()]
+    except ValueError:
+        raise ValueError(f"--scan {text!r}: expected numbers after '=', separated by commas") from None
+    if not values or not all(math.isfinite(v) for v in values):
+        raise ValueError(f"--scan {text!r}: expected at least one finite value")
+    return key.strip(), values
+
+
+def scan(out: Path, workers: int, key: str, values: list[float], duration: float = DURATION,
+         say: Callable[[str], None] | None = None, executor: Executor | None = None,
+         reading: str = "gravity") -> list[dict[str, Any]]:
+    """The cost of the default robot with one quantity ``key`` at each of ``values`` (the rest as the
+    defaults hold them): one row per value, scored and recorded as :func:`search` does."""
+    say = say or (lambda s: print(s, file=sys.stderr, flush=True))
+    base = default_values()
+    points = [{**base, key: v} for v in values]
+    jobs = [_jobs(_searched(candidate(p, reading)), _walks(duration)) for p in points]
+    results = run_jobs([j for js in jobs for j in js], out, workers, label="calibrate scan", progress=say,
+                       executor=executor)
+    by_key = {r["key"]: r for r in results}
+    rows = [_row(i + 1, 1, p, {w.name: by_key[j.key] for w, j in zip(WALKS, js)})
+            for i, (p, js) in enumerate(zip(points, jobs))]
+    write_rows(rows, out / "calibrate.csv")
+    _scan_figure(rows, key, out / "calibrate.png")
     return rows
 
 
@@ -213,6 +260,26 @@ def _cost_figure(rows: list[dict[str, Any]], path: Path) -> None:
     save(fig, path)
 
 
+def _scan_figure(rows: list[dict[str, Any]], key: str, path: Path) -> None:
+    fig, (ax, bx) = plt.subplots(1, 2, figsize=(10, 4))
+    x = [r[key] for r in rows]
+    ax.semilogy(x, [max(r["cost"], 1e-3) for r in rows], "o-", color="k")
+    ax.set_xlabel(key)
+    ax.set_ylabel("cost (log)")
+    ax.set_title("calibration cost", fontsize=10)
+    for w in WALKS:
+        bx.plot(x, [r[f"{w.name}_steady_speed_mps"] if r[f"{w.name}_status"] == OK else float("nan") for r in rows],
+                "o-", label=f"{w.name} ({w.slope_deg:g} deg, theta0 {w.theta0:g}, f {w.frequency:g} Hz)")
+    for name in ("flat_speed", "up8_speed"):
+        bx.axhline(TARGETS[name].value, color="0.6", lw=0.8, ls="--")
+    bx.set_xlabel(key)
+    bx.set_ylabel("steady speed [m/s] (a fall: no point)")
+    bx.legend(fontsize=8)
+    bx.set_title("the cost's walks (dashed: the paper's 0.17 and 0.08 m/s)", fontsize=10)
+    fig.tight_layout()
+    save(fig, path)
+
+
 def _speed_figure(checks: list[dict[str, Any]], path: Path) -> None:
     fig, ax = plt.subplots(figsize=(7, 4))
     for th, marker in ((0.06, "o"), (0.07, "s"), (0.10, "^"), (0.12, "v")):
@@ -243,14 +310,22 @@ def _speed_figure(checks: list[dict[str, Any]], path: Path) -> None:
 
 
 def study(out: Path, workers: int, budget: int, seed: int, popsize: int | None = None,
-          duration: float = DURATION, executor: Executor | None = None, reading: str = "gravity") -> dict[str, Any]:
-    """Search, check the best candidate, and write every output; returns calibrate.json's content.
-    ``reading``: the reading of eq. 1 every candidate has (gravity, the default robot's, or foot)."""
+          duration: float = DURATION, executor: Executor | None = None, reading: str = "gravity",
+          scanned: tuple[str, list[float]] | None = None, search_zero: bool = False) -> dict[str, Any]:
+    """Search (or, with ``scanned``, walk one quantity along its values), check the best candidate,
+    and write every output; returns calibrate.json's content. ``reading``: the reading of eq. 1
+    every candidate has (gravity or foot)."""
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
-    rows = search(out, workers, budget, seed, popsize, duration, executor=executor, reading=reading)
+    if scanned:
+        rows = scan(out, workers, *scanned, duration, executor=executor, reading=reading)
+    else:
+        rows = search(out, workers, budget, seed, popsize, duration, executor=executor, reading=reading,
+                      search_zero=search_zero)
     best = min(rows, key=lambda r: r["cost"])
-    values = {q.key: best[q.key] for q in SEARCHED}
+    keys = [q.key for q in searched(search_zero)]
+    keys += [scanned[0]] if scanned and scanned[0] not in keys else []
+    values = {k: best[k] for k in keys}
     checks = check(out, workers, values, duration, executor, reading)
     write_rows(checks, out / "chosen.csv")
     _speed_figure(checks, out / "speed.png")
@@ -262,14 +337,15 @@ def study(out: Path, workers: int, budget: int, seed: int, popsize: int | None =
     held = {f"{q.key} = {bound:g}": cost(checked(f"held {q.key} = {bound:g}: "))
             for q in OPEN_QUANTITIES if not q.searched for bound in (q.low, q.high)}
 
-    summary = {"seed": seed, "budget": budget, "walk_duration_s": duration, "candidates": len(rows), "chosen_evaluation": best["evaluation"],
+    summary = {"seed": seed, "budget": len(rows) if scanned else budget, "scanned": scanned[0] if scanned else None, "walk_duration_s": duration, "candidates": len(rows), "chosen_evaluation": best["evaluation"],
                "cost": best["cost"], "values": values, "fixed": candidate({}, reading)["robot"] | candidate({}, reading)["actuator"],
                "search_step_s": SEARCH_STEP, "targets_met": met,
                "checked_cost": cost(checked("checked: ")), "other_side_cost": cost(checked("other side: ")),
                "held_quantities_cost": held}
     (out / "calibrate.json").write_text(json.dumps(summary, indent=2) + "\n")
+    how = f"{scanned[0]} scanned over {len(rows)} values" if scanned else f"seed {seed}, {len(rows)} candidates"
     write_config(values, out / "chosen.toml",
-                 f"robot identified by `tailwalker study calibrate` (seed {seed}, {len(rows)} candidates, "
+                 f"robot identified by `tailwalker study calibrate` ({how}, "
                  f"candidate {best['evaluation']}, cost {best['cost']:.3g})", reading)
     return summary
 
@@ -285,6 +361,11 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--ankle-reference", choices=ANKLE_REFERENCES, default="gravity",
                    help="the reading of eq. 1 every candidate has: theta0 from gravity's vertical (the default "
                         "robot's) or from the foot (docs/model.md)")
+    p.add_argument("--search-zero", action="store_true",
+                   help="search the ankle's zero (actuator.ankle_zero) beside the geometry")
+    p.add_argument("--scan", metavar="GROUP.NAME=V1,V2,...",
+                   help="instead of the search: the default robot with this one quantity at each value "
+                        "(e.g. actuator.ankle_zero=0.06,0.07,0.08), scored by the same walks and cost")
     p.add_argument("--walk-duration", type=float, default=DURATION,
                    help="seconds per walk; shorter than 10 s only for a smoke test (the statistics skip 5 s)")
 
@@ -308,10 +389,11 @@ def main(args: argparse.Namespace) -> int:
         raise ValueError(f"--budget {args.budget}: expected at least 2 candidates")
     if not (math.isfinite(args.walk_duration) and args.walk_duration > 0):
         raise ValueError(f"--walk-duration {args.walk_duration}: expected a positive number of seconds")
+    scanned = parse_scan(args.scan) if args.scan else None
     client = _dask_client(args.dask) if args.dask else None
     try:
         summary = study(args.out, args.workers, args.budget, args.seed, args.popsize, args.walk_duration,
-                        client.get_executor() if client else None, args.ankle_reference)
+                        client.get_executor() if client else None, args.ankle_reference, scanned, args.search_zero)
     finally:
         if client is not None:
             client.close()

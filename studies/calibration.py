@@ -78,11 +78,26 @@ OPEN_QUANTITIES: tuple[OpenQuantity, ...] = (
 
 SEARCH_STEP = 2.0e-3  #: s, the solver step of the search's walks
 
-#: fixed in every candidate: the reading of eq. 1 the statics support, and the torso up to H_T
 #: the quantities the search varies, in the order of its coordinates
 SEARCHED: tuple[OpenQuantity, ...] = tuple(q for q in OPEN_QUANTITIES if q.searched)
 
-FIXED: dict[str, dict[str, Any]] = {"actuator": {"ankle_reference": "gravity"}, "robot": {"torso_to_h_t": True},
+#: the zero of the ankle's q, searched beside :data:`SEARCHED` on request (``--search-zero``): with
+#: theta0 from the foot, the posture Table 2's theta0 gives depends on where q reads 0
+ANKLE_ZERO = OpenQuantity("actuator", "ankle_zero", -0.05, 0.15,
+                          "the ankle sensor's zero, from a leg square to its foot (0) to 8.6 degrees forward; "
+                          "Table 2's level-ground theta0 is then a lean of 0.05 to 0.2 rad from the foot")
+
+
+def searched(search_zero: bool = False) -> tuple[OpenQuantity, ...]:
+    """The quantities a search varies, in the order of its coordinates: :data:`SEARCHED`, and the
+    ankle's zero when ``search_zero``."""
+    return SEARCHED + ((ANKLE_ZERO,) if search_zero else ())
+
+
+#: fixed in every candidate (a candidate's own values override them): the reading of eq. 1 (each
+#: search gives its own), q's zero square to the foot, the torso up to H_T, the fast joint variant
+FIXED: dict[str, dict[str, Any]] = {"actuator": {"ankle_reference": "gravity", "ankle_zero": 0.0},
+                                    "robot": {"torso_to_h_t": True},
                                     "solver": {"variant": "minimal"}}
 
 

@@ -22,6 +22,15 @@ def test_the_gravity_reading_adds_the_slope_and_shared_halves_the_spring():
     assert (half.stiffness, half.damping, half.offset) == (4.75, 0.25, 0.06)
 
 
+def test_the_zero_of_q_shifts_the_rest_angle_from_the_foot_in_either_reading():
+    gamma = math.radians(8)
+    assert ankle_spring("foot", "each", 9.5, 0.06, 0.5, gamma, zero=0.08).offset == pytest.approx(0.14, abs=1e-15)
+    assert ankle_spring("gravity", "each", 9.5, 0.06, 0.5, gamma, zero=-0.02).offset == pytest.approx(
+        0.04 + gamma, abs=1e-15)
+    with pytest.raises(ValueError, match="ankle_zero"):
+        ModelParameters().replace(actuator={"ankle_zero": 0.9})
+
+
 def test_a_reading_that_does_not_exist_is_named():
     with pytest.raises(ValueError, match="ankle_reference"):
         ModelParameters().replace(actuator={"ankle_reference": "vertical"})
@@ -48,15 +57,18 @@ def test_the_statics_of_each_reading():
         assert ahead == pytest.approx(gain * theta0, rel=0.02)
 
 
-@pytest.mark.parametrize("reference, split, slope_deg", [("foot", "each", 8.0), ("gravity", "each", 8.0),
-                                                         ("gravity", "shared", 4.0)])
-def test_the_model_stands_at_each_readings_analytic_lean(reference, split, slope_deg):
-    """The simulated robot, started 0.02 rad off, settles on the analytic lean of its reading."""
+@pytest.mark.parametrize("reference, split, slope_deg, zero", [
+    ("foot", "each", 8.0, 0.0), ("foot", "each", 8.0, 0.08), ("gravity", "each", 8.0, 0.0),
+    ("gravity", "shared", 4.0, 0.0)])
+def test_the_model_stands_at_each_readings_analytic_lean(reference, split, slope_deg, zero):
+    """The simulated robot, started 0.02 rad off, settles on the analytic lean of its reading (and
+    of the zero of its q)."""
     gamma = math.radians(slope_deg)
     params = ModelParameters().replace(solver={"variant": "minimal", "step_size": 2e-3},
-                                       actuator={"ankle_reference": reference, "ankle_split": split})
+                                       actuator={"ankle_reference": reference, "ankle_split": split,
+                                                 "ankle_zero": zero})
     K, theta0 = 9.5, 0.10
-    spring = ankle_spring(reference, split, K, theta0, 2.0, gamma)
+    spring = ankle_spring(reference, split, K, theta0, 2.0, gamma, zero)
     expected = static_lean(params.robot, spring.stiffness, spring.offset, gamma)
     sim = BipedSimulation(params, GaitCommand(0.0, K, theta0 - 0.02, 2.0), slope=gamma)
     sim.apply(GaitCommand(0.0, K, theta0, 2.0))
@@ -68,7 +80,8 @@ def test_the_model_stands_at_each_readings_analytic_lean(reference, split, slope
 
 
 def test_a_slope_change_moves_the_gravity_readings_rest_angle():
-    params = ModelParameters().replace(solver={"variant": "minimal"}, actuator={"ankle_reference": "gravity"})
+    params = ModelParameters().replace(solver={"variant": "minimal"},
+                                       actuator={"ankle_reference": "gravity", "ankle_zero": 0.0})
     sim = BipedSimulation(params, GaitCommand(0.6, 9.5, 0.06, 0.5))
     spring = sim.handles.ankle_springs[1]
     assert sim.mbs.GetObjectParameter(spring, "offset") == 0.06
