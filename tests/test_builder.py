@@ -49,7 +49,7 @@ def test_static_lean_matches_the_analytic_equilibrium(K, theta0, slope_deg):
     slope = math.radians(slope_deg)
     params = ModelParameters().replace(solver={"variant": "minimal", "step_size": 2e-3})
     a = params.actuator
-    spring = ankle_spring(a.ankle_reference, a.ankle_split, K, theta0, 2.0, slope)
+    spring = ankle_spring(a.ankle_reference, a.ankle_split, K, theta0, 2.0, slope, a.ankle_zero)
     expected = static_lean(params.robot, spring.stiffness, spring.offset, slope)
     # start 0.02 rad away from the equilibrium: the model must find it by itself
     sim = BipedSimulation(params, GaitCommand(0.0, K, theta0 - 0.02 * (1 + 2 * K / 19), 2.0), slope=slope)
@@ -63,10 +63,13 @@ def test_static_lean_matches_the_analytic_equilibrium(K, theta0, slope_deg):
 
 def test_counterbalance_holds_a_foot_up():
     """Section 2: with the tail held to one side the opposite foot rises and the robot can stay on
-    one foot indefinitely. Tail to +z (right): the left foot must leave the ground and stay up."""
+    one foot indefinitely. Tail to +z (right): the left foot must leave the ground and stay up. The
+    legs stand 0.06 rad from their feet (Table 2's level theta0 on a zero square to the foot); at the
+    default's 0.14 (0.06 plus the zero) the robot leans on its toes and both feet stay down."""
     params = ModelParameters().replace(solver={"variant": "minimal", "step_size": 2e-3},
                                        actuator={"tail_ramp_time": 1.5})
-    sim = BipedSimulation(params, GaitCommand(0.0, 9.5, 0.06, 0.5), tail_phase=math.pi / 2)
+    theta0 = 0.06 - params.actuator.ankle_zero
+    sim = BipedSimulation(params, GaitCommand(0.0, 9.5, theta0, 0.5), tail_phase=math.pi / 2)
     heights = []
     for k in range(1, 41):
         assert sim.advance_to(0.1 * k), sim.status

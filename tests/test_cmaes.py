@@ -3,6 +3,7 @@ checkpoint state, learning (it climbs a known peak), and a run of it has the GA'
 import json
 import subprocess
 import sys
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -87,10 +88,11 @@ def test_bad_algorithm_and_sigma0_are_named():
 
 def test_the_ga_default_keeps_its_config_record():
     """algorithm and sigma0 are absent from a GA run's record (so older runs keep their digest),
-    present in a CMA-ES run's."""
+    present in a CMA-ES run's; the paper's config on the robot those runs had keeps its digest."""
     ga = load_config(None)
     assert "algorithm" not in ga.to_dict()["evolution"] and "sigma0" not in ga.to_dict()["evolution"]
-    assert ga.digest() == "e887e43d1dcc325c"  # the paper's config, as every run before CMA-ES recorded it
+    gravity = load_config(Path(__file__).resolve().parent.parent / "studies/configs/robot-gravity-reading.toml")
+    assert gravity.digest() == "e887e43d1dcc325c"  # as every run on that robot before CMA-ES recorded it
     assert isinstance(fresh(ga.ga), type(fresh(GAParameters())))
 
 

@@ -83,11 +83,12 @@ def test_libcosim_runs_it_as_the_python_plant_with_the_slope_from_its_input(tmp_
 
 
 def test_a_fall_sets_status_and_the_plant_stays(tmp_path):
-    """theta0 = 0.5 rad topples the robot at 0.98 s: status 1 from then on, plant_time and the
-    distance stay, every step still returns OK."""
+    """Legs 0.5 rad from their feet topple the robot at 0.98 s: status 1 from then on, plant_time
+    and the distance stay, every step still returns OK."""
     path = export_plant_fmu(tmp_path / "p.fmu", PlantSetup(model=MINIMAL))
     result = simulate_fmu(str(path), stop_time=1.5, step_size=0.01, output_interval=0.01,
-                          start_values={"theta0": 0.5}, output=["status", "plant_time", "distance"])
+                          start_values={"theta0": 0.5 - MINIMAL.actuator.ankle_zero},
+                          output=["status", "plant_time", "distance"])
     fell = np.flatnonzero(result["status"] == 1)
     assert fell.size and set(result["status"][:fell[0]]) == {0} and set(result["status"][fell[0]:]) == {1}
     assert 0.8 < result["plant_time"][fell[0]] < 1.2
