@@ -37,7 +37,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--step", type=positive, help="largest solver step [s]")
     p.add_argument("--tail-direction", type=int, choices=(-1, 1), default=1, help="side the tail swings to first")
     p.add_argument("--ankle-reference", choices=ANKLE_REFERENCES,
-                   help="what eq. 1's q and theta0 are measured from (default: the config's, else gravity's vertical)")
+                   help="what eq. 1's q and theta0 are measured from (default: the config's, else the foot)")
     p.add_argument("--ankle-zero", type=float, metavar="RAD",
                    help="the joint angle from the foot at which q reads 0 [rad] (default: the config's)")
     p.add_argument("--format", choices=("csv", "npz"), default="csv", help="time-series file format")

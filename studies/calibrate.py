@@ -359,8 +359,9 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--dask", metavar="ADDRESS", help="run the walks on the Dask scheduler at ADDRESS "
                    "(its workers need tailwalker installed) instead of --workers local processes")
     p.add_argument("--ankle-reference", choices=ANKLE_REFERENCES, default="gravity",
-                   help="the reading of eq. 1 every candidate has: theta0 from gravity's vertical (the default "
-                        "robot's) or from the foot (docs/model.md)")
+                   help="the reading of eq. 1 every candidate has: theta0 from gravity's vertical (the reading "
+                        "the default robot's geometry was identified with, q's zero square to the foot) or from "
+                        "the foot (the default robot's; docs/model.md)")
     p.add_argument("--search-zero", action="store_true",
                    help="search the ankle's zero (actuator.ankle_zero) beside the geometry")
     p.add_argument("--scan", metavar="GROUP.NAME=V1,V2,...",
