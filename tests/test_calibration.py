@@ -1,4 +1,5 @@
 """The calibration's cost, its search space and its resumable search (with a stand-in walk)."""
+import csv
 import math
 
 import pytest
@@ -65,6 +66,7 @@ def test_the_chosen_robot_is_a_config_every_command_reads(tmp_path):
     for q in SEARCHED:
         assert getattr(getattr(params, q.group), q.name) == pytest.approx(values[q.key], rel=1e-15)
     assert params.actuator.ankle_reference == "gravity" and params.robot.torso_to_h_t
+    assert params.actuator.ankle_zero == 0.0  # the zero the geometry's search holds, not the default's
 
 
 calls: list = []
@@ -115,3 +117,56 @@ def test_the_reading_of_eq_1_is_the_calibrations_choice():
 
     assert candidate([0.5] * len(SEARCHED), "foot")["actuator"]["ankle_reference"] == "foot"
     assert candidate([0.5] * len(SEARCHED))["actuator"]["ankle_reference"] == "gravity"
+
+
+#: the stand-in's paper numbers per walk: speed, step (the cost's targets; the low walk at a third)
+PAPER_WALKS = {"flat": (0.17, 0.12), "up8": (0.08, 0.08), "up8-low": (0.027, 0.03)}
+
+
+def zero_stand_in(overrides, walk_spec, tail_direction=1.0, staircase=()):
+    """A walk in no time whose gait is the paper's at q's zero 0.05 and worse either side of it."""
+    calls.append(overrides["actuator"])
+    speed, step = PAPER_WALKS.get(walk_spec["name"], (0.1, 0.1))
+    miss = abs(overrides["actuator"].get("ankle_zero", 0.0) - 0.05)
+    return {"status": "ok", "simulated_time_s": walk_spec["duration"], "steady_speed_mps": speed - miss,
+            "step_length_m": step - miss, "distance_m": 3.0, "lateral_drift_m": 0.0, "heading_change_rad": 0.0}
+
+
+def test_a_scan_walks_one_quantity_of_the_default_robot_and_writes_the_best(tmp_path, monkeypatch):
+    """--scan actuator.ankle_zero=...: one candidate per value, the rest of the robot the default's
+    geometry; the chosen config holds the best value, the reading asked for and that geometry."""
+    calls.clear()
+    monkeypatch.setattr(calibrate, "walk", zero_stand_in)
+    key, values = calibrate.parse_scan("actuator.ankle_zero=0.0,0.05,0.1")
+    summary = calibrate.study(tmp_path, workers=1, budget=0, seed=1, reading="foot", scanned=(key, values))
+    assert summary["scanned"] == key and summary["values"][key] == 0.05 and summary["cost"] < 1e-20
+    rows = list(csv.DictReader(open(tmp_path / "calibrate.csv")))
+    assert [float(r[key]) for r in rows] == values
+    assert {a["ankle_reference"] for a in calls} == {"foot"}
+    chosen = load_model(tmp_path / "chosen.toml")
+    default = ModelParameters()
+    assert chosen.actuator.ankle_zero == 0.05 and chosen.actuator.ankle_reference == "foot"
+    assert chosen.robot == default.robot
+
+
+@pytest.mark.parametrize("text", ["ankle_zero=0.1", "actuator.nope=0.1", "actuator.ankle_zero=a", "actuator.ankle_zero="])
+def test_a_scan_that_names_no_parameter_or_no_numbers_is_named(text):
+    with pytest.raises(ValueError, match="--scan"):
+        calibrate.parse_scan(text)
+
+
+def test_the_zero_is_searched_only_when_asked(tmp_path, monkeypatch):
+    """--search-zero adds actuator.ankle_zero, inside its bounds, to the searched quantities; without
+    it every candidate holds the zero square to the foot."""
+    from tailwalker.studies.calibration import ANKLE_ZERO
+
+    monkeypatch.setattr(calibrate, "walk", zero_stand_in)
+    calls.clear()
+    calibrate.search(tmp_path / "held", workers=1, budget=4, seed=2, popsize=4, say=lambda s: None, reading="foot")
+    assert {a["ankle_zero"] for a in calls} == {0.0}
+    calls.clear()
+    rows = calibrate.search(tmp_path / "searched", workers=1, budget=4, seed=2, popsize=4, say=lambda s: None,
+                            reading="foot", search_zero=True)
+    zeros = [r[ANKLE_ZERO.key] for r in rows]
+    assert len(set(zeros)) == 4 and all(ANKLE_ZERO.low <= z <= ANKLE_ZERO.high for z in zeros)
+    assert sorted({a["ankle_zero"] for a in calls}) == sorted(zeros)
