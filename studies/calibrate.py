@@ -337,7 +337,8 @@ def study(out: Path, workers: int, budget: int, seed: int, popsize: int | None =
     held = {f"{q.key} = {bound:g}": cost(checked(f"held {q.key} = {bound:g}: "))
             for q in OPEN_QUANTITIES if not q.searched for bound in (q.low, q.high)}
 
-    summary = {"seed": seed, "budget": len(rows) if scanned else budget, "scanned": scanned[0] if scanned else None, "walk_duration_s": duration, "candidates": len(rows), "chosen_evaluation": best["evaluation"],
+    summary = {"seed": seed, "budget": len(rows) if scanned else budget, "scanned": scanned[0] if scanned else None,
+               "walk_duration_s": duration, "candidates": len(rows), "chosen_evaluation": best["evaluation"],
                "cost": best["cost"], "values": values, "fixed": candidate({}, reading)["robot"] | candidate({}, reading)["actuator"],
                "search_step_s": SEARCH_STEP, "targets_met": met,
                "checked_cost": cost(checked("checked: ")), "other_side_cost": cost(checked("other side: ")),
