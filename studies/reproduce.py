@@ -1,7 +1,7 @@
 """``tailwalker reproduce --out RUN``: the evolution, every study and the report, in one command.
 
 Presets: ``paper`` (the default: the paper's GA, 25 s trials, slopes -6 to 14 degrees in 1-degree
-steps; about 3 hours for the evolution on 2 cores, then the studies), ``quick`` (the
+steps; about 70 minutes for the evolution on 2 cores, then about 5 for the studies), ``quick`` (the
 same pipeline, small: population 10, 5 generations of 10 s trials, 5 slopes; 5 to 9 minutes on 2
 cores) and ``smoke`` (about a minute: the tests run it). The report of a quick or smoke run says at
 its top that its trials are shortened and the paper's claims are not expected to hold. Rerunning on
@@ -71,7 +71,7 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     g = p.add_mutually_exclusive_group()
     g.add_argument("--quick", action="store_const", const="quick", dest="preset",
                    help=f"the quick preset ({QUICK_TIME})")
-    g.add_argument("--preset", choices=tuple(PRESETS), help="paper (about 3 hours on 2 cores), quick or smoke")
+    g.add_argument("--preset", choices=tuple(PRESETS), help="paper (about 75 minutes on 2 cores), quick or smoke")
     p.set_defaults(preset="paper")
     p.add_argument("--config", type=Path, help="evolution config (TOML) (default: the paper's)")
     p.add_argument("--seed", type=int, help="random seed (default: the config's, else 1)")

@@ -40,7 +40,10 @@ def test_committed_runs_read_back_as_recorded(path):
     recorded = json.loads(path.read_text())["config"]
     cfg = from_mapping(recorded, recorded=True)
     assert cfg.to_dict() == json.loads(json.dumps(recorded))
-    assert cfg.model.actuator.ankle_reference == "foot" and not cfg.model.robot.torso_to_h_t
+    a, robot = cfg.model.actuator, cfg.model.robot
+    expected = {"calibrated-foot": ("foot", 0.08, True), "calibrated-gravity": ("gravity", 0.0, True)}
+    robot_of = next((v for k, v in expected.items() if k in path.parts), ("foot", 0.0, False))  # else: before it
+    assert (a.ankle_reference, a.ankle_zero, robot.torso_to_h_t) == robot_of
 
 
 def test_several_committed_runs_record_a_config():
@@ -59,3 +62,14 @@ def test_committed_runs_replay_to_the_bit(run, fitness, tmp_path):
     assert main(["trial", "--genome", str(RESULTS / run / "best.json"), "--scenario",
                  str(root / "studies" / "configs" / "flat-steep.toml"), "--out", str(tmp_path)]) == 0
     assert json.loads((tmp_path / "summary.json").read_text())["fitness_m"] == fitness
+
+
+@pytest.mark.slow
+def test_the_paper_study_on_the_default_robot_replays_to_the_bit(tmp_path):
+    """Seed 1 of the paper's GA on the default robot (theta0 from the foot, q's zero 0.08 rad):
+    its best.json, on the paper trial, gives the fitness docs/results.md reports."""
+    from tailwalker.studies.cli import main
+
+    assert main(["trial", "--genome", str(RESULTS / "calibrated-foot" / "paper-seed1" / "best.json"),
+                 "--out", str(tmp_path)]) == 0
+    assert json.loads((tmp_path / "summary.json").read_text())["fitness_m"] == 3.3741924387736155
