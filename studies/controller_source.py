@@ -26,7 +26,7 @@ class ControllerSource:
 
     genes: tuple[float, ...]
     config: EvolutionConfig
-    origin: str
+    origin: str  #: "run NAME" or "genome FOLDER/FILE", for titles and summaries
 
     @property
     def settings(self) -> TrialSettings:
@@ -61,12 +61,24 @@ def best_of_run(run: Path) -> tuple[float, ...]:
     return check_genome(data["population"][i])
 
 
+def of_run(run: Path) -> ControllerSource:
+    """An evolution run's best genome, with the trial settings the run was evolved with."""
+    return ControllerSource(best_of_run(run), config_of_run(run), f"run {_name(run)}")
+
+
 def from_args(args: argparse.Namespace) -> ControllerSource:
     """The controller the options chose; a ``--genome`` gets ``--config``, else the config it records, else
     the paper's."""
     if args.run is not None:
         if not args.run.is_dir():
             raise FileNotFoundError(f"run folder {args.run} does not exist")
-        return ControllerSource(best_of_run(args.run), config_of_run(args.run), str(args.run))
+        return of_run(args.run)
     genes, cfg, _ = read_genome_file(args.genome, args.config)
-    return ControllerSource(genes, cfg or load_config(None), str(args.genome))
+    return ControllerSource(genes, cfg or load_config(None), f"genome {_name(args.genome)}")
+
+
+def _name(path: Path) -> str:
+    """A run folder or genome file as figures and summaries name it: its own name and its folder's,
+    never the machine's path to it (``paper-seed1``, ``paper-seed1/best.json``)."""
+    path = path.resolve()
+    return path.name if path.is_dir() else f"{path.parent.name}/{path.name}"

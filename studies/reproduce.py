@@ -25,7 +25,7 @@ from tailwalker.evolve.scenarios import UNSEEN
 from tailwalker.evolve.walking import trial_title
 
 from . import animation, paper_trial, parameter_ranges, scenarios, slopes
-from .controller_source import ControllerSource, best_of_run
+from .controller_source import of_run
 from .jobs import rerun_hint
 from .report import STUDIES, write_report
 from .report import __doc__ as report_doc
@@ -100,7 +100,7 @@ def reproduce(out: Path, preset: Preset, config: Path | None = None, seed: int |
         evolve(cfg, out, evaluator, resume=resume, progress=say, trials=console.trials)
     finally:
         evaluator.close()
-    source = ControllerSource(best_of_run(out), config_of_run(out), str(out))
+    source = of_run(out)
     st = out / STUDIES
     say("reproduce: paper-trial")
     paper_trial.study(source, st / "paper-trial")

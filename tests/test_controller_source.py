@@ -26,6 +26,8 @@ def test_genome_file_brings_its_run_config(tmp_path):
     assert source(plain).config.digest() == load_config(None).digest()
     assert source(recorded, toml).config.trial.duration == 2.0  # an explicit --config wins
     assert source(recorded).genes == tuple(genes)
+    # figures and summaries name the file and its folder, not where the machine keeps them
+    assert source(recorded).origin == f"genome {tmp_path.name}/best.json"
 
 
 def test_every_command_resolves_a_genome_file_with_one_precedence(tmp_path):
