@@ -120,7 +120,7 @@ def _fall(summary: dict[str, Any]) -> str:
     end, slope = summary.get("end_time_s"), summary.get("end_slope_deg")
     if end is None and summary.get("segments"):
         end, slope = summary["segments"][-1]["t_end_s"], summary["segments"][-1]["slope_deg"]
-    where = f" at {end:.1f} s on {slope:g} deg" if end is not None else ""
+    where = f" at {end:.1f} s on {slope:.3g} deg" if end is not None else ""
     return f"{summary['status']}{where}"
 
 
@@ -211,7 +211,7 @@ def _scenario_claim(row: dict[str, str], what: str, expected: str, duration: flo
     ran, time_s = float(row["duration_s"]), float(row["time_s"])
     forward = float(row["forward_m"]) if row.get("forward_m") else None
     fell = row["status"] != OK
-    end = (f" at {time_s:.1f} s on {float(row['end_slope_deg']):g} deg" if row.get("end_slope_deg") else
+    end = (f" at {time_s:.1f} s on {float(row['end_slope_deg']):.3g} deg" if row.get("end_slope_deg") else
            f" at {time_s:.1f} s")
     ours = (f"{row['status']}{end if fell else ''}"
             + (f", forward {forward:+.2f} m, lateral {float(row['lateral_m']):+.2f} m" if forward is not None else "")
