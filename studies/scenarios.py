@@ -93,10 +93,15 @@ def study(source: controller_source.ControllerSource, out: Path, specs: list[str
     return rows
 
 
+def profiles(given: list[str]) -> list[str]:
+    """The scenarios the study runs: Fig. 18's two, then the ones given, each once, in that order."""
+    return list(dict.fromkeys(["scenario-a", "scenario-b", *given]))
+
+
 def main(args: argparse.Namespace) -> int:
     """Run the scenarios study as the options say and say how each scenario went; returns the exit status."""
     source = controller_source.from_args(args)
-    rows = study(source, args.out, ["scenario-a", "scenario-b", *args.profile], args.workers, args.duration)
+    rows = study(source, args.out, profiles(args.profile), args.workers, args.duration)
     for r in rows:
         if r.get("status") == ERROR:
             print(f"{r['key']}: error, {r.get('message', '')}")

@@ -65,11 +65,12 @@ def test_committed_runs_replay_to_the_bit(run, fitness, tmp_path):
 
 
 @pytest.mark.slow
-def test_the_paper_study_on_the_default_robot_replays_to_the_bit(tmp_path):
-    """Seed 1 of the paper's GA on the default robot (theta0 from the foot, q's zero 0.08 rad):
-    its best.json, on the paper trial, gives the fitness docs/results.md reports."""
+@pytest.mark.parametrize("run, fitness", [("paper-seed1", 3.3741924387736155), ("cmaes-seed1", 3.5247051158488403)])
+def test_the_paper_study_on_the_default_robot_replays_to_the_bit(run, fitness, tmp_path):
+    """Seed 1 of the paper's GA and of CMA-ES on the default robot (theta0 from the foot, q's zero
+    0.08 rad): each best.json, on the paper trial, gives the fitness docs/results.md reports."""
     from tailwalker.studies.cli import main
 
-    assert main(["trial", "--genome", str(RESULTS / "calibrated-foot" / "paper-seed1" / "best.json"),
+    assert main(["trial", "--genome", str(RESULTS / "calibrated-foot" / run / "best.json"),
                  "--out", str(tmp_path)]) == 0
-    assert json.loads((tmp_path / "summary.json").read_text())["fitness_m"] == 3.3741924387736155
+    assert json.loads((tmp_path / "summary.json").read_text())["fitness_m"] == fitness

@@ -76,3 +76,9 @@ def test_a_bad_csv_row_is_named(tmp_path, rows, where):
     bad.write_text("time_s,slope_deg\n" + rows)
     with pytest.raises(ValueError, match=re.escape(f"scenario file {bad}: {where}: expected a number")):
         get_scenario(str(bad))
+
+
+def test_the_scenarios_study_runs_each_profile_once():
+    from tailwalker.studies.scenarios import profiles
+
+    assert profiles(["paper", "scenario-a", "paper"]) == ["scenario-a", "scenario-b", "paper"]

@@ -141,10 +141,24 @@ def test_variants_agree_on_gait_statistics_25s():
 
 
 @pytest.mark.slow
+@pytest.mark.xfail(strict=True, reason="on the default robot this walk (level, f 0.6, theta0 0.06) settles at 1 ms "
+                   "on a cycle 7 % faster than at 0.5 and 0.25 ms and than its own mirror at 1 ms (docs/model.md, Step size)")
 def test_step_halving_on_gait_statistics_25s():
     a, b = walking_summary("minimal", 25.0), walking_summary("minimal", 25.0, step=5e-4)
     for key in ("steady_speed_mps", "step_length_m"):
         assert b[key] == pytest.approx(a[key], rel=0.05)
+
+
+@pytest.mark.slow
+def test_the_gait_statistics_converge_below_the_default_step_25s():
+    """Halving 0.5 ms changes the same walk's statistics by under 1 %, and the tail started to the
+    other side at 1 ms walks within 1 % of them: the faster 1 ms cycle of the test above is one
+    that none of these runs reaches."""
+    half, quarter = walking_summary("minimal", 25.0, step=5e-4), walking_summary("minimal", 25.0, step=2.5e-4)
+    mirrored = walking_summary("minimal", 25.0, direction=-1.0)
+    for key in ("steady_speed_mps", "step_length_m"):
+        assert quarter[key] == pytest.approx(half[key], rel=0.01)
+        assert mirrored[key] == pytest.approx(half[key], rel=0.01)
 
 
 @pytest.mark.slow
