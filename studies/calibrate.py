@@ -29,6 +29,7 @@ from pathlib import Path
 from typing import Any, Callable
 
 from tailwalker.model.ankle import ANKLE_REFERENCES
+from tailwalker.model.arguments import float_list
 from tailwalker.model.parameters import ModelParameters
 from tailwalker.model.plotting import plt, save
 from tailwalker.model.status import OK
@@ -145,11 +146,9 @@ def parse_scan(text: str) -> tuple[str, list[float]]:
         raise ValueError(f"--scan {text!r}: expected group.name=V1,V2,... with a model parameter "
                          "(e.g. actuator.ankle_zero=0.06,0.08)")
     try:
-        values = [float(v) for v in rest.split(",") if v.strip()]
-    except ValueError:
-        raise ValueError(f"--scan {text!r}: expected numbers after '=', separated by commas") from None
-    if not values or not all(math.isfinite(v) for v in values):
-        raise ValueError(f"--scan {text!r}: expected at least one finite value")
+        values = float_list(rest)
+    except argparse.ArgumentTypeError as exc:
+        raise ValueError(f"--scan {text!r}: after '=', {exc}") from None
     return key.strip(), values
 
 

@@ -33,7 +33,7 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     """The study's options: the runs, the trial budget, the target fitness."""
     p.add_argument("--runs", type=Path, nargs="+", required=True, help="evolution run folders (any optimizers)")
     p.add_argument("--budget", type=int, default=PAPER_TRIALS,
-                   help="trials each optimizer is judged at (default: the paper's GA run, 1055)")
+                   help=f"trials each optimizer is judged at (default: the paper's GA run, {PAPER_TRIALS})")
     p.add_argument("--target", type=float, default=paper_numbers.PLATEAU.value,
                    help="fitness whose first reaching is timed [m] (default: the paper's plateau, Fig. 10)")
 
