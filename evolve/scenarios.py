@@ -102,6 +102,12 @@ def get_scenario(spec: str | Mapping[str, Any]) -> Scenario:
     raise ValueError(f"unknown scenario {spec!r}: expected one of {', '.join(BUILT_IN)}, or a .toml or .csv file")
 
 
+def file_stem(name: str) -> str:
+    """A scenario's name as a file name on every system: the characters Windows forbids in file names
+    (``constant:8`` has one) become ``-``."""
+    return "".join("-" if c in '<>:"/\\|?*' else c for c in name)
+
+
 def is_profile_file(spec: object) -> bool:
     """Whether a scenario spec names a profile file (by its suffix) rather than a built-in scenario."""
     return isinstance(spec, str) and Path(spec).suffix in (".toml", ".csv")

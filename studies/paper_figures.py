@@ -14,10 +14,12 @@ from tailwalker.model.plotting import finish, legend_outside, plt, slope_axis
 
 
 def smoothed(t: np.ndarray, v: np.ndarray, window: float) -> np.ndarray:
-    """Moving average over ``window`` seconds (one stride removes the gait's oscillation)."""
+    """Moving average over ``window`` seconds (one stride removes the gait's oscillation), at most
+    over the whole series, so the result has the series' length even when it is shorter than a
+    stride."""
     if t.size < 2:
         return v
-    n = max(1, int(round(window / (t[1] - t[0]))))
+    n = min(t.size, max(1, int(round(window / (t[1] - t[0])))))
     kernel = np.ones(n) / n
     return np.convolve(v, kernel, mode="same")
 

@@ -2,12 +2,12 @@
 
 Runs ``scenario-a`` (35 s from 10 degrees down to -2), ``scenario-b`` (40 s from -2 up to 12) and any
 profile given with ``--profile`` (a .toml file with duration, times and slopes_deg, or a CSV file with
-columns time_s,slope_deg). Per scenario it
-writes ``<name>.csv`` (time series), ``<name>.png`` and ``<name>_segments.csv`` (per constant-slope
-segment: distance, speed, steps and the mean f, K, theta0 and b the controller set, so whether it
-answers the slope can be read off); ``scenarios.csv`` holds one row each: how it ended, eq. 15's
-distance, the signed forward progress and lateral drift, and whether it walked the scenario through
-(ended ``ok`` and went forward).
+columns time_s,slope_deg). Per scenario it writes ``<name>.csv`` (time series), ``<name>.png`` and
+``<name>_segments.csv`` (per constant-slope segment: distance, speed, steps and the mean f, K,
+theta0 and b the controller set, so whether it answers the slope can be read off); ``scenarios.csv``
+holds one row each: how it ended, eq. 15's distance, the signed forward progress and lateral drift,
+and whether it walked the scenario through (ended ``ok`` and went forward). A ``:`` in a name becomes ``-`` in its file names
+(``constant:8`` writes ``constant-8.csv``), so a study folder checks out on every system.
 """
 from __future__ import annotations
 
@@ -17,7 +17,7 @@ import math
 from pathlib import Path
 from typing import Any
 
-from tailwalker.evolve.scenarios import get_scenario
+from tailwalker.evolve.scenarios import file_stem, get_scenario
 from tailwalker.evolve.trial import TrialSettings, run_trial
 from tailwalker.evolve.walking import Progress, trial_title, walks
 from tailwalker.model.recording import load_csv, save_series
@@ -36,7 +36,7 @@ def scenario_trial(genes: list[float], settings: TrialSettings, spec: str, out: 
     if duration:
         scenario = scenario.with_duration(duration)
     r = run_trial(genes, scenario, settings)
-    save_series(r.series, Path(out) / f"{scenario.name}.csv")
+    save_series(r.series, Path(out) / f"{file_stem(scenario.name)}.csv")
     return {"scenario": scenario.name, "status": r.status, "fitness_m": r.fitness, "duration_s": scenario.duration,
             "time_s": float(r.series["t"][-1]), "steady_speed_mps": r.summary["steady_speed_mps"],
             "step_length_m": r.summary["step_length_m"]}
@@ -78,11 +78,12 @@ def study(source: controller_source.ControllerSource, out: Path, specs: list[str
         if row.get("status") == ERROR:
             row["walks"] = False
             continue
-        series = load_csv(out / f"{row['scenario']}.csv")
+        stem = file_stem(row["scenario"])
+        series = load_csv(out / f"{stem}.csv")
         row.update(where_it_went(series))
-        slope_trial_figure(series, out / f"{row['scenario']}.png",
+        slope_trial_figure(series, out / f"{stem}.png",
                            trial_title(row["scenario"], row["status"], series, row["fitness_m"]))
-        write_rows(segments(series), out / f"{row['scenario']}_segments.csv")
+        write_rows(segments(series), out / f"{stem}_segments.csv")
         row["walks"] = walked_through(row)
     with open(out / "scenarios.csv", "w", newline="") as fh:
         w = csv.DictWriter(fh, fieldnames=["scenario", "walks", "status", "fitness_m", "forward_m", "lateral_m",

@@ -5,7 +5,7 @@ import math
 import numpy as np
 import pytest
 
-from tailwalker.studies.paper_figures import segments
+from tailwalker.studies.paper_figures import segments, smoothed
 
 
 def series(slopes_deg, theta0_of_slope, speed=0.1, dt=0.01, period=5.0):
@@ -33,3 +33,13 @@ def test_segment_means_follow_the_commands():
         assert r["mean_velocity_mps"] == pytest.approx(0.1)
     # a controller that answers the slope sets the same posture on both level segments
     assert rows[0]["mean_theta0"] == pytest.approx(rows[2]["mean_theta0"], abs=1e-12)
+
+
+def test_the_stride_average_keeps_a_short_series_length():
+    """A series shorter than one stride (a scenario cut to 0.2 s) is averaged over its whole length."""
+    t = np.linspace(0.0, 0.2, 21)
+    v = np.ones_like(t)
+    out = smoothed(t, v, 1.5)
+    assert out.shape == t.shape and out[10] == pytest.approx(1.0)
+    long = np.linspace(0.0, 10.0, 1001)
+    assert np.allclose(smoothed(long, np.full_like(long, 2.0), 1.0)[200:800], 2.0)

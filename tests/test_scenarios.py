@@ -29,6 +29,14 @@ def test_post_evaluation_scenarios():
     assert math.degrees(get_scenario("constant:-3.5").slope(7)) == pytest.approx(-3.5)
 
 
+def test_scenario_file_names_hold_no_character_windows_forbids():
+    from tailwalker.evolve.scenarios import file_stem
+
+    assert file_stem("constant:-3.5") == "constant--3.5"
+    assert file_stem("paper-reversed") == "paper-reversed"
+    assert not set(file_stem('a<b>c:d"e/f\\g|h?i*')) & set('<>:"/\\|?*')
+
+
 def test_the_unseen_profiles():
     """level-60, ramp, shuffled-staircase and hills: the slopes and durations their docs give."""
     from tailwalker.evolve.scenarios import UNSEEN, BUILT_IN
@@ -82,3 +90,16 @@ def test_the_scenarios_study_runs_each_profile_once():
     from tailwalker.studies.scenarios import profiles
 
     assert profiles(["paper", "scenario-a", "paper"]) == ["scenario-a", "scenario-b", "paper"]
+
+
+def test_a_constant_profile_writes_files_without_a_colon(tmp_path):
+    """``--profile constant:2`` names its files constant-2.*, and scenarios.csv keeps the scenario's name."""
+    from tailwalker.evolve.config import EvolutionConfig
+    from tailwalker.studies.controller_source import ControllerSource
+    from tailwalker.studies.scenarios import study
+
+    source = ControllerSource(tuple([0.5] * 24), EvolutionConfig(), "genome test/genome.json")
+    rows = study(source, tmp_path, ["constant:2"], workers=1, duration=0.2)
+    assert [r["scenario"] for r in rows] == ["constant:2"]
+    assert {p.name for p in tmp_path.glob("constant*")} == {"constant-2.csv", "constant-2.png", "constant-2_segments.csv"}
+
