@@ -35,6 +35,7 @@ STUDIES: dict[str, Study] = {
     "seeds": Study("tailwalker.studies.seeds", "main", parallel=False),
     "optimizers": Study("tailwalker.studies.optimizers", "main", parallel=False),
     "claims": Study("tailwalker.studies.claims_table", "main", parallel=False),
+    "slope-reader": Study("tailwalker.studies.slope_reader", "main", parallel=False),
 }
 
 

@@ -1,0 +1,62 @@
+"""The hand-made slope reader (study slope-reader): its steady theta0 follows the schedule, the
+steady-state formula it is fitted with agrees with the network's dynamics, and bad constants are
+refused with the value named."""
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from tailwalker.controller.genome import check_genome
+from tailwalker.evolve.config import load_config
+from tailwalker.studies.slope_reader import design, settled_theta0, steady_theta0, FITTED
+
+CONFIG = Path(__file__).resolve().parents[1] / "studies" / "configs" / "every-claim.toml"
+
+
+@pytest.fixture(scope="module")
+def made():
+    cfg = load_config(CONFIG)
+    return cfg, design(cfg, 0.05, 0.0125, 0.69, 9.5, 0.5, 0.1, (-6.0, 14.0), seed=0, starts=8)
+
+
+def test_the_reader_follows_the_schedule_through_the_reference_controller(made):
+    """From -2 to 12 degrees the settled theta0 of the reference controller (the network's own
+    dynamics, 5 s on each slope) is within 0.02 rad of the schedule and rises with the slope."""
+    cfg, m = made
+    check_genome(m["genes"])
+    cs = cfg.settings.controller_settings
+    slopes = [-2.0, 0.0, 4.0, 8.0, 12.0]
+    got = [settled_theta0(m["genes"], cs, d) for d in slopes]
+    want = np.clip(0.05 + 0.0125 * np.array(slopes), *cfg.ranges.theta0)
+    assert np.abs(np.array(got) - want).max() < 0.02
+    assert np.all(np.diff(got) > 0.01)
+
+
+def test_the_steady_state_formula_is_the_networks_fixed_point(made):
+    """The closed-form steady theta0 the fit uses equals the dynamics' settled value (to 1e-6 rad):
+    a wrong formula would fit a network that does something else."""
+    cfg, m = made
+    cs = cfg.settings.controller_settings
+    p = [m["values"][name] for name in FITTED]
+    for d in (-4.0, 3.0, 10.0):
+        x = np.radians(d) * cs.slope_scale
+        assert steady_theta0(p, np.array([x]), *cfg.ranges.theta0)[0] == pytest.approx(
+            settled_theta0(m["genes"], cs, d), abs=1e-6)
+
+
+def test_the_constants_are_held(made):
+    """f, K and b are the asked constants on every slope."""
+    from tailwalker.controller.reference import ReferenceController
+
+    cfg, m = made
+    c = ReferenceController(cfg.settings.controller_settings)
+    c.reset(m["genes"])
+    for slope in (0.0, 0.2):
+        out = c.step(slope, 0.01)
+        assert (out.f, out.K, out.b) == pytest.approx((0.69, 9.5, 0.5))
+
+
+def test_a_constant_outside_its_range_is_named():
+    cfg = load_config(CONFIG)
+    with pytest.raises(ValueError, match=r"f = 0.8: expected .*\[0.5, 0.7\]"):
+        design(cfg, 0.05, 0.0125, 0.8, 9.5, 0.5, 0.1, (-6.0, 14.0), starts=1)
