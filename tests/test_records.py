@@ -74,3 +74,20 @@ def test_the_paper_study_on_the_default_robot_replays_to_the_bit(run, fitness, t
     assert main(["trial", "--genome", str(RESULTS / "calibrated-foot" / run / "best.json"),
                  "--out", str(tmp_path)]) == 0
     assert json.loads((tmp_path / "summary.json").read_text())["fitness_m"] == fitness
+
+
+@pytest.mark.slow
+def test_the_committed_slope_reader_is_what_its_command_makes_and_replays(tmp_path):
+    """docs/figures/results/calibrated-foot/slope-reader/genome.json is, gene for gene, what
+    ``tailwalker study slope-reader --config studies/configs/every-claim.toml`` writes, and walks the
+    paper trial to the bit as docs/results.md reports."""
+    from tailwalker.studies.cli import main
+
+    root = RESULTS.parents[2]
+    committed = RESULTS / "calibrated-foot" / "slope-reader" / "genome.json"
+    assert main(["study", "slope-reader", "--config", str(root / "studies" / "configs" / "every-claim.toml"),
+                 "--out", str(tmp_path / "made")]) == 0
+    made = json.loads((tmp_path / "made" / "genome.json").read_text())
+    assert made["genes"] == json.loads(committed.read_text())["genes"]
+    assert main(["trial", "--genome", str(committed), "--scenario", "paper", "--out", str(tmp_path / "t")]) == 0
+    assert json.loads((tmp_path / "t" / "summary.json").read_text())["fitness_m"] == 3.4191840243320355
