@@ -91,8 +91,9 @@ def figure(rows: list[dict[str, Any]], budget: int, target: float, path: Path) -
         ax.fill_between(grid[full], np.min(values[:, full], axis=0), np.max(values[:, full], axis=0),
                         color=color, alpha=0.18, step="post")
         ax.step(grid[full], np.median(values[:, full], axis=0), where="post", color=color, lw=2,
-                label=f"{NAMES.get(algorithm, algorithm)}: median and range of {len(group)} "
-                      f"run{'s' if len(group) > 1 else ''} (seeds {', '.join(str(r['seed']) for r in group)})")
+                label=f"{NAMES.get(algorithm, algorithm)}: " + (
+                    f"median and range of {len(group)} runs (seeds {', '.join(str(r['seed']) for r in group)})"
+                    if len(group) > 1 else f"one run (seed {group[0]['seed']})"))
     plateau = " (the paper's plateau, Fig. 10)" if target == paper_numbers.PLATEAU.value else ""
     ax.axhline(target, color="k", ls="--", lw=0.8, label=f"target {target:g} m{plateau}")
     paper_run = " (the paper's GA run)" if budget == PAPER_TRIALS else ""
