@@ -29,7 +29,11 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
 
 def verdict(holds: str) -> str:
     """``yes``, ``no`` or ``other`` (not measured) from a claim's ``holds`` text."""
-    return "yes" if holds.startswith("yes") else "no" if holds.startswith("no") else "other"
+    if holds.startswith("yes"):
+        return "yes"
+    if holds.startswith("no") and not holds.startswith("not measured"):
+        return "no"
+    return "other"
 
 
 def table(runs: list[Path]) -> list[dict[str, Any]]:

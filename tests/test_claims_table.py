@@ -37,3 +37,12 @@ def test_one_row_per_claim_and_a_column_pair_per_run(tmp_path):
 def test_a_missing_run_folder_is_named(tmp_path):
     with pytest.raises(FileNotFoundError, match="nowhere"):
         study([tmp_path / "nowhere"], tmp_path / "out")
+
+
+@pytest.mark.parametrize("holds, expected", [("yes", "yes"), ("yes (follows the slope)", "yes"), ("no", "no"),
+                                             ("no (fell at 3.4 s on 10 deg)", "no"),
+                                             ("not measured (paper-reversed fell at 2.6 s)", "other"),
+                                             ("not measured (slopes 0 to 8 deg tested)", "other")])
+def test_not_measured_is_neither_held_nor_failed(holds, expected):
+    """A claim the run could not measure shows as "-" in the grid, not as "no"."""
+    assert verdict(holds) == expected
