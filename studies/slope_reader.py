@@ -144,6 +144,10 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
 
 def main(args: argparse.Namespace) -> int:
     """Fit the reader, check it through the reference controller, write its genome, table and figure."""
+    for flag, value in (("--level", args.level), ("--per-degree", args.per_degree), ("--from", args.lo),
+                        ("--to", args.hi), ("--f", args.f), ("--K", args.K), ("--b", args.b), ("--tau", args.tau)):
+        if not math.isfinite(value):
+            raise SystemExit(f"{flag} {value}: expected a finite number")
     if not args.lo < args.hi:
         raise SystemExit(f"--from {args.lo:g} --to {args.hi:g}: expected the lowest slope below the highest")
     cfg = load_config(args.config)

@@ -60,3 +60,12 @@ def test_a_constant_outside_its_range_is_named():
     cfg = load_config(CONFIG)
     with pytest.raises(ValueError, match=r"f = 0.8: expected .*\[0.5, 0.7\]"):
         design(cfg, 0.05, 0.0125, 0.8, 9.5, 0.5, 0.1, (-6.0, 14.0), starts=1)
+
+
+@pytest.mark.parametrize("argv, word", [(["--level", "nan"], "--level nan: expected a finite number"),
+                                        (["--from", "5", "--to", "1"], "lowest slope below the highest")])
+def test_bad_options_are_named(tmp_path, argv, word):
+    from tailwalker.studies.cli import main
+
+    with pytest.raises(SystemExit, match=word):
+        main(["study", "slope-reader", "--out", str(tmp_path), *argv])
