@@ -6,8 +6,9 @@ columns time_s,slope_deg). Per scenario it writes ``<name>.csv`` (time series), 
 ``<name>_segments.csv`` (per constant-slope segment: distance, speed, steps and the mean f, K,
 theta0 and b the controller set, so whether it answers the slope can be read off); ``scenarios.csv``
 holds one row each: how it ended, eq. 15's distance, the signed forward progress and lateral drift,
-and whether it walked the scenario through (ended ``ok`` and went forward). A ``:`` in a name becomes ``-`` in its file names
-(``constant:8`` writes ``constant-8.csv``), so a study folder checks out on every system.
+and whether it walked the scenario through (ended ``ok`` and went forward). A ``:`` in a name
+becomes ``-`` in its file names (``constant:8`` writes ``constant-8.csv``), so a study folder checks
+out on every system.
 """
 from __future__ import annotations
 

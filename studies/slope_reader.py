@@ -24,8 +24,9 @@ from typing import Any, Sequence
 
 import numpy as np
 from scipy.optimize import least_squares
+from scipy.special import expit, logit
 
-from tailwalker.controller.genome import GENES, KIND_RANGES
+from tailwalker.controller.genome import GENE_INDEX, GENES, KIND_RANGES
 from tailwalker.controller.interface import ControllerSettings
 from tailwalker.controller.reference import ReferenceController
 from tailwalker.evolve.config import EvolutionConfig, load_config
@@ -43,22 +44,18 @@ BIAS_LIMIT = 4.0
 SETTLE_S = 5.0
 
 
-def _sigmoid(x: np.ndarray | float) -> np.ndarray | float:
-    return 1.0 / (1.0 + np.exp(-x))
-
-
 def steady_theta0(p: Sequence[float], x: np.ndarray, low: float, high: float) -> np.ndarray:
     """The network's steady theta0 for the slope input ``x`` (in the controller's unit) with the
     fitted values ``p`` (:data:`FITTED` order): with no hidden-to-hidden weights, y_i = I_i."""
     g, th_i, w1, w2, th1, th2, wo1, wo2, th_o = p
-    s_in = _sigmoid(g * x + th_i)
-    o3 = wo1 * _sigmoid(w1 * s_in + th1) + wo2 * _sigmoid(w2 * s_in + th2)
-    return low + (high - low) * _sigmoid(o3 + th_o)
+    s_in = expit(g * x + th_i)
+    o3 = wo1 * expit(w1 * s_in + th1) + wo2 * expit(w2 * s_in + th2)
+    return low + (high - low) * expit(o3 + th_o)
 
 
 def _bounds() -> tuple[list[float], list[float]]:
     """The paper's gene ranges of the fitted values."""
-    kinds = [next(gene.kind for gene in GENES if gene.name == name) for name in FITTED]
+    kinds = [GENES[GENE_INDEX[name]].kind for name in FITTED]
     return [KIND_RANGES[k][0] for k in kinds], [KIND_RANGES[k][1] for k in kinds]
 
 
@@ -82,12 +79,12 @@ def constant_bias(name: str, value: float, span: tuple[float, float]) -> float:
     when the value lies outside what the bias can reach in ``span``."""
     low, high = span
     u = (value - low) / (high - low)
-    reach = float(_sigmoid(-BIAS_LIMIT))
+    reach = float(expit(-BIAS_LIMIT))
     if not reach <= u <= 1.0 - reach:
         raise ValueError(f"{name} = {value:g}: expected a value the output reaches within its range "
                          f"[{low:g}, {high:g}], i.e. {low + reach * (high - low):.4g} to "
                          f"{high - reach * (high - low):.4g}")
-    return math.log(u / (1.0 - u))
+    return float(logit(u))
 
 
 def design(cfg: EvolutionConfig, level: float, per_degree: float, f: float, K: float, b: float,

@@ -102,4 +102,3 @@ def test_a_constant_profile_writes_files_without_a_colon(tmp_path):
     rows = study(source, tmp_path, ["constant:2"], workers=1, duration=0.2)
     assert [r["scenario"] for r in rows] == ["constant:2"]
     assert {p.name for p in tmp_path.glob("constant*")} == {"constant-2.csv", "constant-2.png", "constant-2_segments.csv"}
-
