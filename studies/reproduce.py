@@ -2,7 +2,7 @@
 
 Presets: ``paper`` (the default: the paper's GA, 25 s trials, slopes -6 to 14 degrees in 1-degree
 steps; about 70 minutes for the evolution on 2 cores, then about 5 for the studies), ``quick`` (the
-same pipeline, small: population 10, 5 generations of 10 s trials, 5 slopes; 3 to 4 minutes on 2
+same pipeline, small: population 10, 5 generations of 10 s trials, 5 slopes; 2 to 4 minutes on 2
 cores) and ``smoke`` (about a minute: the tests run it). The report of a quick or smoke run says at
 its top that its trials are shortened and the paper's claims are not expected to hold. Rerunning on
 an existing folder continues: a finished evolution is not repeated, studies skip their finished trials.
@@ -51,7 +51,7 @@ class Preset:
 
 
 #: what ``reproduce --quick`` takes, measured (the README says the same; tests/test_docs.py checks it)
-QUICK_TIME = "3 to 4 minutes on 2 cores"
+QUICK_TIME = "2 to 4 minutes on 2 cores"
 
 PRESETS: dict[str, Preset] = {
     "paper": Preset(None, None, None, tuple(float(s) for s in range(-6, 15)), 25.0, 5.0, None,
