@@ -1,9 +1,11 @@
 """CMA-ES (the ``cma`` package) as the run's optimizer, seeded and resumable to the bit.
 
-Genes live in [0, 1]; ``cma``'s bound handling keeps every sample inside. The mean starts at a
-uniform random genome drawn from the run's seed (generation 0's draw for one genome, so
-``initial_ranges`` applies to it), the step size at ``sigma0``; the offspring number is the run's
-``population``. ``cma`` maximises nothing, so it is told the negative distance. Its normal draws
+Genes live in [0, 1]; ``cma``'s bound handling keeps every sample inside. With ``cma_start =
+"draw"`` the mean starts at a uniform random genome drawn from the run's seed (generation 0's draw
+for one genome, so ``initial_ranges`` applies to it) and every gene's step at ``sigma0``; with
+``"centre"`` the mean starts at the centre of each gene's generation-0 span and each gene's step at
+``sigma0`` times that span's width (``cma``'s ``CMA_stds``), so a gene that ``initial_ranges``
+narrows starts narrow, not only centred. The offspring number is the run's ``population``. ``cma`` maximises nothing, so it is told the negative distance. Its normal draws
 come from a :class:`numpy.random.Generator` seeded with the run's seed, not from numpy's global
 state, and that generator is part of the pickled strategy the checkpoint holds: a run resumed from
 its checkpoint asks for the same genomes as one never stopped. ``cma`` never stops a run early
@@ -37,9 +39,15 @@ class CMAES:
 
     def __init__(self, params: GAParameters, tau_map: str = "linear") -> None:
         rng = np.random.default_rng(params.seed)
-        x0 = initial_population(GAParameters(population=2, elites=0, initial_ranges=params.initial_ranges),
-                                rng, tau_map)[0]
-        options = {"popsize": params.population, "bounds": [0.0, 1.0], "randn": Normal(rng), "seed": np.nan,
+        options: dict[str, Any] = {}
+        if params.cma_start == "centre":
+            first, last = params.initial_bounds(tau_map)
+            x0 = (first + last) / 2.0
+            options["CMA_stds"] = list(last - first)
+        else:
+            x0 = initial_population(GAParameters(population=2, elites=0, initial_ranges=params.initial_ranges),
+                                    rng, tau_map)[0]
+        options |= {"popsize": params.population, "bounds": [0.0, 1.0], "randn": Normal(rng), "seed": np.nan,
                    "verbose": -9, "verb_log": 0, "verb_disp": 0, "verb_filenameprefix": "",
                    "maxiter": np.inf, "maxfevals": np.inf, "tolfun": 0, "tolfunhist": 0, "tolx": 0,
                    "tolflatfitness": np.inf, "tolstagnation": np.inf}

@@ -126,6 +126,8 @@ class EvolutionConfig:
         evolution = dataclasses.asdict(self.ga)
         if evolution["algorithm"] == "ga":  # absent for the paper's GA, so runs from before it keep their
             del evolution["algorithm"], evolution["sigma0"]  # digest (sigma0 does not apply to the GA)
+        if self.ga.algorithm == "ga" or self.ga.cma_start == "draw":  # absent when it does not apply or is
+            del evolution["cma_start"]  # the first start CMA-ES had, so runs from before it keep their digest
         if not evolution["initial_ranges"]:  # absent when unused, so runs from before it keep their digest
             del evolution["initial_ranges"]
         else:

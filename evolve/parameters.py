@@ -12,10 +12,16 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 
+import numpy as np
+
 from tailwalker.controller.genome import GENES
 
 #: the optimizers ``algorithm`` names: the paper's GA, or CMA-ES
 ALGORITHMS = ("ga", "cmaes")
+#: where CMA-ES starts (``cma_start``): "draw", its mean at one genome of generation 0's uniform draw
+#: and every gene's step ``sigma0``; "centre", its mean at the centre of each gene's generation-0 span
+#: (``initial_ranges``, else [0, 1]) and each gene's step ``sigma0`` times that span's width
+CMA_STARTS = ("draw", "centre")
 
 
 @dataclass(frozen=True)
@@ -37,10 +43,14 @@ class GAParameters:
     algorithm: str = "ga"
     #: CMA-ES only: the initial step size, in gene units (genes live in [0, 1])
     sigma0: float = 0.3
+    #: CMA-ES only: where it starts, one of :data:`CMA_STARTS`
+    cma_start: str = "draw"
 
     def __post_init__(self) -> None:
         if self.algorithm not in ALGORITHMS:
             raise ValueError(f"evolution.algorithm = {self.algorithm!r}: expected one of {', '.join(ALGORITHMS)}")
+        if self.cma_start not in CMA_STARTS:
+            raise ValueError(f"evolution.cma_start = {self.cma_start!r}: expected one of {', '.join(CMA_STARTS)}")
         ints = {"population": (2, 10_000), "elites": (0, self.population - 1), "generations": (1, 100_000),
                 "mutation_genes": (1, 24), "seed": (0, 2**63 - 1)}
         for name, (lo, hi) in ints.items():
@@ -73,6 +83,14 @@ class GAParameters:
             g = GENES[index[name]]
             spans[index[name]] = tuple(g.encode(v, tau_map) for v in span)  # low < high: checked
         return spans
+
+    def initial_bounds(self, tau_map: str = "linear") -> tuple[np.ndarray, np.ndarray]:
+        """Per gene, the first and last gene value of generation 0's draw ([0, 1] unless
+        ``initial_ranges`` names the gene)."""
+        first, last = np.zeros(len(GENES)), np.ones(len(GENES))
+        for i, (a, b) in self.initial_gene_spans(tau_map).items():
+            first[i], last[i] = a, b
+        return first, last
 
     @property
     def kept(self) -> int:

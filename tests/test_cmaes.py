@@ -123,3 +123,26 @@ def test_the_optimizers_import_no_physics():
             "tailwalker.evolve.parameters; print(sorted(m for m in sys.modules if 'exudyn' in m.lower()))")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
     assert out.strip() == "[]"
+
+
+def test_a_centre_start_sits_at_the_spans_centre_with_their_widths():
+    """cma_start = "centre": the mean at each gene's generation-0 span centre, each gene's spread
+    sigma0 times its span width (a narrowed gene starts narrow); "draw" keeps the earlier start."""
+    params = GAParameters(algorithm="cmaes", population=400, sigma0=0.2, seed=4, cma_start="centre",
+                          initial_ranges={"g": [-0.5, 0.5]})
+    pop = CMAES(params).first()
+    g = 23  # the slope gain, range +-5: the span is gene values 0.45-0.55
+    np.testing.assert_allclose(np.delete(pop, g, axis=1).mean(axis=0), 0.5, atol=0.05)
+    np.testing.assert_allclose(np.delete(pop, g, axis=1).std(axis=0), 0.2, rtol=0.2)
+    assert abs(pop[:, g].mean() - 0.5) < 0.005 and abs(pop[:, g].std() - 0.02) < 0.004
+    drawn = CMAES(GAParameters(algorithm="cmaes", population=400, sigma0=0.2, seed=4)).first()
+    assert abs(drawn.mean(axis=0) - 0.5).max() > 0.1  # the mean of one random genome, not the centre
+
+
+def test_a_bad_cma_start_is_named_and_the_first_one_is_not_recorded():
+    with pytest.raises(ValueError, match="evolution.cma_start = 'middle'"):
+        GAParameters(algorithm="cmaes", cma_start="middle")
+    cmaes = load_config(Path(__file__).resolve().parent.parent / "studies/configs/every-claim.toml")
+    assert "cma_start" not in cmaes.to_dict()["evolution"] and cmaes.digest() == "58a5a0e247328e7d"
+    centre = load_config(Path(__file__).resolve().parent.parent / "studies/configs/every-claim-centre.toml")
+    assert centre.to_dict()["evolution"]["cma_start"] == "centre"
