@@ -259,24 +259,27 @@ def slope_or_clock(paper_rows: list[dict[str, Any]], reversed_rows: list[dict[st
     """Does a command follow the slope or the time? The paper's staircase meets the slopes 0-8 deg
     in rising order, ``paper-reversed`` in falling order. A controller that reads the slope sets the
     same value on the same slope in both; a clock sets the same value at the same time, i.e. on the
-    mirrored slope. Returns the mean difference to each (``slope_error``, ``time_error``), the
-    spread over the slopes and the verdict, or None when a trial did not reach every slope."""
+    mirrored slope. The paper trial has to reach every slope; ``paper-reversed`` may fall, and is
+    then compared on the slopes it reached (at least 2, else None). Returns the mean difference to
+    each (``slope_error``, ``time_error``) over those slopes, the spread of the paper trial's values,
+    the verdict and the slopes compared (``reached``)."""
     mean = {}
     for name, rows in (("paper", paper_rows), ("reversed", reversed_rows)):
         by_slope = {round(float(r["slope_deg"])): float(r[key]) for r in rows if r.get(key) not in (None, "")}
         mean[name] = by_slope
     slopes = sorted(mean["paper"])
-    if len(slopes) < 2 or sorted(mean["reversed"]) != slopes:
+    reached = [s for s in slopes if s in mean["reversed"]]
+    if len(slopes) < 2 or len(reached) < 2 or len(reached) < len(mean["reversed"]):
         return None
     mirror = {s: slopes[-1 - i] for i, s in enumerate(slopes)}
-    slope_error = float(np.mean([abs(mean["reversed"][s] - mean["paper"][s]) for s in slopes]))
-    time_error = float(np.mean([abs(mean["reversed"][s] - mean["paper"][mirror[s]]) for s in slopes]))
+    slope_error = float(np.mean([abs(mean["reversed"][s] - mean["paper"][s]) for s in reached]))
+    time_error = float(np.mean([abs(mean["reversed"][s] - mean["paper"][mirror[s]]) for s in reached]))
     spread = max(mean["paper"].values()) - min(mean["paper"].values())
     verdict = ("one posture" if spread < ONE_POSTURE else
                "follows the slope" if slope_error < time_error else "follows the time (a clock)")
     return {"slope_error": slope_error, "time_error": time_error, "spread": spread, "verdict": verdict,
-            "paper": [mean["paper"][s] for s in slopes], "reversed": [mean["reversed"][s] for s in slopes],
-            "slopes": slopes}
+            "paper": [mean["paper"][s] for s in slopes], "reversed": [mean["reversed"][s] for s in reached],
+            "slopes": slopes, "reached": reached}
 
 
 def slope_reading_claims(run: Path) -> list[Claim]:
@@ -288,16 +291,17 @@ def slope_reading_claims(run: Path) -> list[Claim]:
         return []
     found = slope_or_clock(pt.get("segments", []), rev)
     what = "theta0 on the same slopes of paper and paper-reversed (does it answer the slope or the time?)"
+    row = next((r for r in read_csv(run / STUDIES / "scenarios" / "scenarios.csv") if r["scenario"] == "paper-reversed"), {})
+    full = get_scenario("paper-reversed").duration
+    why = (f"paper-reversed shortened to {float(row['duration_s']):g} s" if row and float(row["duration_s"]) < full - 1e-6
+           else f"paper-reversed {row['status']} at {float(row['time_s']):.1f} s" if row and row["status"] != OK
+           else "the paper trial ended before its last slope")
     if found is None:
-        row = next((r for r in read_csv(run / STUDIES / "scenarios" / "scenarios.csv") if r["scenario"] == "paper-reversed"), {})
-        full = get_scenario("paper-reversed").duration
-        why = (f"paper-reversed shortened to {float(row['duration_s']):g} s" if row and float(row["duration_s"]) < full - 1e-6
-               else f"paper-reversed {row['status']} at {float(row['time_s']):.1f} s" if row and row["status"] != OK
-               else "the paper trial ended before its last slope")
         return [Claim(what, "rises with the slope (Fig. 12c)", f"not every slope reached: {why}", f"not measured ({why})")]
+    partial = f" on the {len(found['reached'])} slopes it reached ({why})" if len(found["reached"]) < len(found["slopes"]) else ""
     ours = (f"{', '.join(f'{v:.3f}' for v in found['paper'])} rad on {found['slopes'][0]:g}-{found['slopes'][-1]:g} deg "
             f"(paper); differs by {found['slope_error']:.4f} rad on the same slope, {found['time_error']:.4f} at the "
-            f"same time of paper-reversed")
+            f"same time of paper-reversed{partial}")
     return [Claim(what, "rises with the slope (Fig. 12c)", ours,
                   "yes (follows the slope)" if found["verdict"] == "follows the slope" else f"no ({found['verdict']})")]
 

@@ -66,6 +66,7 @@ def test_committed_runs_replay_to_the_bit(run, fitness, tmp_path):
 
 @pytest.mark.slow
 @pytest.mark.parametrize("run, fitness", [("paper-seed1", 3.3741924387736155), ("paper-seed2", 3.487540549180116),
+                                          ("paper-seed3", 3.413063516830337),
                                           ("cmaes-seed1", 3.5247051158488403)])
 def test_the_paper_study_on_the_default_robot_replays_to_the_bit(run, fitness, tmp_path):
     """Seeds of the paper's GA and of CMA-ES on the default robot (theta0 from the foot, q's zero

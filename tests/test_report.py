@@ -201,7 +201,9 @@ def test_a_slope_reader_a_clock_and_one_posture_are_told_apart():
     found = slope_or_clock(rows(clock, up), rows(clock, down))
     assert found["verdict"] == "follows the time (a clock)" and found["time_error"] == 0.0 and found["slope_error"] > 0.03
     assert slope_or_clock(rows([0.1, 0.101, 0.1, 0.102, 0.1], up), rows(clock, down))["verdict"] == "one posture"
-    assert slope_or_clock(rows(clock, up), rows(clock[:3], down[:3])) is None  # fell before 2 deg
+    fell = slope_or_clock(rows(clock, up), rows(clock[:3], down[:3]))  # fell on 4 deg: judged on 8, 6, 4
+    assert fell["verdict"] == "follows the time (a clock)" and fell["reached"] == [4, 6, 8] and fell["time_error"] == 0.0
+    assert slope_or_clock(rows(clock, up), rows(clock[:1], down[:1])) is None  # fell on its first step
 
 
 def test_the_slope_reading_row_reads_the_paper_trial_and_its_reverse(tmp_path):
@@ -217,7 +219,7 @@ def test_the_slope_reading_row_reads_the_paper_trial_and_its_reverse(tmp_path):
     assert row.holds == "yes (follows the slope)" and "0.060, 0.080, 0.100, 0.120, 0.140 rad on 0-8 deg" in row.ours
 
 
-def test_a_shortened_reverse_is_not_measured_and_says_why(tmp_path):
+def test_a_shortened_reverse_is_judged_on_the_slopes_it_reached_and_says_why(tmp_path):
     from tailwalker.studies.claims import slope_reading_claims
 
     (tmp_path / "studies" / "paper-trial").mkdir(parents=True)
@@ -226,5 +228,8 @@ def test_a_shortened_reverse_is_not_measured_and_says_why(tmp_path):
     scenarios_csv(tmp_path, ["paper-reversed,True,ok,1.5,1.5,0.0,12,12,4,0.12,0.1"])
     (tmp_path / "studies" / "scenarios" / "paper-reversed_segments.csv").write_text(
         "slope_deg,mean_theta0\n8,0.06\n6,0.06\n4,0.06\n")
+    (row,) = slope_reading_claims(tmp_path)
+    assert row.holds == "no (one posture)" and row.ours.endswith("on the 3 slopes it reached (paper-reversed shortened to 12 s)")
+    (tmp_path / "studies" / "scenarios" / "paper-reversed_segments.csv").write_text("slope_deg,mean_theta0\n8,0.06\n")
     (row,) = slope_reading_claims(tmp_path)
     assert row.holds == "not measured (paper-reversed shortened to 12 s)"
