@@ -39,7 +39,9 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--fmi-version", type=int, choices=(2, 3), help="default: the genome file's, else 2")
     p.add_argument("--communication-step", type=positive, help="co-simulation step [s] (default: the genome file's, else 0.01)")
     p.add_argument("--variant", choices=VARIANTS, help="default: the genome file's, else redundant")
-    p.add_argument("--config", type=Path, help="TOML model configuration (replaces the genome file's model)")
+    p.add_argument("--config", type=Path, help="an evolution config (TOML with [evolution], [trial], [ranges]: "
+                                               "its settings and first scenario replace the genome file's) or "
+                                               "a model config (replaces the genome file's model)")
     p.add_argument("--format", choices=("csv", "npz"), default="csv", help="time-series file format")
     p.add_argument("--out", "-o", type=Path, required=True, help="output folder")
     p.set_defaults(func=main)

@@ -13,7 +13,7 @@ from pathlib import Path
 from tailwalker.controller.genome import load_genome
 from tailwalker.controller.interface import ControllerSettings
 from tailwalker.controller.network import Integrator
-from tailwalker.model.config import load_model
+from tailwalker.model.config import load_model, read_toml
 
 from .config import EvolutionConfig, config_of_genome_file, load_config
 from .scenarios import Scenario, get_scenario
@@ -49,6 +49,11 @@ def genome_settings(genome: Path | None, integrator: str | None = None, internal
     return genes, dataclasses.replace(settings, **overrides), run_cfg, source
 
 
+def is_evolution_config(path: Path) -> bool:
+    """True for a TOML that configures a run ([evolution], [trial] or [ranges]), not only a model."""
+    return bool({"evolution", "trial", "ranges"} & set(read_toml(path)))
+
+
 def trial_inputs(genome: Path, scenario: str | None = None, duration: float | None = None,
                  config: Path | None = None, variant: str | None = None, controller: str | None = None,
                  fmi_version: int | None = None, communication_step: float | None = None
@@ -59,8 +64,16 @@ def trial_inputs(genome: Path, scenario: str | None = None, duration: float | No
     scored: its first scenario, model, output ranges, controller and communication step; each
     argument given (not None) overrides its part. Without one, the defaults (redundant variant, the
     paper's ranges) apply, and a GA-written file from before configs were recorded gets a note, since
-    its run most likely used other settings (the GA's default is the minimal variant)."""
-    genes, run_cfg, source = read_genome_file(genome)
+    its run most likely used other settings (the GA's default is the minimal variant).
+
+    ``config`` is either an evolution config (TOML with an [evolution], [trial] or [ranges] table):
+    its settings and first scenario replace the genome file's as a whole, so the genome runs as a run
+    of that config would score it; or a model config, which replaces the model alone."""
+    if config is not None and is_evolution_config(config):
+        genes, run_cfg, source = read_genome_file(genome, config)
+        config = None
+    else:
+        genes, run_cfg, source = read_genome_file(genome)
     if run_cfg is None and "code_version" in json.loads(genome.read_text(encoding="utf-8")):
         print(f"trial: note: {genome} does not record the settings its run scored it with; using the "
               "defaults and the options given (see the run's checkpoint.json for its config)", file=sys.stderr)

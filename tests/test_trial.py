@@ -77,3 +77,24 @@ def test_the_slope_reader_answers_the_slope_through_the_whole_loop():
     rad = run_trial(genes, scenario, rad_settings)
     level, steep = segments(rad.series)[:2]
     assert abs(steep["mean_theta0"] - level["mean_theta0"]) < 0.01
+
+
+def test_an_evolution_config_given_to_trial_sets_its_ranges_and_scenario_a_model_config_the_model(tmp_path):
+    """``tailwalker trial --config``: an evolution config (its [ranges], [trial] and [evolution]) runs the
+    genome as a run of that config scores it (here theta0's range and the slope unit, the minimal
+    variant, the first scenario); a config of [model.*] tables alone replaces the model only."""
+    from tailwalker.evolve.replay import GIVEN, trial_inputs
+
+    genome = tmp_path / "g.json"
+    genome.write_text(json.dumps({"genes": [0.5] * 24}))
+    evo = tmp_path / "evo.toml"
+    evo.write_text('[trial]\nscenario = "ramp"\nslope_unit = "deg"\n\n[ranges]\ntheta0 = [0.0, 0.20]\n')
+    genes, scenario, settings, source = trial_inputs(genome, config=evo)
+    cs = settings.controller_settings
+    assert source == GIVEN and scenario.name == "ramp" and cs.ranges.theta0 == (0.0, 0.20) and cs.slope_unit == "deg"
+    assert settings.model.solver.variant == "minimal"
+    model = tmp_path / "model.toml"
+    model.write_text("[model.solver]\nvariant = \"minimal\"\n")
+    _, scenario, settings, source = trial_inputs(genome, config=model)
+    assert scenario.name == "paper" and settings.controller_settings.ranges.theta0 == (0.05, 0.12)
+    assert settings.model.solver.variant == "minimal" and source != GIVEN
