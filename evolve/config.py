@@ -202,6 +202,12 @@ def _split_trial(table: Any) -> tuple[dict[str, Any], dict[str, Any], dict[str, 
     return part(scoring_keys), part(LOOP_KEYS), part(CONTROLLER_KEYS)
 
 
+#: the top-level tables of an evolution config that configure the run, not the robot
+RUN_TABLES = ("evolution", "trial", "ranges")
+#: every top-level table an evolution config may have
+CONFIG_TABLES = (*RUN_TABLES, "model")
+
+
 def from_mapping(data: dict[str, Any], base: Path | None = None, recorded: bool = False) -> EvolutionConfig:
     """Validated config from a nested dict (a parsed TOML file, or with ``recorded`` a run's record:
     a checkpoint's or ``best.json``'s copy, whose model lacks the keys added after it was made, which
@@ -211,9 +217,9 @@ def from_mapping(data: dict[str, Any], base: Path | None = None, recorded: bool 
     from ``base``, the config file's folder, else from the working directory): the config, its
     digest and everything that records it (checkpoint, ``best.json``) then hold the profile itself."""
     data = dict(data)
-    unknown = sorted(set(data) - {"evolution", "trial", "ranges", "model"})
+    unknown = sorted(set(data) - set(CONFIG_TABLES))
     if unknown:
-        raise ValueError(f"unknown config table(s) {', '.join(unknown)}; expected evolution, trial, ranges, model")
+        raise ValueError(f"unknown config table(s) {', '.join(unknown)}; expected {', '.join(CONFIG_TABLES)}")
     scoring, loop, controller = _split_trial(data.get("trial", {}))
     model = (from_record if recorded else _from_defaults)(data.get("model", {}), evolution_model())
     ranges = dataclass_from_table(OutputRanges, data.get("ranges", {}), "ranges")

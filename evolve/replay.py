@@ -15,7 +15,7 @@ from tailwalker.controller.interface import ControllerSettings
 from tailwalker.controller.network import Integrator
 from tailwalker.model.config import load_model, read_toml
 
-from .config import EvolutionConfig, config_of_genome_file, load_config
+from .config import RUN_TABLES, EvolutionConfig, config_of_genome_file, load_config
 from .scenarios import Scenario, get_scenario
 from .trial import TrialSettings
 
@@ -51,7 +51,7 @@ def genome_settings(genome: Path | None, integrator: str | None = None, internal
 
 def is_evolution_config(path: Path) -> bool:
     """True for a TOML that configures a run ([evolution], [trial] or [ranges]), not only a model."""
-    return bool({"evolution", "trial", "ranges"} & set(read_toml(path)))
+    return bool(set(RUN_TABLES) & set(read_toml(path)))
 
 
 def trial_inputs(genome: Path, scenario: str | None = None, duration: float | None = None,
@@ -69,11 +69,9 @@ def trial_inputs(genome: Path, scenario: str | None = None, duration: float | No
     ``config`` is either an evolution config (TOML with an [evolution], [trial] or [ranges] table):
     its settings and first scenario replace the genome file's as a whole, so the genome runs as a run
     of that config would score it; or a model config, which replaces the model alone."""
-    if config is not None and is_evolution_config(config):
-        genes, run_cfg, source = read_genome_file(genome, config)
-        config = None
-    else:
-        genes, run_cfg, source = read_genome_file(genome)
+    run_config = config if config is not None and is_evolution_config(config) else None
+    model_config = config if run_config is None else None
+    genes, run_cfg, source = read_genome_file(genome, run_config)
     if run_cfg is None and "code_version" in json.loads(genome.read_text(encoding="utf-8")):
         print(f"trial: note: {genome} does not record the settings its run scored it with; using the "
               "defaults and the options given (see the run's checkpoint.json for its config)", file=sys.stderr)
@@ -81,7 +79,7 @@ def trial_inputs(genome: Path, scenario: str | None = None, duration: float | No
     if duration:
         chosen = chosen.with_duration(duration)
     base = run_cfg.settings if run_cfg else TrialSettings()
-    model = load_model(config) if config else base.model
+    model = load_model(model_config) if model_config else base.model
     if variant:
         model = model.replace(solver={"variant": variant})
     given = {"controller": controller, "fmi_version": fmi_version, "communication_step": communication_step}
