@@ -19,3 +19,20 @@ def test_the_readme_gives_the_quick_presets_time_as_its_help_does():
     readme = (DOCS.parent / "README.md").read_text()
     assert f"({reproduce.QUICK_TIME})" in readme
     assert reproduce.QUICK_TIME in " ".join(reproduce.__doc__.split())
+
+
+def _local_links(page: Path) -> list[str]:
+    """The relative targets of a markdown page's links and images (no URLs, no anchors)."""
+    import re
+
+    targets = re.findall(r"\]\(([^)\s]+)\)", page.read_text())
+    return [t.split("#", 1)[0] for t in targets if "://" not in t and not t.startswith("#")]
+
+
+def test_every_link_of_the_readme_the_docs_and_the_committed_reports_resolves():
+    """A committed run keeps a subset of its folder (no animation, no series): its report, the
+    README and docs/ may only link to files that are in the repository."""
+    pages = [DOCS.parent / "README.md", *sorted(DOCS.glob("*.md")), *sorted(DOCS.glob("figures/**/*.md"))]
+    missing = [f"{p.relative_to(DOCS.parent)} -> {t}" for p in pages for t in _local_links(p)
+               if t and not (p.parent / t).exists()]
+    assert not missing, missing
