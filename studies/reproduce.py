@@ -77,12 +77,15 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--seed", type=int, help="random seed (default: the config's, else 1)")
     p.add_argument("--generations", type=int, help="override the preset's (and the config's) number of generations")
     p.add_argument("--workers", type=int, default=os.cpu_count() or 1, help="worker processes")
+    p.add_argument("--dask", metavar="ADDRESS",
+                   help="run the evolution's trials on this Dask scheduler (the studies run on --workers)")
 
 
 def reproduce(out: Path, preset: Preset, config: Path | None = None, seed: int | None = None, workers: int = 1,
-              console: ConsoleProgress | None = None) -> tuple[Path, Path]:
-    """The evolution (resumed if the folder holds one), every study on its best genome and the report;
-    returns the report's paths."""
+              console: ConsoleProgress | None = None, dask: str | None = None) -> tuple[Path, Path]:
+    """The evolution (resumed if the folder holds one; its trials on the Dask scheduler at ``dask``
+    if given, else on ``workers`` local processes), every study on its best genome (on ``workers``)
+    and the report; returns the report's paths."""
     out = Path(out)
     cfg = with_overrides(load_config(config), population=preset.population, generations=preset.generations,
                          seed=seed, duration=preset.trial_duration)
@@ -93,7 +96,7 @@ def reproduce(out: Path, preset: Preset, config: Path | None = None, seed: int |
             raise ValueError(f"{out} holds a run with another config: use another --out")
     console = console or ConsoleProgress()
     say = console.line
-    evaluator = make_evaluator(workers)
+    evaluator = make_evaluator(workers, dask)
     try:
         say(f"reproduce: evolution ({cfg.ga.generations} generations of {cfg.ga.population}), then the studies "
             "paper-trial, slope-range, initial-conditions, scenarios, parameter-ranges, animation and the report")
@@ -131,7 +134,7 @@ def main(args: argparse.Namespace) -> int:
     if args.generations is not None:
         preset = dataclasses.replace(preset, generations=args.generations)
     with logged(args.out, getattr(args, "command_line", "tailwalker reproduce")):
-        md, page = reproduce(args.out, preset, args.config, args.seed, args.workers)
+        md, page = reproduce(args.out, preset, args.config, args.seed, args.workers, dask=args.dask)
     print(f"reproduce: wrote {page} and {md}")
     return 0
 

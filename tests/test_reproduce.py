@@ -52,3 +52,28 @@ def test_generations_override_reaches_the_config(smoke_run, capsys):
     assert "another config" in capsys.readouterr().err
     assert main(["reproduce", "--preset", "smoke", "--out", str(smoke_run), "--seed", "3", "--generations", "0"]) == 2
     assert "evolution.generations" in capsys.readouterr().err
+
+
+def test_dask_runs_the_evolution_on_the_scheduler_it_names(monkeypatch, tmp_path):
+    """``reproduce --dask ADDRESS`` hands the address to the evolution's evaluator (a Dask run equals a
+    local one to the bit: tests/test_evolution.py); without it the trials run on local processes."""
+    from tailwalker.studies import reproduce
+
+    made = []
+
+    class Stop(Exception):
+        pass
+
+    def evaluator(workers, dask=None):
+        made.append((workers, dask))
+        return type("E", (), {"close": lambda self: None})()
+
+    def evolve(*args, **kwargs):
+        raise Stop
+
+    monkeypatch.setattr(reproduce, "make_evaluator", evaluator)
+    monkeypatch.setattr(reproduce, "evolve", evolve)
+    for extra in (["--dask", "tcp://scheduler:8786"], []):
+        with pytest.raises(Stop):
+            main(["reproduce", "--preset", "smoke", "--out", str(tmp_path / "run"), "--workers", "2", *extra])
+    assert made == [(2, "tcp://scheduler:8786"), (2, None)]
