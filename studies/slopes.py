@@ -109,6 +109,16 @@ def walk_limits(rows: list[dict[str, Any]]) -> tuple[float | None, float | None]
     return contiguous_limits({r["slope_deg"]: walked(r) for r in rows})
 
 
+def reach(rows: list[dict[str, Any]]) -> str:
+    """What a scan walked, for titles and the command line: the range walked outward from 0 without a
+    gap when the scan has 0 and walks it, else the slopes walked one by one."""
+    up, down = walk_limits(rows)
+    if up is not None and down is not None and any(r["slope_deg"] == 0 for r in rows):
+        return f"walks from {down:g} to {up:g} deg"
+    slopes = sorted(r["slope_deg"] for r in rows if walked(r))
+    return f"walks {', '.join(f'{s:g}' for s in slopes)} deg" if slopes else "walks none of the slopes tested"
+
+
 #: how each way a trial ends is drawn in the speed panel (marker, colour)
 STATUS_MARKERS = {OK: ("o", "tab:blue"), FELL: ("X", "tab:red"), SOLVER_FAILED: ("s", "tab:purple"), ERROR: ("D", "k")}
 
@@ -142,9 +152,8 @@ def _figure(study_name: str, rows: list[dict[str, Any]], path: Path, origin: str
     a2.set_xlabel("slope [deg]")
     a2.set_xticks(s)
     a2.legend(fontsize=8, loc="best")
-    up, down = walk_limits(rows)
-    reach = f"walks from {down:g} to {up:g} deg" if up is not None and down is not None else "walks on no slope around 0"
-    a1.set_title(f"{TITLES[study_name].format(settle=settle)}: green walks, red does not; {reach}\n({origin})", fontsize=9)
+    a1.set_title(f"{TITLES[study_name].format(settle=settle)}: green walks, red does not; {reach(rows)}\n({origin})",
+                 fontsize=9)
     for a in (a1, a2):
         a.grid(alpha=0.3)
     save(fig, path)
@@ -162,8 +171,7 @@ def _main(study_name: str, args: argparse.Namespace) -> int:
         raise ValueError(f"slopes from {args.lo} to {args.hi} in steps of {args.step}: expected --from <= --to, --step > 0")
     slopes = [round(v, 6) for v in np.arange(args.lo, args.hi + 1e-9, args.step)]
     rows = study(study_name, source, args.out, slopes, args.duration, args.settle, args.workers)
-    up, down = walk_limits(rows)
-    print(f"{study_name}: walks from {down} to {up} degrees; wrote {args.out}")
+    print(f"{study_name}: {reach(rows)}; wrote {args.out}")
     return 0
 
 

@@ -3,7 +3,7 @@ import math
 
 import pytest
 
-from tailwalker.studies.slopes import scenario_for, walk_limits, walked
+from tailwalker.studies.slopes import reach, scenario_for, walk_limits, walked
 from tailwalker.evolve.walking import MIN_SPEED
 
 
@@ -19,6 +19,19 @@ def test_walked_needs_ok_status_and_forward_speed():
 def test_walk_limits_reads_result_rows():
     rows = [{"slope_deg": s, "status": "ok" if s < 3 else "fell", "speed_on_slope_mps": 0.05} for s in range(-2, 6)]
     assert walk_limits(rows) == (2, -2)
+
+
+def test_reach_names_the_range_from_0_or_else_the_slopes_walked():
+    """A scan through 0 reads as a range; a scan of steep slopes only (no 0) or one whose 0 falls
+    names the slopes it walked, never a range with a missing end."""
+    def rows(walking, slopes):
+        return [{"slope_deg": s, "status": "ok" if s in walking else "fell", "speed_on_slope_mps": 0.05}
+                for s in slopes]
+
+    assert reach(rows({-2, -1, 0, 1, 2, 4}, range(-3, 6))) == "walks from -2 to 2 deg"
+    assert reach(rows({7, 8, 10}, range(7, 13))) == "walks 7, 8, 10 deg"
+    assert reach(rows({3}, range(-2, 5))) == "walks 3 deg"
+    assert reach(rows(set(), range(0, 3))) == "walks none of the slopes tested"
 
 
 def test_slope_range_walks_onto_the_slope_and_initial_conditions_start_on_it():
