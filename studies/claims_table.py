@@ -57,6 +57,13 @@ def table(runs: list[Path]) -> list[dict[str, Any]]:
     return rows
 
 
+def column_label(run: str, width: int = 14) -> str:
+    """A run's name as a column heading, wrapped at its hyphens so that neighbours do not overlap."""
+    import textwrap
+
+    return "\n".join(textwrap.wrap(run, width, break_on_hyphens=True)) or run
+
+
 def figure(rows: list[dict[str, Any]], path: Path) -> None:
     """The verdicts as a grid, a row per claim and a column per run."""
     runs = [r["run"] for r in rows[0]["runs"]] if rows else []
@@ -68,7 +75,7 @@ def figure(rows: list[dict[str, Any]], path: Path) -> None:
             ax.text(j + 0.5, i + 0.5, {"yes": "yes", "no": "no", "other": "-"}[v], ha="center", va="center", fontsize=7)
     ax.set_xlim(0, len(runs))
     ax.set_ylim(len(rows), 0)
-    ax.set_xticks([j + 0.5 for j in range(len(runs))], runs, fontsize=8)
+    ax.set_xticks([j + 0.5 for j in range(len(runs))], [column_label(r) for r in runs], fontsize=8)
     ax.set_yticks([i + 0.5 for i in range(len(rows))],
                   [r["what"] if len(r["what"]) <= 60 else r["what"][:58] + "..." for r in rows], fontsize=7)
     ax.xaxis.tick_top()

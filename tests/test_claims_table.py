@@ -3,7 +3,7 @@ import csv
 
 import pytest
 
-from tailwalker.studies.claims_table import study, verdict
+from tailwalker.studies.claims_table import column_label, study, verdict
 
 from test_report import scenarios_csv, slope_csv
 
@@ -46,3 +46,8 @@ def test_a_missing_run_folder_is_named(tmp_path):
 def test_not_measured_is_neither_held_nor_failed(holds, expected):
     """A claim the run could not measure shows as "-" in the grid, not as "no"."""
     assert verdict(holds) == expected
+
+
+def test_long_run_names_wrap_at_their_hyphens():
+    assert column_label("every-claim-centre-seed1") == "every-claim-\ncentre-seed1"
+    assert column_label("paper-seed1") == "paper-seed1"
