@@ -11,6 +11,7 @@ from __future__ import annotations
 import argparse
 import csv
 import json
+import textwrap
 from pathlib import Path
 from typing import Any
 
@@ -59,8 +60,6 @@ def table(runs: list[Path]) -> list[dict[str, Any]]:
 
 def column_label(run: str, width: int = 14) -> str:
     """A run's name as a column heading, wrapped at its hyphens so that neighbours do not overlap."""
-    import textwrap
-
     return "\n".join(textwrap.wrap(run, width, break_on_hyphens=True)) or run
 
 

@@ -112,8 +112,8 @@ def walk_limits(rows: list[dict[str, Any]]) -> tuple[float | None, float | None]
 def reach(rows: list[dict[str, Any]]) -> str:
     """What a scan walked, for titles and the command line: the range walked outward from 0 without a
     gap when the scan has 0 and walks it, else the slopes walked one by one."""
-    up, down = walk_limits(rows)
-    if up is not None and down is not None and any(r["slope_deg"] == 0 for r in rows):
+    if any(r["slope_deg"] == 0 and walked(r) for r in rows):
+        up, down = walk_limits(rows)
         return f"walks from {down:g} to {up:g} deg"
     slopes = sorted(r["slope_deg"] for r in rows if walked(r))
     return f"walks {', '.join(f'{s:g}' for s in slopes)} deg" if slopes else "walks none of the slopes tested"

@@ -1,4 +1,5 @@
 """Documentation that is generated from code must match the code."""
+import re
 from pathlib import Path
 
 from tailwalker.model.parameters import parameter_table
@@ -23,8 +24,6 @@ def test_the_readme_gives_the_quick_presets_time_as_its_help_does():
 
 def _local_links(page: Path) -> list[str]:
     """The relative targets of a markdown page's links and images (no URLs, no anchors)."""
-    import re
-
     targets = re.findall(r"\]\(([^)\s]+)\)", page.read_text())
     return [t.split("#", 1)[0] for t in targets if "://" not in t and not t.startswith("#")]
 

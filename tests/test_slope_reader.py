@@ -69,3 +69,23 @@ def test_bad_options_are_named(tmp_path, argv, word):
 
     with pytest.raises(SystemExit, match=word):
         main(["study", "slope-reader", "--out", str(tmp_path), *argv])
+
+
+def test_a_networks_settled_theta0_does_not_depend_on_its_time_constants():
+    """docs/results.md runs the evolved reader with both time constants at 0.1 s to show that its
+    fall after a steep step is theta0's lag: that genome (genes 14 and 15 at 0) settles on the
+    same theta0 as the evolved one on every slope, since tau scales a CTRNN's speed, not its
+    fixed point."""
+    import json
+
+    from tailwalker.evolve.config import from_mapping
+
+    run = Path(__file__).resolve().parents[1] / "docs/figures/results/calibrated-foot/every-claim-centre-seed1"
+    best = json.loads((run / "best.json").read_text())
+    fast = json.loads((run / "fast-neurons" / "fast-neurons.json").read_text())
+    assert fast["genes"][:14] == best["genes"][:14] and fast["genes"][16:] == best["genes"][16:]
+    assert fast["genes"][14:16] == [0.0, 0.0]
+    cs = from_mapping(best["config"], recorded=True).settings.controller_settings
+    for slope in (-4, 0, 4, 8, 12):
+        assert settled_theta0(fast["genes"], cs, slope) == pytest.approx(settled_theta0(best["genes"], cs, slope),
+                                                                          abs=1e-3)
