@@ -68,6 +68,7 @@ def test_committed_runs_replay_to_the_bit(run, fitness, tmp_path):
 @pytest.mark.parametrize("run, fitness", [("paper-seed1", 3.3741924387736155), ("paper-seed2", 3.487540549180116),
                                           ("paper-seed3", 3.413063516830337),
                                           ("cmaes-seed1", 3.5247051158488403), ("cmaes-seed2", 3.571606714387517),
+                                          ("cmaes-seed3", 3.5899983514759723),
                                           ("every-claim-centre-seed1", 3.0819795046384204),
                                           ("every-claim-centre-seed2", 2.734918392456995)])
 def test_the_paper_study_on_the_default_robot_replays_to_the_bit(run, fitness, tmp_path):
