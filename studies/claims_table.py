@@ -29,10 +29,11 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
 
 
 def verdict(holds: str) -> str:
-    """``yes``, ``no`` or ``other`` (not measured) from a claim's ``holds`` text."""
+    """``yes``, ``no`` or ``other`` (not measured, or not comparable with the paper) from a claim's
+    ``holds`` text."""
     if holds.startswith("yes"):
         return "yes"
-    if holds.startswith("no") and not holds.startswith("not measured"):
+    if holds == "no" or holds.startswith("no ("):
         return "no"
     return "other"
 
@@ -104,5 +105,7 @@ def main(args: argparse.Namespace) -> int:
         cells = [row["runs"][j]["holds"] for row in rows if row["runs"][j]["holds"]]
         held = sum(verdict(h) == "yes" for h in cells)
         failed = [row["what"] for row in rows if row["runs"][j]["holds"] and verdict(row["runs"][j]["holds"]) == "no"]
-        print(f"{run}: {held} of {len(cells)} claims hold" + (f"; not: {'; '.join(failed)}" if failed else ""))
+        other = sum(verdict(h) == "other" for h in cells)
+        print(f"{run}: {held} of {len(cells)} claims hold" + (f", {other} not measured or without a paper counterpart" if other else "")
+              + (f"; not: {'; '.join(failed)}" if failed else ""))
     return 0

@@ -42,9 +42,11 @@ def test_a_missing_run_folder_is_named(tmp_path):
 @pytest.mark.parametrize("holds, expected", [("yes", "yes"), ("yes (follows the slope)", "yes"), ("no", "no"),
                                              ("no (fell at 3.4 s on 10 deg)", "no"),
                                              ("not measured (paper-reversed fell at 2.6 s)", "other"),
-                                             ("not measured (slopes 0 to 8 deg tested)", "other")])
+                                             ("not measured (slopes 0 to 8 deg tested)", "other"),
+                                             ("not comparable (the paper scores one profile)", "other")])
 def test_not_measured_is_neither_held_nor_failed(holds, expected):
-    """A claim the run could not measure shows as "-" in the grid, not as "no"."""
+    """A claim the run could not measure, or one with no paper counterpart (a fitness over several
+    profiles), shows as "-" in the grid, not as "no"."""
     assert verdict(holds) == expected
 
 

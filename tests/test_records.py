@@ -70,7 +70,8 @@ def test_committed_runs_replay_to_the_bit(run, fitness, tmp_path):
                                           ("cmaes-seed1", 3.5247051158488403), ("cmaes-seed2", 3.571606714387517),
                                           ("cmaes-seed3", 3.5899983514759723),
                                           ("every-claim-centre-seed1", 3.0819795046384204),
-                                          ("every-claim-centre-seed2", 2.734918392456995)])
+                                          ("every-claim-centre-seed2", 2.734918392456995),
+                                          ("every-claim-centre-seed3", 2.8577555366422853)])
 def test_the_paper_study_on_the_default_robot_replays_to_the_bit(run, fitness, tmp_path):
     """Seeds of the paper's GA and of CMA-ES, and the every-claim-centre runs, on the default robot
     (theta0 from the foot, q's zero 0.08 rad): each best.json, on the paper trial with its run's

@@ -71,8 +71,9 @@ def test_bad_options_are_named(tmp_path, argv, word):
         main(["study", "slope-reader", "--out", str(tmp_path), *argv])
 
 
-def test_a_networks_settled_theta0_does_not_depend_on_its_time_constants():
-    """docs/results.md runs the evolved reader with both time constants at 0.1 s to show that its
+@pytest.mark.parametrize("run", ["every-claim-centre-seed1", "every-claim-centre-seed3"])
+def test_a_networks_settled_theta0_does_not_depend_on_its_time_constants(run):
+    """docs/results.md runs the evolved readers with both time constants at 0.1 s to show that their
     fall after a steep step is theta0's lag: that genome (genes 14 and 15 at 0) settles on the
     same theta0 as the evolved one on every slope, since tau scales a CTRNN's speed, not its
     fixed point."""
@@ -80,7 +81,7 @@ def test_a_networks_settled_theta0_does_not_depend_on_its_time_constants():
 
     from tailwalker.evolve.config import from_mapping
 
-    run = Path(__file__).resolve().parents[1] / "docs/figures/results/calibrated-foot/every-claim-centre-seed1"
+    run = Path(__file__).resolve().parents[1] / "docs/figures/results/calibrated-foot" / run
     best = json.loads((run / "best.json").read_text())
     fast = json.loads((run / "fast-neurons" / "fast-neurons.json").read_text())
     assert fast["genes"][:14] == best["genes"][:14] and fast["genes"][16:] == best["genes"][16:]
