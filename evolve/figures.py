@@ -7,7 +7,7 @@ from typing import Sequence
 
 import numpy as np
 
-from tailwalker.model.plotting import finish, legend_outside, plt, save
+from tailwalker.model.plotting import finish, legend_outside, plt, save, wrapped_ylabel
 
 
 def _slope_background(ax, series: dict[str, np.ndarray]) -> None:
@@ -75,7 +75,7 @@ def fitness_figure(generations: Sequence[int], best: Sequence[float], mean: Sequ
     ax.set_xlim(-0.5, last + 0.5)
     ax.xaxis.get_major_locator().set_params(integer=True)
     ax.set_xlabel("generation (0: the random initial population)")
-    ax.set_ylabel(ylabel)
+    wrapped_ylabel(ax, ylabel)
     ax.grid(alpha=0.3)
     ax.legend(loc="lower right")
     ax.set_title(title or "best and mean fitness per generation (paper Fig. 10)")

@@ -16,7 +16,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-__all__ = ["plt", "save", "finish", "slope_axis", "wrapped_title", "legend_outside"]
+__all__ = ["plt", "save", "finish", "slope_axis", "wrapped_title", "wrapped_ylabel", "legend_outside"]
 
 DPI = 110  #: resolution of every figure file [dots per inch]
 
@@ -52,6 +52,13 @@ def wrapped_title(fig, title: str, fontsize: float = 10, source: str = "") -> No
         last = text.rsplit("\n", 1)[-1]
         text += ("\n" if len(last) + len(source) + 3 > chars else " ") + f"({source})"
     fig.suptitle(text, fontsize=fontsize)
+
+
+def wrapped_ylabel(ax, label: str, fontsize: float = 10) -> None:
+    """The axis' y label, wrapped to the figure's height so a long one (a fitness over several
+    profiles) is not cut off at the top and bottom."""
+    chars = max(20, int(0.8 * ax.figure.get_figheight() * 72 / (0.55 * fontsize)))  # the axis spans ~80 %
+    ax.set_ylabel(textwrap.fill(label, chars), fontsize=fontsize)
 
 
 def legend_outside(ax, *twins) -> None:

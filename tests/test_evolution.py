@@ -315,6 +315,21 @@ def test_the_fitness_figure_is_labelled_with_the_runs_own_trial(monkeypatch, tmp
     assert evolution.paper_plateau(load_config(None)) == 3.0
 
 
+def test_a_long_fitness_label_fits_in_the_figure(monkeypatch, tmp_path):
+    """The label of a fitness over four profiles is wrapped, not cut off at the figure's edges."""
+    from tailwalker.evolve import figures
+
+    kept = []
+    monkeypatch.setattr(figures, "save", lambda fig, path: kept.append(fig))
+    figures.fitness_figure([0, 1, 2], [2.0, 2.5, 2.9], [1.2, 1.4, 1.8], tmp_path / "fitness.png",
+                           "fitness: mean eq. 15 distance over 4 profiles, 25 s each [m]", total=40)
+    fig = kept[0]
+    fig.canvas.draw()
+    label = fig.axes[0].yaxis.label.get_window_extent()
+    frame = fig.bbox
+    assert frame.y0 <= label.y0 and label.y1 <= frame.y1 and frame.x0 <= label.x0
+
+
 def test_a_run_on_a_dask_cluster_started_with_dasks_own_commands(tmp_path, serial_run):
     """``dask scheduler`` and ``dask worker --nworkers 2`` (Dask's own commands, as on a cluster),
     then ``tailwalker evolve --dask ADDRESS``: the same run as a serial one, to the bit."""
