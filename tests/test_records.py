@@ -84,6 +84,25 @@ def test_the_paper_study_on_the_default_robot_replays_to_the_bit(run, fitness, t
 
 
 @pytest.mark.slow
+def test_a_failed_genome_replays_to_the_bit_from_its_log_and_not_from_nine_decimals():
+    """failures.jsonl holds a failed genome's genes exactly: every-claim-centre seed 2's best of
+    generation 16 scores what the run scored (falls on down-up). generations.csv's 9 decimals of the
+    same genome score another outcome (falls on steep-hold), as the README warns."""
+    from tailwalker.evolve.config import load_config
+    from tailwalker.evolve.evaluate import score
+
+    run = RESULTS / "calibrated-foot" / "every-claim-centre-seed2"
+    logged = [json.loads(line) for line in (run / "failures.jsonl").read_text().splitlines()]
+    best = max((d for d in logged if d["generation"] == 16), key=lambda d: d["fitness"])
+    cfg = load_config(RESULTS.parents[2] / "studies" / "configs" / "every-claim-centre.toml")
+    exact = score(best["genes"], cfg.scenarios(), cfg.settings)
+    assert (exact.fitness, exact.status, exact.message) == (best["fitness"], best["status"], best["message"])
+    assert exact.message.startswith("down-up")
+    rounded = score([round(g, 9) for g in best["genes"]], cfg.scenarios(), cfg.settings)
+    assert rounded.message.startswith("steep-hold") and rounded.fitness != exact.fitness
+
+
+@pytest.mark.slow
 def test_the_committed_slope_reader_is_what_its_command_makes_and_replays(tmp_path):
     """docs/figures/results/calibrated-foot/slope-reader/genome.json is, gene for gene, what
     ``tailwalker study slope-reader --config studies/configs/every-claim.toml`` writes, and walks the
