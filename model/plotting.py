@@ -43,10 +43,15 @@ def slope_axis(ax, slopes_deg: np.ndarray, margin: float = 1.0) -> None:
     ax.set_ylabel("slope [deg]")
 
 
+def _chars_across(inches: float, fontsize: float) -> int:
+    """How many characters of text at ``fontsize`` fit across ``inches`` (about 0.55 em each)."""
+    return max(20, int(inches * 72 / (0.55 * fontsize)))
+
+
 def wrapped_title(fig, title: str, fontsize: float = 10, source: str = "") -> None:
     """The figure's title, wrapped to the figure's width so a long one is not cut off at the edges;
     ``source`` (e.g. ``paper Fig. 14``) follows in brackets, on a line of its own when it does not fit."""
-    chars = max(20, int(fig.get_figwidth() * 72 / (0.55 * fontsize)))  # about 0.55 em per character
+    chars = _chars_across(fig.get_figwidth(), fontsize)
     text = textwrap.fill(title, chars)
     if source:
         last = text.rsplit("\n", 1)[-1]
@@ -57,7 +62,7 @@ def wrapped_title(fig, title: str, fontsize: float = 10, source: str = "") -> No
 def wrapped_ylabel(ax, label: str, fontsize: float = 10) -> None:
     """The axis' y label, wrapped to the figure's height so a long one (a fitness over several
     profiles) is not cut off at the top and bottom."""
-    chars = max(20, int(0.8 * ax.figure.get_figheight() * 72 / (0.55 * fontsize)))  # the axis spans ~80 %
+    chars = _chars_across(0.8 * ax.figure.get_figheight(), fontsize)  # the axis spans about 80 % of it
     ax.set_ylabel(textwrap.fill(label, chars), fontsize=fontsize)
 
 

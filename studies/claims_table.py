@@ -102,10 +102,11 @@ def main(args: argparse.Namespace) -> int:
     """``tailwalker study claims``: write the files, print per run how many claims hold."""
     rows = study(args.runs, args.out)
     for j, run in enumerate(args.runs):
-        cells = [row["runs"][j]["holds"] for row in rows if row["runs"][j]["holds"]]
-        held = sum(verdict(h) == "yes" for h in cells)
-        failed = [row["what"] for row in rows if row["runs"][j]["holds"] and verdict(row["runs"][j]["holds"]) == "no"]
-        other = sum(verdict(h) == "other" for h in cells)
-        print(f"{run}: {held} of {len(cells)} claims hold" + (f", {other} not measured or without a paper counterpart" if other else "")
+        measured = [(row["what"], verdict(row["runs"][j]["holds"])) for row in rows if row["runs"][j]["holds"]]
+        held = sum(v == "yes" for _, v in measured)
+        other = sum(v == "other" for _, v in measured)
+        failed = [what for what, v in measured if v == "no"]
+        print(f"{run}: {held} of {len(measured)} claims hold"
+              + (f", {other} not measured or without a paper counterpart" if other else "")
               + (f"; not: {'; '.join(failed)}" if failed else ""))
     return 0
