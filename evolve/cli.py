@@ -7,8 +7,8 @@ import json
 import sys
 from pathlib import Path
 
-from tailwalker.model.arguments import positive
-from tailwalker.model.parameters import VARIANTS
+from tailwalker.model.arguments import add_engine_option, positive
+from tailwalker.model.parameters import VARIANTS, engine_label
 from tailwalker.model.recording import json_ready, save_series
 
 from .walking import Progress, ending, trial_title
@@ -39,6 +39,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--fmi-version", type=int, choices=(2, 3), help="default: the genome file's, else 2")
     p.add_argument("--communication-step", type=positive, help="co-simulation step [s] (default: the genome file's, else 0.01)")
     p.add_argument("--variant", choices=VARIANTS, help="default: the genome file's, else redundant")
+    add_engine_option(p, "the genome file's, else exudyn")
     p.add_argument("--config", type=Path, help="an evolution config (TOML with [evolution], [trial], [ranges]: "
                                                "its settings and first scenario replace the genome file's) or "
                                                "a model config (replaces the genome file's model)")
@@ -63,6 +64,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     e.add_argument("--population", type=int, help="genomes per generation (default: the config's, else 20)")
     e.add_argument("--seed", type=int, help="random seed (default: the config's, else 1)")
     e.add_argument("--duration", type=positive, help="trial duration [s] (quick runs)")
+    add_engine_option(e, "the config's, else exudyn; a mujoco run ends by confirming its best genomes in Exudyn")
     e.add_argument("--workers", type=int, default=None, help="local worker processes (default: all cores)")
     e.add_argument("--dask", metavar="ADDRESS", help="run trials on this Dask scheduler")
     e.add_argument("--dask-local", type=int, metavar="N", help="run trials on a local Dask cluster of N workers")
@@ -95,7 +97,7 @@ def evolve_main(args: argparse.Namespace) -> int:
     else:
         cfg = load_config(args.config)
     cfg = with_overrides(cfg, generations=args.generations, population=args.population, seed=args.seed,
-                         duration=args.duration)
+                         duration=args.duration, engine=args.engine)
     workers = args.workers if args.workers is not None else (os.cpu_count() or 1)
     if workers < 1:
         raise ValueError(f"--workers {workers}: expected at least 1")
@@ -116,9 +118,9 @@ def main(args: argparse.Namespace) -> int:
     """Run one trial as the options say and write its summary, series and figures; returns the exit status."""
     genes, scenario, settings, source = trial_inputs(args.genome, args.scenario, args.duration, args.config,
                                                      args.variant, args.controller, args.fmi_version,
-                                                     args.communication_step)
+                                                     args.communication_step, args.engine)
     args.out.mkdir(parents=True, exist_ok=True)
-    print(f"trial: {scenario.name}, {scenario.duration:g} s, variant {settings.model.solver.variant}, "
+    print(f"trial: {scenario.name}, {scenario.duration:g} s, {engine_label(settings.model)}, "
           f"settings from {source} and the options given ...", file=sys.stderr, flush=True)
     result = run_trial(genes, scenario, settings)
     summary = {**result.summary, "settings_from": source}

@@ -41,14 +41,18 @@ class CMAES:
     def __init__(self, params: GAParameters, tau_map: str = "linear") -> None:
         rng = np.random.default_rng(params.seed)
         options: dict[str, Any] = {}
+        low, high = params.search_bounds(tau_map)
         if params.cma_start == "centre":
             first, last = params.initial_bounds(tau_map)
+            first, last = np.maximum(first, low), np.minimum(last, high)  # generation 0 inside the search
             x0 = (first + last) / 2.0
             options["CMA_stds"] = list(last - first)
         else:
             x0 = initial_population(GAParameters(population=2, elites=0, initial_ranges=params.initial_ranges),
                                     rng, tau_map)[0]
-        options |= {"popsize": params.population, "bounds": [0.0, 1.0], "randn": Normal(rng), "seed": np.nan,
+        x0 = np.clip(x0, low, high)
+        bounds = [0.0, 1.0] if not params.search_ranges else [list(low), list(high)]
+        options |= {"popsize": params.population, "bounds": bounds, "randn": Normal(rng), "seed": np.nan,
                    "verbose": -9, "verb_log": 0, "verb_disp": 0, "verb_filenameprefix": "",
                    "maxiter": np.inf, "maxfevals": np.inf, "tolfun": 0, "tolfunhist": 0, "tolx": 0,
                    "tolflatfitness": np.inf, "tolstagnation": np.inf}

@@ -26,6 +26,7 @@ from tailwalker.model.config import read_toml
 from tailwalker.model.parameters import (ModelParameters, dataclass_from_table, from_dict, from_record,
                                          recorded_dict, to_dict)
 
+from .evaluate import Scoring
 from .parameters import GAParameters
 from .scenarios import Scenario, get_scenario, recorded_spec
 from .trial import TrialSettings
@@ -37,7 +38,7 @@ from .trial import TrialSettings
 LOOP_KEYS = ("controller", "fmi_version", "communication_step")
 CONTROLLER_KEYS = ("internal_step", "integrator", "slope_unit", "tau_map")
 #: [trial] keys a config records only when they differ from these (so runs from before them keep their digest)
-UNRECORDED_DEFAULTS = {"slope_unit": "rad", "tau_map": "linear"}
+UNRECORDED_DEFAULTS = {"slope_unit": "rad", "tau_map": "linear", "aggregate": "mean"}
 
 
 @dataclass(frozen=True)
@@ -51,6 +52,8 @@ class TrialConfig:
     #: more scenarios every genome is scored on; the fitness is then the mean distance over all
     extra_scenarios: tuple[str | dict, ...] = ()
     duration: float | None = None      #: override the scenarios' duration [s]
+    #: how several scenarios' distances make the fitness (:data:`~.evaluate.AGGREGATES`)
+    aggregate: str = "mean"
 
     def __post_init__(self) -> None:
         d = self.duration
@@ -60,6 +63,7 @@ class TrialConfig:
             raise ValueError(f"trial.scenario = {self.scenario!r}: expected a scenario name or file")
         if not (isinstance(self.extra_scenarios, tuple) and all(isinstance(x, (str, dict)) for x in self.extra_scenarios)):
             raise ValueError(f"trial.extra_scenarios = {self.extra_scenarios!r}: expected a list of scenario names or files")
+        Scoring((), self.aggregate)  # names a bad aggregate
 
 
 def evolution_model() -> ModelParameters:
@@ -106,11 +110,15 @@ class EvolutionConfig:
         found = [get_scenario(name) for name in (self.trial.scenario, *self.trial.extra_scenarios)]
         return tuple(s.with_duration(self.trial.duration) if self.trial.duration else s for s in found)
 
+    def scoring(self) -> Scoring:
+        """What genomes are scored on: :meth:`scenarios` and ``trial.aggregate``."""
+        return Scoring(self.scenarios(), self.trial.aggregate)
+
     def trial_table(self) -> dict[str, Any]:
         """The ``[trial]`` table as a config file and a run's record hold it."""
         cs, loop = self.settings.controller_settings, self.settings
         table: dict[str, Any] = {"scenario": self.trial.scenario, "extra_scenarios": list(self.trial.extra_scenarios),
-                                 "duration": self.trial.duration,
+                                 "duration": self.trial.duration, "aggregate": self.trial.aggregate,
                                  **{k: getattr(loop, k) for k in LOOP_KEYS},
                                  "internal_step": cs.internal_step, "integrator": cs.integrator.name.lower(),
                                  "slope_unit": cs.slope_unit, "tau_map": cs.tau_map}
@@ -128,10 +136,11 @@ class EvolutionConfig:
             del evolution["algorithm"], evolution["sigma0"]  # digest (sigma0 does not apply to the GA)
         if self.ga.algorithm == "ga" or self.ga.cma_start == "draw":  # absent when it does not apply or is
             del evolution["cma_start"]  # the first start CMA-ES had, so runs from before it keep their digest
-        if not evolution["initial_ranges"]:  # absent when unused, so runs from before it keep their digest
-            del evolution["initial_ranges"]
-        else:
-            evolution["initial_ranges"] = {k: [float(v) for v in span] for k, span in sorted(evolution["initial_ranges"].items())}
+        for table in ("initial_ranges", "search_ranges"):
+            if not evolution[table]:  # absent when unused, so runs from before it keep their digest
+                del evolution[table]
+            else:
+                evolution[table] = {k: [float(v) for v in span] for k, span in sorted(evolution[table].items())}
         return {"evolution": evolution, "trial": self.trial_table(),
                 "ranges": {k: list(v) for k, v in dataclasses.asdict(self.ranges).items()},
                 "model": recorded_dict(self.model)}
@@ -258,7 +267,10 @@ def load_config(path: Path | None) -> EvolutionConfig:
 
 
 def with_overrides(cfg: EvolutionConfig, **kw: Any) -> EvolutionConfig:
-    """Command-line overrides: generations, population, seed (GA) and duration (trial)."""
+    """Command-line overrides: generations, population, seed (GA), duration (trial) and engine (model)."""
+    if kw.get("engine") is not None:
+        cfg = dataclasses.replace(cfg, settings=dataclasses.replace(
+            cfg.settings, model=cfg.settings.model.replace(solver={"engine": kw["engine"]})))
     ga = {k: v for k, v in kw.items() if k in ("generations", "population", "seed") and v is not None}
     trial = {k: v for k, v in kw.items() if k in ("duration",) and v is not None}
     if ga.get("population") is not None and cfg.ga.elites >= ga["population"]:

@@ -33,18 +33,48 @@ class Score:
     message: str = ""
 
 
-def score(genes: Sequence[float], scenario: Scenario | Sequence[Scenario], settings: TrialSettings) -> Score:
-    """A genome's fitness on one scenario, or the mean over several; never raises.
+#: how the distances of several scenarios make one fitness: their mean (each profile weighs the same),
+#: their minimum (the worst profile is the fitness, so a fall on one profile, which cuts its distance,
+#: cannot be outweighed by speed on the others) or the mean with every profile that did not end ok
+#: counted as 0 ("ok-mean")
+AGGREGATES: tuple[str, ...] = ("mean", "min", "ok-mean")
+
+
+@dataclass(frozen=True)
+class Scoring:
+    """What a genome is scored on: the scenarios and how their distances aggregate (:data:`AGGREGATES`)."""
+
+    scenarios: tuple[Scenario, ...]
+    aggregate: str = "mean"
+
+    def __post_init__(self) -> None:
+        if self.aggregate not in AGGREGATES:
+            raise ValueError(f"trial.aggregate = {self.aggregate!r}: expected one of {', '.join(AGGREGATES)}")
+
+    def fitness(self, scores: Sequence[Score]) -> float:
+        """The aggregate of the scenarios' scores."""
+        if self.aggregate == "min":
+            return min(sc.fitness for sc in scores)
+        if self.aggregate == "ok-mean":
+            return sum(sc.fitness if sc.status == OK else 0.0 for sc in scores) / len(scores)
+        return sum(sc.fitness for sc in scores) / len(scores)
+
+
+def score(genes: Sequence[float], scenario: Scenario | Sequence[Scenario] | Scoring, settings: TrialSettings) -> Score:
+    """A genome's fitness on one scenario, or the aggregate over several (the mean, unless a
+    :class:`Scoring` says otherwise); never raises.
 
     Over several scenarios the status is ``ok`` only if every trial was, else that of the first
     trial that was not (its message names the scenario)."""
-    scenarios = (scenario,) if isinstance(scenario, Scenario) else tuple(scenario)
+    scoring = scenario if isinstance(scenario, Scoring) else Scoring(
+        (scenario,) if isinstance(scenario, Scenario) else tuple(scenario))
+    scenarios = scoring.scenarios
     scores = [_score_one(genes, s, settings) for s in scenarios]
     if len(scores) == 1:
         return scores[0]
     bad = [(s, sc) for s, sc in zip(scenarios, scores) if sc.status != OK]
     status, message = (bad[0][1].status, f"{bad[0][0].name}: {bad[0][1].message}") if bad else (OK, "")
-    return Score(sum(sc.fitness for sc in scores) / len(scores), status, message)
+    return Score(scoring.fitness(scores), status, message)
 
 
 def _score_one(genes: Sequence[float], scenario: Scenario, settings: TrialSettings) -> Score:

@@ -29,6 +29,7 @@ from tailwalker.controller.genome import GENES, decode
 from tailwalker.model.status import OK
 
 from . import checkpoint as ckpt
+from .confirm import candidates, confirm
 from .config import EvolutionConfig, from_mapping
 from .evaluate import Evaluator, Score
 from . import paper_numbers
@@ -205,11 +206,11 @@ def _next_generation(state: RunState) -> np.ndarray:
 def _score(state: RunState, new: np.ndarray, cfg: EvolutionConfig, evaluator: Evaluator,
            trials: Callable[[int, int, int], None] | None) -> list[Score]:
     """Score the new genomes of the state's generation (telling ``trials`` how far it got)."""
-    scenarios, settings = cfg.scenarios(), cfg.settings
-    per_genome, generation = len(scenarios), state.generation
+    scoring, settings = cfg.scoring(), cfg.settings
+    per_genome, generation = len(scoring.scenarios), state.generation
     if trials is not None:
         trials(generation, 0, len(new) * per_genome)
-    scores = evaluator.evaluate([state.population[i] for i in new], scenarios, settings,
+    scores = evaluator.evaluate([state.population[i] for i in new], scoring, settings,
                                 done=None if trials is None else
                                 lambda n: trials(generation, n * per_genome, len(new) * per_genome))
     for i, s in zip(new, scores):
@@ -218,7 +219,8 @@ def _score(state: RunState, new: np.ndarray, cfg: EvolutionConfig, evaluator: Ev
     return scores
 
 
-def _write_best(run: Path, state: RunState, cfg: EvolutionConfig, version: dict, export_best: bool) -> tuple[list[float], float]:
+def _write_best(run: Path, state: RunState, cfg: EvolutionConfig, version: dict,
+                export_best: bool) -> tuple[list[float], float, str]:
     """``best.json`` (genome, network, fitness, scenarios, config) and ``best.fmu``."""
     scenarios = cfg.scenarios()
     genes, fitness, status = state.optimizer.best_of(state.population, state.fitness, state.status)
@@ -235,7 +237,7 @@ def _write_best(run: Path, state: RunState, cfg: EvolutionConfig, version: dict,
         from tailwalker.fmu.export import export_fmu
 
         export_fmu(run / "best.fmu", cfg.settings.fmi_version, genes, cfg.settings.controller_settings)
-    return genes, fitness
+    return genes, fitness, status
 
 
 def evolve(cfg: EvolutionConfig, run: Path, evaluator: Evaluator, resume: bool = False, force: bool = False,
@@ -271,7 +273,10 @@ def evolve(cfg: EvolutionConfig, run: Path, evaluator: Evaluator, resume: bool =
                  f"{h['ok']}/{len(state.population)} ok, {rate * per_genome:.1f} trials/min "
                  f"({per_genome} per genome), {minutes(left * 60)} in the run")
 
-    genes, fitness = _write_best(run, state, cfg, version, export_best)
+    genes, fitness, status = _write_best(run, state, cfg, version, export_best)
+    if cfg.model.solver.engine != "exudyn":  # screened in a fast engine: confirm in the reference
+        confirm(run, cfg, candidates(genes, fitness, status, state.population, state.fitness, state.status),
+                evaluator, progress)
     return EvolutionResult(genes, fitness, state.history, run)
 
 

@@ -24,7 +24,8 @@ from tailwalker.controller.interface import Controller
 from tailwalker.controller.outputs import ControllerOutputs
 from tailwalker.model.parameters import ModelParameters
 from tailwalker.model.recording import Recorder
-from tailwalker.model.simulation import BipedSimulation, GaitCommand
+from tailwalker.model.command import GaitCommand
+from tailwalker.model.plant import open_plant
 from tailwalker.model.solver import quiet
 from tailwalker.model.slope import SlopeProfile
 from tailwalker.model.status import SOLVER_FAILED
@@ -79,7 +80,7 @@ def cosimulate(controller: Controller, genes: Sequence[float], params: ModelPara
         raise ValueError(f"record_every {record_every!r}: expected a whole number >= 0 (0: first and last state only)")
     wall0 = time.perf_counter()
     out = controller.reset(genes)
-    sim = BipedSimulation(params, command(out), slope=slope(0.0))
+    sim = open_plant(params, command(out), slope=slope(0.0))
     rec = Recorder(poses=poses)
 
     def network() -> dict[str, float]:

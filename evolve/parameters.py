@@ -45,6 +45,10 @@ class GAParameters:
     sigma0: float = 0.3
     #: CMA-ES only: where it starts, one of :data:`CMA_STARTS`
     cma_start: str = "draw"
+    #: CMA-ES only, beyond the paper: the physical span the search keeps some genes inside for the
+    #: whole run, e.g. ``{tau_1 = [0.1, 1], tau_2 = [0.1, 1]}`` (``initial_ranges`` only sets where
+    #: generation 0 draws); the genome and its map are unchanged, so every controller replays as usual
+    search_ranges: dict = field(default_factory=dict)
 
     def __post_init__(self) -> None:
         if self.algorithm not in ALGORITHMS:
@@ -64,22 +68,27 @@ class GAParameters:
             if isinstance(v, bool) or not isinstance(v, (int, float)) or not (math.isfinite(v) and v > 0):
                 raise ValueError(f"evolution.{name} = {v!r}: expected a positive number")
         genes = {g.name: g for g in GENES}
-        for name, span in self.initial_ranges.items():
-            if name not in genes:
-                raise ValueError(f"evolution.initial_ranges: unknown gene {name!r}; expected some of {', '.join(genes)}")
-            g = genes[name]
-            if not (isinstance(span, (list, tuple)) and len(span) == 2
-                    and all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in span)
-                    and g.low <= span[0] < span[1] <= g.high):
-                raise ValueError(f"evolution.initial_ranges.{name} = {span!r}: expected [low, high] with "
-                                 f"{g.low:g} <= low < high <= {g.high:g} {g.unit}")
+        for table in ("initial_ranges", "search_ranges"):
+            for name, span in getattr(self, table).items():
+                if name not in genes:
+                    raise ValueError(f"evolution.{table}: unknown gene {name!r}; expected some of {', '.join(genes)}")
+                g = genes[name]
+                if not (isinstance(span, (list, tuple)) and len(span) == 2
+                        and all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in span)
+                        and g.low <= span[0] < span[1] <= g.high):
+                    raise ValueError(f"evolution.{table}.{name} = {span!r}: expected [low, high] with "
+                                     f"{g.low:g} <= low < high <= {g.high:g} {g.unit}")
+        if self.search_ranges and self.algorithm != "cmaes":
+            raise ValueError("evolution.search_ranges: only CMA-ES (algorithm = \"cmaes\") keeps genes inside a span; "
+                             "the paper's GA searches every gene's whole range")
 
-    def initial_gene_spans(self, tau_map: str = "linear") -> dict[int, tuple[float, float]]:
-        """Gene index -> (first, last) gene value of generation 0's draw, from ``initial_ranges``; the
-        physical spans are mapped back through the genes' map (``tau_map`` for the time constants)."""
+    def initial_gene_spans(self, tau_map: str = "linear", table: str = "initial_ranges") -> dict[int, tuple[float, float]]:
+        """Gene index -> (first, last) gene value of generation 0's draw, from ``initial_ranges`` (or
+        of the search, from ``search_ranges``); the physical spans are mapped back through the genes'
+        map (``tau_map`` for the time constants)."""
         index = {g.name: i for i, g in enumerate(GENES)}
         spans = {}
-        for name, span in self.initial_ranges.items():
+        for name, span in getattr(self, table).items():
             g = GENES[index[name]]
             spans[index[name]] = tuple(g.encode(v, tau_map) for v in span)  # low < high: checked
         return spans
@@ -91,6 +100,14 @@ class GAParameters:
         for i, (a, b) in self.initial_gene_spans(tau_map).items():
             first[i], last[i] = a, b
         return first, last
+
+    def search_bounds(self, tau_map: str = "linear") -> tuple[np.ndarray, np.ndarray]:
+        """Per gene, the lowest and highest gene value the search may take ([0, 1] unless
+        ``search_ranges`` names the gene)."""
+        low, high = np.zeros(len(GENES)), np.ones(len(GENES))
+        for i, (a, b) in self.initial_gene_spans(tau_map, "search_ranges").items():
+            low[i], high[i] = a, b
+        return low, high
 
     @property
     def kept(self) -> int:

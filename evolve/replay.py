@@ -56,8 +56,8 @@ def is_evolution_config(path: Path) -> bool:
 
 def trial_inputs(genome: Path, scenario: str | None = None, duration: float | None = None,
                  config: Path | None = None, variant: str | None = None, controller: str | None = None,
-                 fmi_version: int | None = None, communication_step: float | None = None
-                 ) -> tuple[tuple[float, ...], Scenario, TrialSettings, str]:
+                 fmi_version: int | None = None, communication_step: float | None = None,
+                 engine: str | None = None) -> tuple[tuple[float, ...], Scenario, TrialSettings, str]:
     """Genome, scenario and settings of a trial of a genome file, and where the settings came from.
 
     A genome file that records its run's config (an evolution's ``best.json``) is replayed as it was
@@ -82,6 +82,8 @@ def trial_inputs(genome: Path, scenario: str | None = None, duration: float | No
     model = load_model(model_config) if model_config else base.model
     if variant:
         model = model.replace(solver={"variant": variant})
+    if engine:
+        model = model.replace(solver={"engine": engine})
     given = {"controller": controller, "fmi_version": fmi_version, "communication_step": communication_step}
     settings = dataclasses.replace(base, model=model, **{k: v for k, v in given.items() if v is not None})
     return genes, chosen, settings, source

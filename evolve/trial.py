@@ -85,7 +85,8 @@ def run_trial(genes: Sequence[float], scenario: Scenario, settings: TrialSetting
                "simulated_time_s": co.simulated_time, "wall_time_s": co.wall_time,
                "realtime_factor": co.realtime_factor, "controller_share": co.controller_time / co.wall_time,
                "overhead_share": co.overhead_share, "solver": co.solver, "scenario": scenario.describe(),
-               "genes": list(genes), "controller": settings.controller, "variant": settings.model.solver.variant,
+               "genes": list(genes), "controller": settings.controller, "engine": settings.model.solver.engine,
+               "variant": settings.model.solver.variant,
                "communication_step_s": settings.communication_step, **engine()}
     return TrialResult(fitness=float(gait["distance_m"]), status=co.status, message=co.message, summary=summary,
                        series=co.series if keep_series else {})

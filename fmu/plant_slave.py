@@ -28,7 +28,8 @@ try:
     from tailwalker.fmu.plant_setup import RESOURCE_NAME, PlantSetup, communication_time, parse_scenario
     from tailwalker.fmu.plant_variables import (COMMAND_INPUTS, PLANT_IDENTIFIER, PLANT_VARIABLES,
                                                 SLOPE_FROM_INPUT, STATUS_CODES)
-    from tailwalker.model.simulation import BipedSimulation, GaitCommand
+    from tailwalker.model.command import GaitCommand
+    from tailwalker.model.plant import Plant, open_plant
     from tailwalker.model.status import OK, SOLVER_FAILED
 except ImportError as exc:  # the host's Python lacks tailwalker or Exudyn: say so in the FMU's log
     raise ImportError(f"the tailwalker plant FMU runs in the host's Python ({sys.executable}), which needs "
@@ -52,7 +53,7 @@ class TailwalkerPlant(Fmi2Slave):
         self.torso_x = self.torso_y = self.torso_z = self.hip_height = self.roll = 0.0
         self.distance = self.progress = self.tail_power = self.tail_energy = self.plant_time = 0.0
         self.status = STATUS_CODES[OK]
-        self.sim: BipedSimulation | None = None
+        self.sim: Plant | None = None
         self._profile = None
         self._start_time = 0.0
         self._grid: float | None = None  # the first step size: communication points are its multiples
@@ -83,7 +84,7 @@ class TailwalkerPlant(Fmi2Slave):
 
     def exit_initialization_mode(self) -> None:
         """Build the biped at rest on the start slope with the inputs as they are now."""
-        self.sim = BipedSimulation(self.setup.model, self._command(), slope=self._slope_at(self._start_time))
+        self.sim = open_plant(self.setup.model, self._command(), slope=self._slope_at(self._start_time))
         self._start = self.sim.torso_ground_position
         self._read_outputs(power_before=None)
         if self.sim.status != OK:

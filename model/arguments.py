@@ -6,6 +6,16 @@ import argparse
 import math
 
 
+def add_engine_option(parser: argparse.ArgumentParser, default: str) -> None:
+    """``--engine exudyn|mujoco``: the multibody engine that simulates the biped (``default`` says in
+    words what applies without it); every command that simulates has it."""
+    from .parameters import ENGINES
+
+    parser.add_argument("--engine", choices=ENGINES,
+                        help=f"multibody engine: exudyn (the reference) or mujoco (fast; pip install -e \".[mujoco]\") "
+                             f"(default: {default})")
+
+
 def float_list(text: str) -> list[float]:
     """Comma-separated numbers, e.g. ``0,2,4,6,8``."""
     try:

@@ -8,14 +8,14 @@ import sys
 from pathlib import Path
 
 from .ankle import ANKLE_REFERENCES
-from .arguments import float_list, positive
+from .arguments import add_engine_option, float_list, positive
 from .config import load_model
 from .figures import gait_figure
 from .gait import steps_table
-from .parameters import VARIANTS
+from .parameters import VARIANTS, engine_label
 from .recording import finite_or_none, save_series
 from .run import run
-from .simulation import GaitCommand
+from .command import GaitCommand
 from .slope import SlopeProfile
 
 
@@ -34,6 +34,7 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help="between the slope values: steps, or a ramp over each period")
     p.add_argument("--duration", type=positive, default=25.0, help="simulated time [s]")
     p.add_argument("--variant", choices=VARIANTS, help="joint formulation (default: the config's, else redundant)")
+    add_engine_option(p, "the config's, else exudyn")
     p.add_argument("--step", type=positive, help="largest solver step [s]")
     p.add_argument("--tail-direction", type=int, choices=(-1, 1), default=1, help="side the tail swings to first")
     p.add_argument("--ankle-reference", choices=ANKLE_REFERENCES,
@@ -77,6 +78,8 @@ def main(args: argparse.Namespace) -> int:
     solver = {}
     if args.variant:
         solver["variant"] = args.variant
+    if args.engine:
+        solver["engine"] = args.engine
     if args.step:
         solver["step_size"] = args.step
     overrides = {"solver": solver}
@@ -115,7 +118,7 @@ def main(args: argparse.Namespace) -> int:
             fh.write(f"{r['foot']},{r['lift_off']:.4f},{r['touch_down']:.4f},{r['length']:.5f},{r['clearance']:.5f},{r['slip']:.6f}\n")
     forward = float(result.series["torso_x"][-1] - result.series["torso_x"][0])  # signed, unlike eq. 15
     gait_figure(result.series, args.out / "gait.png",
-                title=f"{params.solver.variant}: {summary['status']}, forward {forward:+.2f} m, lateral "
+                title=f"{engine_label(params)}: {summary['status']}, forward {forward:+.2f} m, lateral "
                       f"{result.summary['lateral_drift_m']:+.2f} m (eq. 15 distance {result.summary['distance_m']:.2f} m)")
     print(f"{summary['status']}: distance {result.summary['distance_m']:.3f} m, steady speed "
           f"{result.summary['steady_speed_mps']:.3f} m/s, step {result.summary['step_length_m']:.3f} m, "

@@ -17,6 +17,10 @@ from .ankle import check_reading
 #: the joint formulations (module docstring of :mod:`.builder`)
 Variant = Literal["redundant", "minimal"]
 VARIANTS: tuple[Variant, ...] = get_args(Variant)
+#: the multibody engines that can simulate the biped (:mod:`.plant`): Exudyn, the reference, and
+#: MuJoCo, the fast one (:mod:`.mujoco_model`)
+Engine = Literal["exudyn", "mujoco"]
+ENGINES: tuple[Engine, ...] = get_args(Engine)
 
 
 def _p(default: float, unit: str, source: str, *, minimum: float | None = None,
@@ -122,8 +126,10 @@ class ActuatorParameters:
 
 @dataclass(frozen=True)
 class SolverParameters:
-    """Exudyn formulation and time integration."""
+    """The engine, its formulation and its time integration (the Newton settings are Exudyn's; MuJoCo
+    takes the step size alone)."""
 
+    engine: Engine = field(default="exudyn", metadata={"unit": "-", "source": "design card: Exudyn (the reference); 'mujoco' builds the same robot in MuJoCo for fast screening (docs/model.md, MuJoCo)"})
     variant: Variant = field(default="redundant", metadata={"unit": "-", "source": "design card: redundant joints for the parallel linkages (reference); 'minimal' closes each loop with a planar joint"})
     step_size: float = _p(1.0e-3, "s", "assumed: largest step of the implicit integrator (docs/model.md, Step size)", minimum=1e-5, maximum=0.01)
     record_step: float = _p(0.01, "s", "assumed: sampling period of the recorded time series", minimum=1e-4, maximum=1.0)
@@ -135,6 +141,8 @@ class SolverParameters:
     def __post_init__(self) -> None:
         if self.variant not in VARIANTS:
             raise ValueError(f"variant {self.variant!r}: expected one of {', '.join(VARIANTS)}")
+        if self.engine not in ENGINES:
+            raise ValueError(f"solver.engine = {self.engine!r}: expected one of {', '.join(ENGINES)}")
 
 
 @dataclass(frozen=True)
@@ -159,6 +167,12 @@ class ModelParameters:
     def replace(self, **groups: dict[str, Any]) -> "ModelParameters":
         """A copy with some fields of some groups changed, e.g. ``replace(solver={"variant": "minimal"})``."""
         return from_dict(to_dict(self), overrides=groups)
+
+
+def engine_label(params: ModelParameters) -> str:
+    """How figures and logs name the simulation: Exudyn's variant (``minimal``, ``redundant``) or
+    ``mujoco``."""
+    return "mujoco" if params.solver.engine == "mujoco" else params.solver.variant
 
 
 def iter_fields(obj: Any) -> Iterator[tuple[str, dataclasses.Field, Any]]:
@@ -232,6 +246,7 @@ def from_dict(data: dict[str, Any], overrides: dict[str, dict[str, Any]] | None 
 LEGACY: dict[str, dict[str, Any]] = {
     "robot": {"h_t": 0.510, "foot_offset": 0.0, "torso_to_h_t": False},
     "actuator": {"ankle_reference": "foot", "ankle_split": "each", "ankle_zero": 0.0},
+    "solver": {"engine": "exudyn"},
 }
 
 

@@ -1,6 +1,9 @@
 """What can be read off the biped's state at the current time without changing it: bodies, sole
 corners, ankles, tail, the torso's roll and heading. The recording, the plant FMU and the tests read
-the simulation through these."""
+the simulation through these.
+
+:class:`PoseReadings` derives what follows from the bodies' poses alone (sole corners, roll,
+heading), so every engine shares it; :class:`BipedReadings` adds Exudyn's own readings."""
 from __future__ import annotations
 
 import math
@@ -16,12 +19,44 @@ from .tail import TailReference
 _OUT = exu.OutputVariableType
 
 
-class BipedReadings:
+class PoseReadings:
+    """Readings that follow from the bodies' poses: an engine provides :meth:`body_position` and
+    :meth:`body_rotation` (of each body's reference point: the node Exudyn builds it on)."""
+
+    params: ModelParameters
+
+    def body_position(self, name: str) -> np.ndarray:
+        raise NotImplementedError
+
+    def body_rotation(self, name: str) -> np.ndarray:
+        raise NotImplementedError
+
+    def foot_corner_heights(self, side: int) -> np.ndarray:
+        """Heights above the ground of the four sole corners of one foot."""
+        robot = self.params.robot
+        name = "foot_left" if side < 0 else "foot_right"
+        p, R = self.body_position(name), self.body_rotation(name)
+        corners = np.array([[cx * robot.foot_length / 2, -robot.h_foot / 2, cz * robot.foot_width / 2]
+                            for cx in (-1, 1) for cz in (-1, 1)])
+        return p[1] + corners @ R[1, :]
+
+    def roll(self) -> float:
+        """Roll of the torso about x [rad]: positive when its top leans toward +z."""
+        return self.roll_and_heading()[0]
+
+    def roll_and_heading(self) -> tuple[float, float]:
+        """:meth:`roll`, and the heading of the torso in the ground plane [rad] (the angle of its
+        forward axis from +x, positive when it turns toward +z, the robot's right), from one read of
+        the torso's rotation."""
+        R = self.body_rotation("torso")
+        return math.atan2(R[2, 1], R[1, 1]), math.atan2(R[2, 0], R[0, 0])
+
+
+class BipedReadings(PoseReadings):
     """The readings of :class:`~.simulation.BipedSimulation`, from the Exudyn system it owns and the
     inputs in force (the ankle spring, the tail's reference)."""
 
     mbs: exu.MainSystem
-    params: ModelParameters
     handles: BipedHandles
     tail: TailReference
     time: float
@@ -38,15 +73,6 @@ class BipedReadings:
 
     def body_rotation(self, name: str) -> np.ndarray:
         return self.mbs.GetNodeOutput(self._nodes[name], _OUT.RotationMatrix).reshape(3, 3)
-
-    def foot_corner_heights(self, side: int) -> np.ndarray:
-        """Heights above the ground of the four sole corners of one foot."""
-        robot = self.params.robot
-        name = "foot_left" if side < 0 else "foot_right"
-        p, R = self.body_position(name), self.body_rotation(name)
-        corners = np.array([[cx * robot.foot_length / 2, -robot.h_foot / 2, cz * robot.foot_width / 2]
-                            for cx in (-1, 1) for cz in (-1, 1)])
-        return p[1] + corners @ R[1, :]
 
     def ankle(self, side: int) -> tuple[float, float, float]:
         """(q, qdot, torque) of one ankle: q the joint angle from the foot, the torque eq. 1's as
@@ -65,14 +91,3 @@ class BipedReadings:
         a = self.params.actuator
         torque = a.tail_kp * (qr - q) + a.tail_kd * (qdr - qd) + self._kff * qddr
         return q, qd, qr, torque
-
-    def roll(self) -> float:
-        """Roll of the torso about x [rad]: positive when its top leans toward +z."""
-        return self.roll_and_heading()[0]
-
-    def roll_and_heading(self) -> tuple[float, float]:
-        """:meth:`roll`, and the heading of the torso in the ground plane [rad] (the angle of its
-        forward axis from +x, positive when it turns toward +z, the robot's right), from one read of
-        the torso's rotation."""
-        R = self.body_rotation("torso")
-        return math.atan2(R[2, 1], R[1, 1]), math.atan2(R[2, 0], R[0, 0])

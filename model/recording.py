@@ -16,7 +16,7 @@ from typing import Any
 import numpy as np
 
 from .geometry import SIDES, SIDE_NAMES
-from .simulation import BipedSimulation
+from .plant import Plant
 
 #: A foot counts as on the ground while its lowest sole corner is below this height [m]
 #: (the static penetration of the corner contacts is about 0.1 mm).
@@ -24,7 +24,7 @@ CONTACT_HEIGHT = 5e-4
 
 
 class Recorder:
-    """Collects samples of a :class:`~.simulation.BipedSimulation` into columns."""
+    """Collects samples of a :class:`~.plant.Plant` (any engine) into columns."""
 
     def __init__(self, poses: bool = False) -> None:
         self.columns: dict[str, list[float]] = {}
@@ -34,7 +34,7 @@ class Recorder:
         self._last_time: float | None = None
         self._body_names: list[str] | None = None
 
-    def sample(self, sim: BipedSimulation, extra: dict[str, float] | None = None) -> None:
+    def sample(self, sim: Plant, extra: dict[str, float] | None = None) -> None:
         """Append one row read from ``sim`` at its current time."""
         names = self._names(sim)
         pos = np.array([sim.body_position(n) for n in names])
@@ -78,10 +78,10 @@ class Recorder:
         for key, value in row.items():
             columns.setdefault(key, []).append(float(value))
 
-    def _names(self, sim: BipedSimulation) -> list[str]:
+    def _names(self, sim: Plant) -> list[str]:
         """Body names in a fixed order, with the mass weights and row indices the sample needs."""
         if self._body_names is None:
-            masses = sim.handles.masses
+            masses = sim.body_masses
             self._body_names = list(masses)
             self._masses = np.array([masses[n] for n in self._body_names]) / sum(masses.values())
             self._torso = self._body_names.index("torso")

@@ -16,7 +16,8 @@ from .engine import engine
 from .gait import summarize
 from .parameters import ModelParameters, to_dict
 from .recording import Recorder
-from .simulation import BipedSimulation, GaitCommand
+from .command import GaitCommand
+from .plant import open_plant
 from .status import SOLVER_FAILED
 from .slope import SlopeProfile
 
@@ -45,7 +46,7 @@ def run(params: ModelParameters, schedule: GaitCommand | Schedule, slope: SlopeP
     if not (math.isfinite(duration) and duration > 0):
         raise ValueError(f"duration {duration!r}: expected a positive number of seconds")
     plan = constant(schedule) if isinstance(schedule, GaitCommand) else schedule
-    sim = BipedSimulation(params, plan(0.0), slope=slope(0.0), tail_direction=tail_direction)
+    sim = open_plant(params, plan(0.0), slope=slope(0.0), tail_direction=tail_direction)
     rec = Recorder()
     dt = params.solver.record_step
     rec.sample(sim)
@@ -64,6 +65,7 @@ def run(params: ModelParameters, schedule: GaitCommand | Schedule, slope: SlopeP
     series = rec.arrays()
     summary: dict[str, object] = dict(summarize(series))
     summary.update(status=sim.status, message=sim.message, simulated_time_s=sim.time,
-                   realtime_factor=sim.realtime_factor, variant=params.solver.variant, **engine(),
+                   realtime_factor=sim.realtime_factor, engine=params.solver.engine, variant=params.solver.variant,
+                   **engine(),
                    solver=sim.solver_statistics(), parameters=to_dict(params))
     return RunResult(series=series, summary=summary, status=sim.status, message=sim.message)

@@ -16,42 +16,23 @@ from __future__ import annotations
 
 import math
 import time
-from dataclasses import dataclass
 
 import exudyn as exu
 
 from .ankle import ankle_spring
+from .command import GaitCommand, GaitInputs
 from .builder import build, set_slope
 from .geometry import SIDES, static_lean
 from .parameters import ModelParameters
 from .readings import BipedReadings
 from .solver import StepCounts, quiet, solver_settings
-from .status import FELL, OK, SOLVER_FAILED
+from .status import OK, SOLVER_FAILED
 from .tail import TailReference
 
 _OUT = exu.OutputVariableType
 
 
-@dataclass(frozen=True)
-class GaitCommand:
-    """The four quantities the controller sets (paper eqs. 1-2): tail frequency and ankle spring."""
-
-    frequency: float  #: tail frequency f [Hz]
-    stiffness: float  #: ankle stiffness K [N m/rad]
-    theta0: float     #: ankle rest angle theta0 [rad]
-    damping: float    #: ankle damping b [N m s/rad]
-
-    def __post_init__(self) -> None:
-        for name in ("frequency", "stiffness", "theta0", "damping"):
-            value = getattr(self, name)
-            if not math.isfinite(value):
-                raise ValueError(f"{name} = {value!r}: expected a finite number")
-        for name in ("frequency", "stiffness", "damping"):
-            if getattr(self, name) < 0:
-                raise ValueError(f"{name} = {getattr(self, name)!r}: expected a non-negative number")
-
-
-class BipedSimulation(BipedReadings):
+class BipedSimulation(GaitInputs, BipedReadings):
     """One robot in one Exudyn system, advanced step by step.
 
     ``command`` sets the ankle springs and tail frequency at the start (and the standing lean:
@@ -105,25 +86,6 @@ class BipedSimulation(BipedReadings):
             self._fail("the solver could not be initialised")
 
     # ---- inputs -------------------------------------------------------------------------------
-    def apply(self, command: GaitCommand) -> None:
-        """Set new ankle spring parameters and tail frequency from now on."""
-        self.set_inputs(command.frequency, command.stiffness, command.theta0, command.damping)
-
-    def set_inputs(self, frequency: float, stiffness: float, theta0: float, damping: float) -> None:
-        """:meth:`apply` without building a :class:`GaitCommand`: the co-simulation master calls this
-        at every communication step. Only what changed is passed on to Exudyn; a value that is not
-        finite, or a negative f, K or b, raises as :class:`GaitCommand` would."""
-        if not (frequency >= 0 and stiffness >= 0 and damping >= 0
-                and math.isfinite(frequency + stiffness + theta0 + damping)):
-            GaitCommand(frequency, stiffness, theta0, damping)  # raises, naming the value
-            raise ValueError(f"gait inputs {(frequency, stiffness, theta0, damping)!r}: expected finite numbers")
-        f, K, t0, b = self._inputs
-        if frequency != f:
-            self.tail.set_frequency(frequency, self.time)
-        self._inputs = (frequency, stiffness, theta0, damping)
-        if stiffness != K or theta0 != t0 or damping != b:
-            self._set_springs()
-
     def _set_springs(self) -> None:
         """Pass eq. 1, as :mod:`.ankle` reads it for the inputs and slope in force, to both ankles."""
         _, K, theta0, b = self._inputs
@@ -133,11 +95,6 @@ class BipedSimulation(BipedReadings):
             mbs.SetObjectParameter(handle, "stiffness", spring.stiffness)
             mbs.SetObjectParameter(handle, "damping", spring.damping)
             mbs.SetObjectParameter(handle, "offset", spring.offset)
-
-    @property
-    def command(self) -> GaitCommand:
-        """The ankle spring parameters and tail frequency in force now."""
-        return GaitCommand(*self._inputs)
 
     def set_slope(self, slope: float) -> None:
         """Change the ground slope [rad] from now on (gravity is rotated)."""
@@ -175,11 +132,7 @@ class BipedSimulation(BipedReadings):
         if not ok:
             self._fail(self.message or "the Newton iteration did not converge, even at the smallest step")
             return False
-        self.time = end
-        if not self._is_up():
-            self.status = FELL
-            return False
-        return True
+        return self._arrive(end)
 
     def _solve(self) -> bool | None:
         """One ``SolveSteps`` call to the end time already set: True if it got there, False if Exudyn
@@ -243,6 +196,11 @@ class BipedSimulation(BipedReadings):
         # the torso's up axis is column 1 of its rotation matrix: R[2][1] and R[1][1] from the parameters,
         # in the form Exudyn's RotationMatrix output uses (they differ from others by the norm's error)
         return x, y, z, math.atan2(2 * (e2 * e3 + e0 * e1), 1 - 2 * (e1 * e1 + e3 * e3))
+
+    @property
+    def body_masses(self) -> dict[str, float]:
+        """Body name -> mass [kg], in the order the bodies were built."""
+        return self.handles.masses
 
     @property
     def realtime_factor(self) -> float:

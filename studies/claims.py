@@ -79,6 +79,10 @@ def walked_ranges(rows: list[dict[str, str]]) -> str:
     return ", ".join(f"{r[0]:g} to {r[-1]:g} deg" if len(r) > 1 else f"{r[0]:g} deg" for r in runs) or "none"
 
 
+#: how a run's fitness aggregates its profiles' distances (``[trial] aggregate``), in words
+AGGREGATE_WORDS = {"mean": "mean", "min": "smallest", "ok-mean": "mean (a fall counted 0)"}
+
+
 def fitness_claims(run: Path) -> list[Claim]:
     """The best fitness and when it was reached (Fig. 10), compared only for the paper's trial."""
     best, gens = read_json(run / "best.json"), read_csv(run / "generations.csv")
@@ -91,7 +95,8 @@ def fitness_claims(run: Path) -> list[Claim]:
     names = [spec_name(x) for x in (trial.get("scenario", "paper"), *trial.get("extra_scenarios", []))]
     duration = trial.get("duration") or get_scenario(trial.get("scenario", "paper")).duration
     if len(names) > 1:
-        what = f"best fitness: mean eq. 15 distance over {len(names)} profiles ({', '.join(names)}), {duration:g} s each"
+        what = (f"best fitness: {AGGREGATE_WORDS[trial.get('aggregate', 'mean')]} eq. 15 distance over {len(names)} "
+                f"profiles ({', '.join(names)}), {duration:g} s each")
         verdict = "not comparable (the paper scores one profile)"
     else:
         what = f"best fitness: eq. 15 distance in {duration:g} s on {names[0]}"

@@ -8,12 +8,14 @@ else the default evolution settings. Both are checked before any simulation.
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import json
 from dataclasses import dataclass
 from pathlib import Path
 
 from tailwalker.controller.genome import check_genome, load_genome
-from tailwalker.evolve.config import EvolutionConfig, load_config
+from tailwalker.evolve.config import EvolutionConfig, load_config, with_overrides
+from tailwalker.model.arguments import add_engine_option
 from tailwalker.evolve.evolution import config_of_run
 from tailwalker.evolve.replay import read_genome_file
 from tailwalker.evolve.trial import TrialSettings
@@ -42,6 +44,7 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     g.add_argument("--genome", type=Path, help='genome file {"genes": [24 numbers in [0, 1]]}')
     p.add_argument("--config", type=Path, help="with --genome: evolution config (TOML) for the trial settings "
                                                "(default: the one the genome file records, else the paper's)")
+    add_engine_option(p, "the run's or genome file's, else exudyn")
 
 
 def best_of_run(run: Path) -> tuple[float, ...]:
@@ -68,13 +71,16 @@ def of_run(run: Path) -> ControllerSource:
 
 def from_args(args: argparse.Namespace) -> ControllerSource:
     """The controller the options chose; a ``--genome`` gets ``--config``, else the config it records, else
-    the paper's."""
+    the paper's; ``--engine`` replaces the engine of either."""
     if args.run is not None:
         if not args.run.is_dir():
             raise FileNotFoundError(f"run folder {args.run} does not exist")
-        return of_run(args.run)
-    genes, cfg, _ = read_genome_file(args.genome, args.config)
-    return ControllerSource(genes, cfg or load_config(None), f"genome {_name(args.genome)}")
+        source = of_run(args.run)
+    else:
+        genes, cfg, _ = read_genome_file(args.genome, args.config)
+        source = ControllerSource(genes, cfg or load_config(None), f"genome {_name(args.genome)}")
+    engine = getattr(args, "engine", None)
+    return dataclasses.replace(source, config=with_overrides(source.config, engine=engine)) if engine else source
 
 
 def _name(path: Path) -> str:

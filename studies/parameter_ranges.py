@@ -22,7 +22,8 @@ from tailwalker.evolve.paper_numbers import TABLE_2
 from tailwalker.model.parameters import ModelParameters
 from tailwalker.model.plotting import plt, save
 from tailwalker.model.run import run
-from tailwalker.model.simulation import GaitCommand
+from tailwalker.model.arguments import add_engine_option
+from tailwalker.model.command import GaitCommand
 from tailwalker.model.slope import SlopeProfile
 
 from .jobs import Job, run_jobs
@@ -30,10 +31,10 @@ from .jobs import Job, run_jobs
 
 
 def constant_run(f: float, K: float, b: float, theta0: float, slope_deg: float, duration: float,
-                 variant: str) -> dict[str, Any]:
+                 variant: str, engine: str = "exudyn") -> dict[str, Any]:
     """One open-loop run with constant f, K, b and theta0 on a constant slope: how it ended and its gait
     numbers."""
-    params = ModelParameters().replace(solver={"variant": variant})
+    params = ModelParameters().replace(solver={"variant": variant, "engine": engine})
     r = run(params, GaitCommand(f, K, theta0, b), SlopeProfile.constant(math.radians(slope_deg)), duration)
     s = r.summary
     return {"status": r.status, "distance_m": s["distance_m"], "steady_speed_mps": s["steady_speed_mps"],
@@ -49,6 +50,7 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--slopes", default="0,2,4,6,8", help="slopes [deg]")
     p.add_argument("--duration", type=float, default=15.0, help="run duration [s]")
     p.add_argument("--variant", default="minimal", choices=("minimal", "redundant"), help="joint formulation")
+    add_engine_option(p, "exudyn")
 
 
 def _floats(name: str, text: str) -> list[float]:
@@ -67,7 +69,7 @@ def walks(row: dict[str, Any]) -> bool:
 
 
 def study(out: Path, grid: dict[str, list[float]], slopes: list[float], duration: float, variant: str,
-          workers: int) -> list[dict[str, Any]]:
+          workers: int, engine: str = "exudyn") -> list[dict[str, Any]]:
     """Run every combination of the grid on every slope (resumable) and write the table and figure of Table
     2."""
     for K in grid["K"]:
@@ -75,7 +77,8 @@ def study(out: Path, grid: dict[str, list[float]], slopes: list[float], duration
     combos = [dict(zip(("f", "K", "b", "theta0"), c)) for c in itertools.product(grid["f"], grid["K"], grid["b"],
                                                                                  grid["theta0"])]
     jobs = [Job(f"s{s:g}:f{c['f']:g}:K{c['K']:g}:b{c['b']:g}:t{c['theta0']:g}", constant_run,
-                {**c, "slope_deg": s, "duration": duration, "variant": variant}) for s in slopes for c in combos]
+                {**c, "slope_deg": s, "duration": duration, "variant": variant, "engine": engine})
+            for s in slopes for c in combos]
     results = run_jobs(jobs, out, workers, "parameter-ranges")
     rows = [{"slope_deg": j.kwargs["slope_deg"], **{k: j.kwargs[k] for k in ("f", "K", "b", "theta0")}, **r,
              "walks": walks(r)} for j, r in zip(jobs, results)]
@@ -128,6 +131,6 @@ def main(args: argparse.Namespace) -> int:
     """Run the parameter-ranges grid as the options say; returns the exit status."""
     grid = {k: _floats(k, getattr(args, k)) for k in ("f", "K", "b", "theta0")}
     slopes = _floats("slopes", args.slopes)
-    rows = study(args.out, grid, slopes, args.duration, args.variant, args.workers)
+    rows = study(args.out, grid, slopes, args.duration, args.variant, args.workers, args.engine or "exudyn")
     print(f"parameter-ranges: {sum(r['walks'] for r in rows)}/{len(rows)} settings walk; wrote {args.out}")
     return 0

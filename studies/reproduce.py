@@ -23,6 +23,8 @@ from tailwalker.evolve.progress import ConsoleProgress
 from tailwalker.evolve.runlog import logged
 from tailwalker.evolve.scenarios import UNSEEN
 from tailwalker.evolve.walking import trial_title
+from tailwalker.model.arguments import add_engine_option
+from tailwalker.model.parameters import ENGINES
 
 from . import animation, paper_trial, parameter_ranges, scenarios, slopes
 from .controller_source import of_run
@@ -76,19 +78,26 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--config", type=Path, help="evolution config (TOML) (default: the paper's)")
     p.add_argument("--seed", type=int, help="random seed (default: the config's, else 1)")
     p.add_argument("--generations", type=int, help="override the preset's (and the config's) number of generations")
+    add_engine_option(p, "the config's, else exudyn; with mujoco the evolution ends by confirming its best "
+                         "genomes in Exudyn")
+    p.add_argument("--studies-engine", choices=ENGINES,
+                   help="the engine the studies simulate in (default: the evolution's): evolve in mujoco and "
+                        "measure the claims in exudyn")
     p.add_argument("--workers", type=int, default=os.cpu_count() or 1, help="worker processes")
     p.add_argument("--dask", metavar="ADDRESS",
                    help="run the evolution's trials on this Dask scheduler (the studies run on --workers)")
 
 
 def reproduce(out: Path, preset: Preset, config: Path | None = None, seed: int | None = None, workers: int = 1,
-              console: ConsoleProgress | None = None, dask: str | None = None) -> tuple[Path, Path]:
+              console: ConsoleProgress | None = None, dask: str | None = None,
+              engine: str | None = None, studies_engine: str | None = None) -> tuple[Path, Path]:
     """The evolution (resumed if the folder holds one; its trials on the Dask scheduler at ``dask``
-    if given, else on ``workers`` local processes), every study on its best genome (on ``workers``)
+    if given, else on ``workers`` local processes; in ``engine`` if given, else the config's), every
+    study on its best genome (on ``workers``; in ``studies_engine`` if given, else the evolution's)
     and the report; returns the report's paths."""
     out = Path(out)
     cfg = with_overrides(load_config(config), population=preset.population, generations=preset.generations,
-                         seed=seed, duration=preset.trial_duration)
+                         seed=seed, duration=preset.trial_duration, engine=engine)
     resume = (out / CHECKPOINT).is_file()
     if resume:
         done = config_of_run(out)
@@ -104,6 +113,8 @@ def reproduce(out: Path, preset: Preset, config: Path | None = None, seed: int |
     finally:
         evaluator.close()
     source = of_run(out)
+    if studies_engine:
+        source = dataclasses.replace(source, config=with_overrides(source.config, engine=studies_engine))
     st = out / STUDIES
     say("reproduce: paper-trial")
     paper_trial.study(source, st / "paper-trial")
@@ -114,7 +125,7 @@ def reproduce(out: Path, preset: Preset, config: Path | None = None, seed: int |
     scenarios.study(source, st / "scenarios", ["scenario-a", "scenario-b", "paper-reversed", *UNSEEN], workers, preset.scenario_duration)
     say("reproduce: parameter-ranges")
     parameter_ranges.study(st / "parameter-ranges", preset.ranges_grid, list(preset.ranges_slopes),
-                           preset.ranges_duration, cfg.model.solver.variant, workers)
+                           preset.ranges_duration, cfg.model.solver.variant, workers, source.config.model.solver.engine)
     say("reproduce: animation")
     (st / "animation").mkdir(parents=True, exist_ok=True)
     if not (st / "animation" / "walk.gif").is_file():
@@ -134,7 +145,8 @@ def main(args: argparse.Namespace) -> int:
     if args.generations is not None:
         preset = dataclasses.replace(preset, generations=args.generations)
     with logged(args.out, getattr(args, "command_line", "tailwalker reproduce")):
-        md, page = reproduce(args.out, preset, args.config, args.seed, args.workers, dask=args.dask)
+        md, page = reproduce(args.out, preset, args.config, args.seed, args.workers, dask=args.dask,
+                             engine=args.engine, studies_engine=args.studies_engine)
     print(f"reproduce: wrote {page} and {md}")
     return 0
 

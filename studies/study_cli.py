@@ -36,6 +36,7 @@ STUDIES: dict[str, Study] = {
     "optimizers": Study("tailwalker.studies.optimizers", "main", parallel=False),
     "claims": Study("tailwalker.studies.claims_table", "main", parallel=False),
     "slope-reader": Study("tailwalker.studies.slope_reader", "main", parallel=False),
+    "engines": Study("tailwalker.studies.engines", "main"),
 }
 
 

@@ -96,7 +96,7 @@ def test_the_search_replays_from_its_folder(tmp_path, monkeypatch):
 def test_the_search_on_a_dask_cluster_equals_the_local_one(tmp_path, monkeypatch):
     """The walks on a Dask client's executor (threads here, so the stand-in walk is seen) give the
     same candidates and costs as the local run."""
-    distributed = pytest.importorskip("dask.distributed")
+    from dask import distributed  # the test extra installs Dask: missing, this fails, not skips
     monkeypatch.setattr(calibrate, "walk", stand_in)
     local = calibrate.search(tmp_path / "local", workers=1, budget=8, seed=4, popsize=4, say=lambda s: None)
     with distributed.Client(distributed.LocalCluster(n_workers=1, processes=False, dashboard_address=None)) as client:
@@ -106,7 +106,8 @@ def test_the_search_on_a_dask_cluster_equals_the_local_one(tmp_path, monkeypatch
 
 
 def test_a_dask_address_nobody_answers_is_named():
-    pytest.importorskip("dask.distributed")
+    import dask.distributed  # noqa: F401  (missing, this fails, not skips)
+
     with pytest.raises(ValueError, match="no Dask scheduler answered"):
         calibrate._dask_client("tcp://127.0.0.1:1")
 

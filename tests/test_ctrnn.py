@@ -92,13 +92,44 @@ def test_substeps_split_communication_step_evenly():
     assert substeps(1e-4, 1e-3) == 1
 
 
+def hand_outputs(genes, y):
+    """Eqs. 11-12 from the state alone, by hand on the decoded arrays: o_k = sum_j w_(hj->ok)
+    sigma(y_j + theta_hj), out_k = sigma(o_k + theta_ok), then Table 2's ranges. No slope in it."""
+    net = decode(genes)
+    hidden = [1 / (1 + math.exp(-(y[j] + net.theta_h[j]))) for j in (0, 1)]
+    out = [1 / (1 + math.exp(-(net.w_ho[k, 0] * hidden[0] + net.w_ho[k, 1] * hidden[1] + net.theta_o[k])))
+           for k in range(4)]
+    return out, OutputRanges().scale(out)
+
+
 def test_zero_order_hold_and_no_feedthrough():
-    genes = random_genome(np.random.default_rng(2))
-    a, b = ReferenceController(), ReferenceController()
-    out_a, out_b = a.reset(genes), b.reset(genes)
-    assert out_a == out_b
-    # the slope changes y only through the dynamics: outputs right after reset do not see it
-    assert a.step(0.0, 0.01) != b.step(0.2, 0.01)
+    genes = list(random_genome(np.random.default_rng(2)))
+    genes[GENE_INDEX["tau_1"]], genes[GENE_INDEX["tau_2"]] = tau_gene(0.3), tau_gene(0.5)  # y moves visibly
+    genes[GENE_INDEX["w_I_h1"]] = genes[GENE_INDEX["w_I_h2"]] = genes[GENE_INDEX["g"]] = 0.95  # the slope matters
+    # outputs are eqs. 11-12 of y alone: at reset, on a level walk, and right after the slope jumps
+    ctrl = ReferenceController()
+    out = ctrl.reset(genes, y0=(0.3, -0.4))
+    assert ctrl.out == pytest.approx(hand_outputs(genes, (0.3, -0.4))[0], rel=1e-13)
+    assert out == pytest.approx(hand_outputs(genes, (0.3, -0.4))[1], rel=1e-13)
+    for _ in range(30):
+        ctrl.step(0.0, 0.01)
+    before_y, before = ctrl.y, ctrl.outputs
+    assert before == pytest.approx(hand_outputs(genes, before_y)[1], rel=1e-13)
+    # the slope jumps 0 -> 0.2 rad: over a vanishing step the outputs stay those of y before it (no
+    # jump, as a feed-through term would give), and after a real step they are eqs. 11-12 of the new y
+    tiny = ReferenceController()
+    tiny.reset(genes, y0=before_y)
+    assert tiny.step(0.2, 1e-9) == pytest.approx(hand_outputs(genes, before_y)[1], rel=1e-8)
+    after = ctrl.step(0.2, 0.01)
+    assert after == pytest.approx(hand_outputs(genes, ctrl.y)[1], rel=1e-13)
+    assert ctrl.out == pytest.approx(hand_outputs(genes, ctrl.y)[0], rel=1e-13)
+    # at the same y, a controller whose last slope was 0 (just reset there) gives the same outputs
+    same = ReferenceController()
+    assert same.reset(genes, y0=ctrl.y) == after and same.out == ctrl.out
+    # the slope reaches the outputs through y only: held at 0 instead, another y and other outputs
+    level = ReferenceController()
+    level.reset(genes, y0=before_y)
+    assert level.step(0.0, 0.01) != after and level.y != ctrl.y
     # one step of 10 ms with held input equals ten steps of 1 ms with the same input
     c, d = ReferenceController(), ReferenceController()
     c.reset(genes)

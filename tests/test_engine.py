@@ -21,7 +21,17 @@ def _engine_in_child(value):
 
 
 def test_engine_names_the_loaded_module():
-    assert engine() == {"exudyn": exu.__version__, "exudyn_module": exu._compiledModuleName}
+    """The record names the compiled extension actually loaded (the shared library behind it, as the
+    import system holds it) and the installed distributions' versions (as pip recorded them)."""
+    import importlib.metadata as md
+    import pathlib
+
+    info = engine()
+    loaded = [m for name, m in sys.modules.items() if name.startswith("exudyn.exudynCPP")
+              and getattr(m, "__file__", "").endswith(".so")]
+    assert len(loaded) == 1
+    assert pathlib.Path(loaded[0].__file__).name.split(".")[0] == info["exudyn_module"]
+    assert info["exudyn"] == md.version("exudyn") and info["mujoco"] == md.version("mujoco")
 
 
 def test_the_environment_variable_chooses_the_module_and_the_record_follows():

@@ -76,7 +76,8 @@ def test_process_pool_equals_serial(serial_run, tmp_path):
 
 
 def test_dask_equals_serial(serial_run, tmp_path):
-    pytest.importorskip("dask.distributed")
+    import dask.distributed  # noqa: F401  (the test extra installs Dask: missing, this fails, not skips)
+
     dask = ev.DaskEvaluator(local=2)
     try:
         evolve(tiny(), tmp_path, dask, progress=lambda s: None, export_best=False)
@@ -139,30 +140,49 @@ def test_a_run_made_under_another_exudyn_module_is_refused_on_resume(tmp_path):
     assert any("another Exudyn" in line for line in said)
 
 
+#: the child of test_killed_and_resumed_equals_uninterrupted: the run the CLI starts (its config, one
+#: worker, no FMU export), with a progress callback that kills its own process with SIGKILL on the
+#: line of generation KILL_AFTER, which evolve() prints after that generation's checkpoint is saved
+KILLED_RUN = """
+import os, signal, sys
+from pathlib import Path
+
+from tailwalker.evolve.config import load_config
+from tailwalker.evolve.evaluate import make_evaluator
+from tailwalker.evolve.evolution import evolve
+
+config, out, after = Path(sys.argv[1]), Path(sys.argv[2]), int(sys.argv[3])
+
+def progress(line):
+    if line.startswith(f"generation {after} "):
+        os.kill(os.getpid(), signal.SIGKILL)
+
+evolve(load_config(config), out, make_evaluator(1), progress=progress, export_best=False)
+"""
+KILL_AFTER = 1
+
+
 @pytest.mark.parametrize("algorithm", ["ga", "cmaes"])
 def test_killed_and_resumed_equals_uninterrupted(tmp_path, algorithm):
-    """kill -9 in the middle of a run, then --resume: the same result as a run never stopped, for
-    either optimizer (CMA-ES continues from its pickled strategy and generator)."""
+    """kill -9 in the middle of a run (right after generation 1 of 0-4 is checkpointed), then
+    --resume: the same result as a run never stopped, for either optimizer (CMA-ES continues from
+    its pickled strategy and generator)."""
     cfg = tmp_path / "c.toml"
     cfg.write_text(f'[evolution]\nalgorithm = "{algorithm}"\npopulation = 4\nelites = 1\ngenerations = 5\n'
                    f'seed = 8\n[trial]\nduration = 0.3\n')
-    cmd = [sys.executable, "-m", "tailwalker.studies.cli", "evolve", "--config", str(cfg), "--workers", "1",
-           "--no-fmu-export"]
+    cli = [sys.executable, "-m", "tailwalker.studies.cli", "evolve"]
     whole, cut = tmp_path / "whole", tmp_path / "cut"
-    subprocess.run(cmd + ["--out", str(whole)], check=True, capture_output=True)
-    proc = subprocess.Popen(cmd + ["--out", str(cut)], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-    deadline = time.time() + 120
-    while time.time() < deadline:
-        cp = cut / "checkpoint.json"
-        if cp.exists() and json.loads(cp.read_text())["generation"] >= 1:
-            break
-        time.sleep(0.05)
-    proc.send_signal(signal.SIGKILL)
-    proc.wait()
-    done = json.loads((cut / "checkpoint.json").read_text())["generation"]
-    assert done < 4, "the run finished before it could be killed: make it longer"
-    subprocess.run([sys.executable, "-m", "tailwalker.studies.cli", "evolve", "--resume", str(cut), "--workers", "1",
-                    "--no-fmu-export"], check=True, capture_output=True)
+    subprocess.run(cli + ["--config", str(cfg), "--workers", "1", "--no-fmu-export", "--out", str(whole)],
+                   check=True, capture_output=True)
+    script = tmp_path / "killed_run.py"
+    script.write_text(KILLED_RUN)
+    killed = subprocess.run([sys.executable, str(script), str(cfg), str(cut), str(KILL_AFTER)],
+                            capture_output=True, text=True, timeout=600)
+    assert killed.returncode == -signal.SIGKILL, killed.stderr
+    cp = json.loads((cut / "checkpoint.json").read_text())
+    assert cp["generation"] == KILL_AFTER and len(cp["history"]) == KILL_AFTER + 1
+    assert not (cut / "best.json").exists()  # it did not get to the end
+    subprocess.run(cli + ["--resume", str(cut), "--workers", "1", "--no-fmu-export"], check=True, capture_output=True)
     assert outcome(cut) == outcome(whole)
 
 
@@ -332,12 +352,13 @@ def test_a_long_fitness_label_fits_in_the_figure(monkeypatch, tmp_path):
 
 def test_a_run_on_a_dask_cluster_started_with_dasks_own_commands(tmp_path, serial_run):
     """``dask scheduler`` and ``dask worker --nworkers 2`` (Dask's own commands, as on a cluster),
-    then ``tailwalker evolve --dask ADDRESS``: the same run as a serial one, to the bit."""
-    pytest.importorskip("dask.distributed")
+    then ``tailwalker evolve --dask ADDRESS``: the same run as a serial one, to the bit. The test
+    extra installs Dask and its ``dask`` command: without them this fails, it does not skip."""
+    import dask.distributed  # noqa: F401  (a missing Dask is a failure here, not a skip)
+
     bin_dir = os.path.dirname(sys.executable)
     dask = os.path.join(bin_dir, "dask")
-    if not os.path.exists(dask):
-        pytest.skip("the dask command is not installed beside this Python")
+    assert os.path.exists(dask), f"the dask command is not installed beside this Python ({dask})"
     address_file = tmp_path / "scheduler.json"
     scheduler = subprocess.Popen([dask, "scheduler", "--scheduler-file", str(address_file), "--port", "0",
                                   "--no-dashboard"], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)

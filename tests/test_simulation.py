@@ -5,6 +5,7 @@ The gait is chaotic at the 2-3 % level over 25 s (docs/model.md), so trajectorie
 the first 2 s and gaits by their statistics. The default runs are short (a few seconds of CPU
 each); ``-m slow`` runs the full 25 s versions.
 """
+import functools
 import math
 
 import exudyn as exu
@@ -172,22 +173,45 @@ def test_walks_the_paper_staircase():
     assert result.summary["distance_m"] > 1.0
 
 
+#: the paper's level gait (docs/model.md, the calibration's targets): f 0.7 Hz, 0.15-0.19 m/s with
+#: steps of 0.11-0.13 m (Fig. 14b: 0.12 m at the start of the trial)
+PAPER_LEVEL_SPEED, PAPER_LEVEL_STEP = (0.15, 0.19), (0.11, 0.13)
+
+
+@functools.lru_cache(maxsize=None)
+def default_level_walk() -> dict:
+    """The default robot (minimal variant) on level ground, 20 s at f 0.7 Hz, theta0 0.06: its summary."""
+    params = ModelParameters().replace(solver={"variant": "minimal"})
+    return run(params, GaitCommand(0.7, 9.5, 0.06, 0.5), SlopeProfile.constant(0.0), 20.0).summary
+
+
 @pytest.mark.slow
 def test_the_default_robot_walks_like_the_papers():
     """The calibrated robot's gait against the paper's numbers (docs/model.md): level ground at
-    f 0.7 Hz 0.15-0.19 m/s with steps of 0.10-0.13 m (the paper: 0.12; the default makes 0.107),
-    straight (drift < 5 % of the distance, heading < 5 degrees); 8 degrees at f 0.5 Hz with theta0
-    0.10 at 0.07 m/s or more, and Table 2's split: theta0 0.06 there at most 0.8 of that speed."""
+    f 0.7 Hz 0.15-0.19 m/s, straight (drift < 5 % of the distance, heading < 5 degrees); 8 degrees
+    at f 0.5 Hz with theta0 0.10 at 0.07 m/s or more, and Table 2's split: theta0 0.06 there at
+    most 0.8 of that speed. The level step length is the next test's (an expected failure)."""
     params = ModelParameters().replace(solver={"variant": "minimal"})
-    level = run(params, GaitCommand(0.7, 9.5, 0.06, 0.5), SlopeProfile.constant(0.0), 20.0).summary
+    level = default_level_walk()
     assert level["status"] == "ok"
-    assert 0.15 <= level["steady_speed_mps"] <= 0.19 and 0.10 <= level["step_length_m"] <= 0.13
+    assert PAPER_LEVEL_SPEED[0] <= level["steady_speed_mps"] <= PAPER_LEVEL_SPEED[1]
     assert abs(level["lateral_drift_m"]) < 0.05 * level["distance_m"]
     assert abs(level["heading_change_rad"]) < math.radians(5)
     up8 = run(params, GaitCommand(0.5, 9.5, 0.10, 0.5), SlopeProfile.constant(math.radians(8)), 20.0).summary
     assert up8["status"] == "ok" and up8["steady_speed_mps"] >= 0.07
     low = run(params, GaitCommand(0.5, 9.5, 0.06, 0.5), SlopeProfile.constant(math.radians(8)), 20.0).summary
     assert low["status"] != "ok" or low["steady_speed_mps"] <= 0.8 * up8["steady_speed_mps"]
+
+
+@pytest.mark.slow
+@pytest.mark.xfail(strict=True, reason="the calibrated robot's level step is 0.107 m, short of the paper's "
+                                       "0.11-0.13 m (0.12 at the start of the trial): the one calibration "
+                                       "target the default misses (docs/model.md, \"The ankle's zero\")")
+def test_the_default_robots_level_step_is_the_papers():
+    """The same level walk's step length in the paper's band. Strict: a robot whose step reaches
+    the band passes, which fails the run until the mark is taken off (a fall is the test above's)."""
+    level = default_level_walk()
+    assert PAPER_LEVEL_STEP[0] <= level["step_length_m"] <= PAPER_LEVEL_STEP[1]
 
 
 @pytest.mark.slow

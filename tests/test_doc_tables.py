@@ -1,0 +1,285 @@
+"""The docs' tables and numbers that copy a committed CSV agree with it at the doc's rounding.
+
+Each test reads one markdown table (found by a line of text just above it, `doc_table`) or one
+sentence and the CSV it was copied from under docs/figures/, and fails when the two part: a CSV
+regenerated without its table, or a table edited by hand.
+
+Covered:
+
+- docs/model.md, "The ankle's zero" scan table <- figures/calibration/ankle-zero/calibrate.csv
+  (cost, speed / step of the three walks, the time of each fall), and the sentence after it on
+  the zeros below 0.04 on level ground
+- docs/model.md, candidate 97 / 102 rounded against the targets <- figures/calibration/default.csv
+  and figures/calibration/candidate102-rounded.csv (speed / step / drift / heading, staircase distance)
+- docs/model.md, the held quantities at a bound <- figures/calibration/candidate102.csv (the walks;
+  the cost column is the calibration's and not in the CSV)
+- docs/model.md, "What pulls against what": 0.06 against 0.10 on 8 degrees, the ratio's range and
+  the number of candidates <- figures/calibration/calibrate.csv
+- docs/results.md, Table 2 on this robot (parameter ranges) <- figures/results/walking_ranges.csv
+- docs/results.md, a wider theta0 grid on 4-8 degrees <- figures/results/wide-theta0/walking_ranges.csv
+  (its last column <- figures/results/walking_ranges.csv)
+- docs/results.md, per slope segment of seed 1's paper trial <- figures/results/segments.csv
+- docs/results.md, the every-claim-centre runs' paper trial (speeds per step, steps, first and last)
+  and theta0 per step on paper / paper-reversed <- each run's studies/paper-trial/segments.csv and
+  studies/scenarios/paper-reversed_segments.csv; their level-ground claim speed <- claims/claims.csv
+"""
+from __future__ import annotations
+
+import csv
+import math
+import re
+from decimal import ROUND_HALF_EVEN, ROUND_HALF_UP, Decimal
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parent.parent
+DOCS = ROOT / "docs"
+FIGURES = DOCS / "figures"
+NUMBER = re.compile(r"(?<![\w.])[-+]?\d+(?:\.\d+)?")  # not the 0 of theta0
+
+
+def doc_table(doc: str, marker: str) -> list[list[str]]:
+    """The first markdown table after the first line of ``docs/<doc>`` that contains ``marker``:
+    its rows (header first, the ``| --- |`` line left out), each a list of stripped cells."""
+    lines = (DOCS / doc).read_text(encoding="utf-8").splitlines()
+    start = next((i for i, line in enumerate(lines) if marker in line), None)
+    assert start is not None, f"{doc}: no line with {marker!r}"
+    rows, i = [], start
+    while i < len(lines) and not lines[i].lstrip().startswith("|"):
+        i += 1
+    while i < len(lines) and lines[i].lstrip().startswith("|"):
+        cells = [c.strip() for c in lines[i].strip().strip("|").split("|")]
+        if not all(re.fullmatch(r":?-+:?", c) for c in cells):
+            rows.append(cells)
+        i += 1
+    assert rows, f"{doc}: no table after {marker!r}"
+    return rows
+
+
+def doc_text(doc: str) -> str:
+    """A doc's text with its lines joined (a sentence may break anywhere)."""
+    return re.sub(r"\s*\n\s*", " ", (DOCS / doc).read_text(encoding="utf-8"))
+
+
+def read_csv(relative: str) -> list[dict[str, str]]:
+    with open(FIGURES / relative, newline="", encoding="utf-8") as fh:
+        return list(csv.DictReader(fh))
+
+
+def decimals(text: str) -> int:
+    """How many decimals a number in the doc is written with."""
+    return len(text.split(".")[1]) if "." in text else 0
+
+
+def rounds_to(value: float, text: str) -> bool:
+    """Whether ``value`` written at ``text``'s number of decimals is ``text`` (a tie may go either
+    way: the CSV's float may sit on either side of it)."""
+    q = Decimal(1).scaleb(-decimals(text))
+    exact = Decimal(repr(float(value)))
+    shown = {str(exact.quantize(q, rounding=r)) for r in (ROUND_HALF_EVEN, ROUND_HALF_UP)}
+    target = Decimal(text.lstrip("+"))
+    return any(Decimal(s) == target for s in shown)
+
+
+def numbers(cell: str) -> list[str]:
+    return NUMBER.findall(cell)
+
+
+def assert_shown(values, texts, where: str) -> None:
+    """Each CSV value shows as its doc text at the doc's rounding."""
+    assert len(values) == len(texts), f"{where}: {texts} against {values}"
+    for value, text in zip(values, texts):
+        assert rounds_to(value, text), f"{where}: the doc has {text}, the CSV {value!r}"
+
+
+def walk_cell(row: dict[str, str], prefix: str = "") -> list[float] | str:
+    """A walk as the model tables write it: speed, step, drift [% of distance], heading [deg]."""
+    speed, step = float(row[f"{prefix}steady_speed_mps"]), float(row[f"{prefix}step_length_m"])
+    distance = float(row[f"{prefix}distance_m"])
+    drift = abs(float(row[f"{prefix}lateral_drift_m"])) / distance * 100
+    return [speed, step, drift, math.degrees(float(row[f"{prefix}heading_change_rad"]))]
+
+
+def test_the_ankle_zero_scan_table_is_its_csv():
+    table = doc_table("model.md", "Steady speed m/s / step m of the cost's three walks")
+    assert table[0][:2] == ["zero [rad]", "cost"]
+    rows = read_csv("calibration/ankle-zero/calibrate.csv")
+    assert len(table) - 1 == len(rows)
+    for cells, row in zip(table[1:], rows):
+        where = f"model.md ankle-zero scan, zero {cells[0]}"
+        assert_shown([float(row["actuator.ankle_zero"]), float(row["cost"])],
+                     [numbers(cells[0])[0], numbers(cells[1])[0]], where)
+        for cell, walk in zip(cells[2:], ("flat", "up8", "up8-low")):
+            if row[f"{walk}_status"] == "ok":
+                assert "falls" not in cell, f"{where}, {walk}: {cell}"
+                assert_shown([float(row[f"{walk}_steady_speed_mps"]), float(row[f"{walk}_step_length_m"])],
+                             numbers(cell), f"{where}, {walk}")
+            else:
+                assert cell.startswith("falls at "), f"{where}, {walk}: {cell} ({row[f'{walk}_status']})"
+                assert_shown([float(row[f"{walk}_simulated_time_s"])], numbers(cell), f"{where}, {walk}")
+
+
+def test_the_sentence_on_level_ground_below_zero_0_04_is_the_scans():
+    """The sentence on the zeros below 0.04 names each of them with what the scan's level walk did:
+    the ones that fall with the time of the fall, the ones that walk with their speed (0.00 and 0.01
+    walk level ground, so "below 0.04 the robot falls on level ground" is not what the table shows)."""
+    text = doc_text("model.md")
+    at = text.index("below 0.04")
+    sentence = text[at:text.index(". ", at)]
+    below = [r for r in read_csv("calibration/ankle-zero/calibrate.csv") if float(r["actuator.ankle_zero"]) < 0.04]
+    assert len(below) == 4
+    for r in below:
+        zero = f"{float(r['actuator.ankle_zero']):.2f}"
+        if r["flat_status"] == "ok":
+            speed = f"{float(r['flat_steady_speed_mps']):.3f}"
+            assert zero in sentence and speed in sentence, \
+                f"model.md: zero {zero} walks level ground at {speed} m/s (the scan), the doc: {sentence!r}"
+        else:
+            fall = f"{float(r['flat_simulated_time_s']):.1f}"
+            assert zero in sentence and fall in sentence, \
+                f"model.md: zero {zero} falls on level ground at {fall} s (the scan), the doc: {sentence!r}"
+    said = re.search(r"([\d.]+) and ([\d.]+) fall on it \(at ([\d.]+) and ([\d.]+) s\) while ([\d.]+) and "
+                     r"([\d.]+) walk it at ([\d.]+) and ([\d.]+) m/s", sentence)
+    assert said, f"model.md: {sentence!r}"
+    fell = [r for r in below if r["flat_status"] != "ok"]
+    ok = [r for r in below if r["flat_status"] == "ok"]
+    assert_shown([float(r["actuator.ankle_zero"]) for r in fell], said.groups()[0:2], "zeros that fall")
+    assert_shown([float(r["flat_simulated_time_s"]) for r in fell], said.groups()[2:4], "their falls")
+    assert_shown([float(r["actuator.ankle_zero"]) for r in ok], said.groups()[4:6], "zeros that walk")
+    assert_shown([float(r["flat_steady_speed_mps"]) for r in ok], said.groups()[6:8], "their speeds")
+
+
+#: the rows of the candidate 97 / 102 table and the walks of default.csv / candidate102-rounded.csv
+GRAVITY_TABLE_WALKS = [
+    "checked: flat", "checked: up8", "checked: up8-low", "other side: flat", "other side: up8",
+    "0 deg, theta0 0.06", "2 deg, theta0 0.06", "4 deg, theta0 0.06", "6 deg, theta0 0.06", "6 deg, theta0 0.07",
+    "8 deg, theta0 0.07", "8 deg, theta0 0.1", "8 deg, theta0 0.12", "flat, f 0.5 Hz",
+    "staircase, theta0 0.06/0.06/0.06/0.07/0.1", "staircase, theta0 0.06/0.06/0.06/0.1/0.1",
+    "staircase, theta0 0.05/0.05/0.06/0.1/0.12",
+]
+
+
+def test_the_gravity_reading_table_is_default_csv_and_candidate102_rounded_csv():
+    table = doc_table("model.md", "The geometry against the targets, with theta0 from gravity's vertical")
+    assert table[0][2].startswith("candidate 97") and table[0][3].startswith("candidate 102")
+    assert len(table) - 1 == len(GRAVITY_TABLE_WALKS)
+    for column, name in ((2, "calibration/default.csv"), (3, "calibration/candidate102-rounded.csv")):
+        walks = {r["walk"]: r for r in read_csv(name)}
+        for cells, walk in zip(table[1:], GRAVITY_TABLE_WALKS):
+            row, where = walks[walk], f"model.md gravity table, {cells[0]!r}, {name}"
+            assert row["status"] == "ok", where
+            expected = walk_cell(row) + ([float(row["distance_m"])] if cells[column].endswith(" m)") else [])
+            assert_shown(expected, numbers(cells[column]), where)
+
+
+def test_the_held_quantities_table_is_candidate102_csv():
+    table = doc_table("model.md", "The quantities the search held")
+    assert table[0][2:] == ["level: speed / step / drift", "8 deg: speed / step"]
+    walks = {r["walk"]: r for r in read_csv("calibration/candidate102.csv")}
+    assert len(table) - 1 == sum(w.endswith(": flat") and w.startswith("held ") for w in walks)
+    for cells in table[1:]:
+        held = cells[0].strip("`")
+        flat, up8, where = walks[f"held {held}: flat"], walks[f"held {held}: up8"], f"model.md held {held}"
+        if flat["status"] == "ok":
+            assert_shown(walk_cell(flat)[:3], numbers(cells[2]), where + ", level")
+        else:
+            assert cells[2].startswith("falls at "), f"{where}: {cells[2]} ({flat['status']})"
+            assert_shown([float(flat["simulated_time_s"])], numbers(cells[2]), where + ", level")
+        assert_shown([float(up8["steady_speed_mps"]), float(up8["step_length_m"])], numbers(cells[3]), where + ", 8 deg")
+
+
+def test_the_split_on_8_degrees_is_calibrate_csvs():
+    """0.06 against 0.10 at f 0.5 on 8 degrees: the range of the speed ratio over the candidates
+    that walked all three walks, and their number (calibrate.csv: 1.03 to 1.55 over 92)."""
+    said = re.search(r"theta0 0\.06 climbed ([\d.]+) to ([\d.]+) times as fast as 0\.10 in every one of "
+                     r"the (\d+) candidates that walked", doc_text("model.md"))
+    assert said, "model.md: the sentence on 0.06 against 0.10 is gone or reworded"
+    walked = [r for r in read_csv("calibration/calibrate.csv")
+              if all(r[f"{w}_status"] == "ok" for w in ("flat", "up8", "up8-low"))]
+    ratios = [float(r["up8-low_steady_speed_mps"]) / float(r["up8_steady_speed_mps"]) for r in walked]
+    assert int(said.group(3)) == len(walked)
+    assert_shown([min(ratios), max(ratios)], said.groups()[:2], "model.md, the split's ratio")
+    assert min(ratios) > 1  # "in every one": 0.06 was the faster
+
+
+def test_table_2_on_this_robot_is_walking_ranges_csv():
+    table = doc_table("results.md", "15 s starting at rest on each slope; [walking_ranges.csv](figures/results/walking_ranges.csv)")
+    rows = read_csv("results/walking_ranges.csv")
+    assert len(table) - 1 == len(rows)
+
+    def span(text: str) -> str:  # "0.12-0.12" is written 0.12
+        low, _, high = text.partition("-")
+        return low if low == high else text
+
+    for cells, row in zip(table[1:], rows):
+        where = f"results.md parameter ranges, {cells[0]}"
+        assert_shown([float(row["slope_deg"]), int(row["walking_settings"]), float(row["best_speed_mps"])],
+                     [numbers(cells[0])[0], cells[1], numbers(cells[3])[0]], where)
+        assert cells[2] == span(row["theta0_range"]) and cells[4] == span(row["table2_theta0"]), where
+
+
+def test_seed_1s_segments_table_is_segments_csv():
+    table = doc_table("results.md", "Per slope segment of the paper trial (Fig. 15; [segments.csv](figures/results/segments.csv))")
+    rows = read_csv("results/segments.csv")
+    assert_shown([float(r["slope_deg"]) for r in rows], [numbers(c)[0] for c in table[0][1:]], "results.md segments, slopes")
+    assert_shown([float(r["mean_velocity_mps"]) for r in rows], table[1][1:], "results.md segments, velocity")
+    assert_shown([float(r["step_length_m"]) for r in rows], table[2][1:], "results.md segments, step length")
+
+
+def centre_runs_table() -> dict[str, list[str]]:
+    table = doc_table("results.md", "CMA-ES started at the spans' centre: seeds 1 and 3 evolve slope readers")
+    assert table[0][1:4] == ["CMA-ES from the centre, seed 1", "seed 2", "seed 3"]
+    return {cells[0]: cells[1:4] for cells in table[1:]}
+
+
+@pytest.mark.parametrize("seed", [1, 2, 3])
+def test_the_every_claim_centre_runs_paper_trial_is_their_segments_csv(seed):
+    """The speeds per step, and the step lengths first -> last (seeds 2, 3), of each run's paper trial."""
+    cell = centre_runs_table()["the paper trial"][seed - 1]
+    rows = read_csv(f"results/calibrated-foot/every-claim-centre-seed{seed}/studies/paper-trial/segments.csv")
+    speeds = re.search(r"((?:[\d.]+, ){4}[\d.]+) m/s per step", cell)
+    assert speeds, cell
+    where = f"results.md every-claim-centre seed {seed}, the paper trial"
+    assert_shown([float(r["mean_velocity_mps"]) for r in rows], speeds.group(1).split(", "), where)
+    steps = re.search(r"steps ([\d.]+) -> ([\d.]+) m", cell)
+    if steps:
+        assert_shown([float(rows[0]["step_length_m"]), float(rows[-1]["step_length_m"])], steps.groups(), where)
+
+
+@pytest.mark.parametrize("seed", [1, 3])
+def test_the_every_claim_centre_runs_theta0_per_step_is_their_segments_csv(seed):
+    cell = centre_runs_table()["theta0 per step of paper / paper-reversed [rad]"][seed - 1]
+    run = f"results/calibrated-foot/every-claim-centre-seed{seed}/studies"
+    lists = re.findall(r"((?:[\d.]+, ){4}[\d.]+)", cell)
+    assert len(lists) == 2, cell
+    for text, name in zip(lists, ("paper-trial/segments.csv", "scenarios/paper-reversed_segments.csv")):
+        assert_shown([float(r["mean_theta0"]) for r in read_csv(f"{run}/{name}")], text.split(", "),
+                     f"results.md every-claim-centre seed {seed}, theta0 on {name}")
+
+
+def test_the_every_claim_centre_runs_level_ground_speed_is_the_claims():
+    """"not the level-ground speed (0.126 m/s ...)" in the claims row: claims.csv's mean speed on the 0 deg step."""
+    claims = {r["claim"]: r for r in read_csv("results/calibrated-foot/claims/claims.csv")}
+    level = claims["mean speed on the 0 deg step, 0.0-5.0 s"]
+    cells = centre_runs_table()["claims held (`study claims`)"]
+    for seed in (1, 3):
+        said = re.search(r"not the level-ground speed \(([\d.]+) m/s", cells[seed - 1])
+        assert said, cells[seed - 1]
+        ours = level[f"every-claim-centre-seed{seed}: ours"]
+        assert ours == f"{said.group(1)} m/s", f"results.md seed {seed}: {said.group(1)} m/s, claims.csv {ours}"
+
+
+def test_the_wider_theta0_grid_table_is_its_walking_ranges_csv():
+    """Settings that walk, best speed and setting per slope; the last column is Table 2's scan above."""
+    table = doc_table("results.md", "**A wider theta0 grid on 4-8 degrees**")
+    rows = read_csv("results/wide-theta0/walking_ranges.csv")
+    inside = {float(r["slope_deg"]): float(r["best_speed_mps"]) for r in read_csv("results/walking_ranges.csv")}
+    assert len(table) - 1 == len(rows)
+    for cells, row in zip(table[1:], rows):
+        where = f"results.md wider theta0 grid, {cells[0]}"
+        setting = dict(kv.split("=") for kv in row["best_setting"].split())
+        assert_shown([float(row["slope_deg"]), int(row["walking_settings"]), float(row["best_speed_mps"]),
+                      float(setting["f"]), float(setting["theta0"]), inside[float(row["slope_deg"])]],
+                     [numbers(cells[0])[0], cells[1], numbers(cells[2])[0], *numbers(cells[3]), numbers(cells[4])[0]],
+                     where)
