@@ -145,7 +145,7 @@ def figure(rows: list[dict[str, Any]], summary: list[dict[str, Any]], path: Path
     for e, c in colours.items():
         axes[1].plot([], [], "o", color=c, label=e)
     axes[1].plot([], [], "o", color="grey", mfc="none", label="fell or stalled")
-    axes[1].legend(loc="lower right", fontsize=8)
+    axes[1].legend(loc="lower left", fontsize=8)
     fig.suptitle("the same robot in two engines: 20 s from rest, K 9.5, b 0.5, both tail starts "
                  "(* a gait limit: shown, not held to 5 %)", fontsize=10)
     save(fig, path)

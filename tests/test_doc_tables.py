@@ -15,10 +15,9 @@ Covered:
   the cost column is the calibration's and not in the CSV)
 - docs/model.md, "What pulls against what": 0.06 against 0.10 on 8 degrees, the ratio's range and
   the number of candidates <- figures/calibration/calibrate.csv
-- docs/results.md, Table 2 on this robot (parameter ranges) <- figures/results/walking_ranges.csv
-- docs/results.md, a wider theta0 grid on 4-8 degrees <- figures/results/wide-theta0/walking_ranges.csv
-  (its last column <- figures/results/walking_ranges.csv)
-- docs/results.md, per slope segment of seed 1's paper trial <- figures/results/segments.csv
+- docs/results.md, Table 2 on the default robot (parameter ranges) <- seed 1's
+  studies/parameter-ranges/walking_ranges.csv, and the wider theta0 grid on -4, -2, 10 and
+  12 degrees <- figures/results/calibrated-foot/parameter-ranges-wide/walking_ranges.csv
 - docs/results.md, the every-claim-centre runs' paper trial (speeds per step, steps, first and last)
   and theta0 per step on paper / paper-reversed <- each run's studies/paper-trial/segments.csv and
   studies/scenarios/paper-reversed_segments.csv; their level-ground claim speed <- claims/claims.csv
@@ -203,28 +202,37 @@ def test_the_split_on_8_degrees_is_calibrate_csvs():
     assert min(ratios) > 1  # "in every one": 0.06 was the faster
 
 
-def test_table_2_on_this_robot_is_walking_ranges_csv():
-    table = doc_table("results.md", "15 s starting at rest on each slope; [walking_ranges.csv](figures/results/walking_ranges.csv)")
-    rows = read_csv("results/walking_ranges.csv")
-    assert len(table) - 1 == len(rows)
+def span(text: str) -> list[str]:
+    """A CSV range ("0.05-0.09", "0-0": one value) as the numbers the doc writes for it."""
+    low, _, high = text.partition("-")
+    return [low] if low == high else [low, high]
 
-    def span(text: str) -> str:  # "0.12-0.12" is written 0.12
-        low, _, high = text.partition("-")
-        return low if low == high else text
 
+def assert_walking_ranges_table(table: list[list[str]], rows: list[dict[str, str]], where: str,
+                                table2: bool) -> None:
+    """slope | settings that walk | theta0 range | fastest: speed (f, theta0) [| Table 2's theta0]."""
+    assert len(table) - 1 == len(rows), where
     for cells, row in zip(table[1:], rows):
-        where = f"results.md parameter ranges, {cells[0]}"
-        assert_shown([float(row["slope_deg"]), int(row["walking_settings"]), float(row["best_speed_mps"])],
-                     [numbers(cells[0])[0], cells[1], numbers(cells[3])[0]], where)
-        assert cells[2] == span(row["theta0_range"]) and cells[4] == span(row["table2_theta0"]), where
+        at = f"{where}, {cells[0]}"
+        setting = dict(kv.split("=") for kv in row["best_setting"].split())
+        assert_shown([float(row["slope_deg"]), int(row["walking_settings"]), *map(float, span(row["theta0_range"])),
+                      float(row["best_speed_mps"]), float(setting["f"]), float(setting["theta0"])],
+                     [numbers(cells[0])[0], cells[1], *numbers(cells[2]), *numbers(cells[3])], at)
+        if table2:
+            assert_shown([float(v) for v in span(row["table2_theta0"])], numbers(cells[4]), at + ", Table 2")
 
 
-def test_seed_1s_segments_table_is_segments_csv():
-    table = doc_table("results.md", "Per slope segment of the paper trial (Fig. 15; [segments.csv](figures/results/segments.csv))")
-    rows = read_csv("results/segments.csv")
-    assert_shown([float(r["slope_deg"]) for r in rows], [numbers(c)[0] for c in table[0][1:]], "results.md segments, slopes")
-    assert_shown([float(r["mean_velocity_mps"]) for r in rows], table[1][1:], "results.md segments, velocity")
-    assert_shown([float(r["step_length_m"]) for r in rows], table[2][1:], "results.md segments, step length")
+def test_table_2_on_the_default_robot_is_seed_1s_walking_ranges_csv():
+    table = doc_table("results.md", "[walking_ranges.csv](figures/results/calibrated-foot/paper-seed1/studies/parameter-ranges/walking_ranges.csv)")
+    assert table[0][-1] == "paper Table 2 theta0"
+    assert_walking_ranges_table(table, read_csv("results/calibrated-foot/paper-seed1/studies/parameter-ranges/walking_ranges.csv"),
+                                "results.md parameter ranges", table2=True)
+
+
+def test_the_wider_theta0_grid_table_is_its_walking_ranges_csv():
+    table = doc_table("results.md", "[parameter-ranges-wide/walking_ranges.csv]")
+    assert_walking_ranges_table(table, read_csv("results/calibrated-foot/parameter-ranges-wide/walking_ranges.csv"),
+                                "results.md wider theta0 grid", table2=False)
 
 
 def centre_runs_table() -> dict[str, list[str]]:
@@ -268,18 +276,3 @@ def test_the_every_claim_centre_runs_level_ground_speed_is_the_claims():
         assert said, cells[seed - 1]
         ours = level[f"every-claim-centre-seed{seed}: ours"]
         assert ours == f"{said.group(1)} m/s", f"results.md seed {seed}: {said.group(1)} m/s, claims.csv {ours}"
-
-
-def test_the_wider_theta0_grid_table_is_its_walking_ranges_csv():
-    """Settings that walk, best speed and setting per slope; the last column is Table 2's scan above."""
-    table = doc_table("results.md", "**A wider theta0 grid on 4-8 degrees**")
-    rows = read_csv("results/wide-theta0/walking_ranges.csv")
-    inside = {float(r["slope_deg"]): float(r["best_speed_mps"]) for r in read_csv("results/walking_ranges.csv")}
-    assert len(table) - 1 == len(rows)
-    for cells, row in zip(table[1:], rows):
-        where = f"results.md wider theta0 grid, {cells[0]}"
-        setting = dict(kv.split("=") for kv in row["best_setting"].split())
-        assert_shown([float(row["slope_deg"]), int(row["walking_settings"]), float(row["best_speed_mps"]),
-                      float(setting["f"]), float(setting["theta0"]), inside[float(row["slope_deg"])]],
-                     [numbers(cells[0])[0], cells[1], numbers(cells[2])[0], *numbers(cells[3]), numbers(cells[4])[0]],
-                     where)
