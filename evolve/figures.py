@@ -7,7 +7,9 @@ from typing import Sequence
 
 import numpy as np
 
-from tailwalker.model.plotting import finish, legend_outside, plt, save, wrapped_ylabel
+from tailwalker.model.plotting import finish, legend_outside, plt, save, span_axis, wrapped_ylabel
+
+from .paper_numbers import TABLE_2
 
 
 def _slope_background(ax, series: dict[str, np.ndarray]) -> None:
@@ -17,12 +19,20 @@ def _slope_background(ax, series: dict[str, np.ndarray]) -> None:
         ax.axvline(t[i + 1], color="gray", lw=0.6, ls=":")
 
 
+#: the span each output's axis covers at least: its range in the paper's Table 2 (theta0: both rows'),
+#: so that an output the network holds nearly constant reads as nearly constant
+OUTPUT_SPANS = {"f": TABLE_2["f"], "K": TABLE_2["K"], "b": TABLE_2["b"],
+                "theta0": (TABLE_2["theta0_0_6"][0], TABLE_2["theta0_6_8"][1])}
+
+
 def outputs_figure(series: dict[str, np.ndarray], path: Path, title: str = "") -> None:
-    """Paper Fig. 12: tail frequency f, stiffness K, rest angle theta0 and damping b over time."""
+    """Paper Fig. 12: tail frequency f, stiffness K, rest angle theta0 and damping b over time, each
+    over at least its Table 2 range (widened to the data)."""
     fig, axes = plt.subplots(4, 1, figsize=(8, 8), sharex=True)
     for ax, key, label in zip(axes, ("f", "K", "theta0", "b"),
                               ("f [Hz]", "K [N m/rad]", "theta0 [rad]", "b [N m s/rad]")):
         ax.plot(series["t"], series[key])
+        span_axis(ax, series[key], OUTPUT_SPANS[key])
         ax.set_ylabel(label)
         ax.grid(alpha=0.3)
         _slope_background(ax, series)

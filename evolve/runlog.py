@@ -13,6 +13,7 @@ from pathlib import Path
 from typing import Any, Iterator
 
 LOG = "commands.jsonl"
+STARTED = "%Y-%m-%d %H:%M:%S UTC"  #: how an entry's start time is written
 
 
 def read_log(run: Path) -> list[dict[str, Any]]:
@@ -29,13 +30,17 @@ def read_log(run: Path) -> list[dict[str, Any]]:
 
 
 @contextmanager
-def logged(run: Path, command: str) -> Iterator[None]:
+def logged(run: Path, command: str) -> Iterator[dict[str, str]]:
     """Run the body and append its entry to the log: ``finished``, ``interrupted`` or ``failed``.
-    Bad input (ValueError, FileNotFoundError: refused before any work) leaves no entry."""
+    Bad input (ValueError, FileNotFoundError: refused before any work) leaves no entry.
+
+    The entry is written when the command ends, so what the body writes meanwhile (the report of
+    ``reproduce``) cannot read it from the log: the body gets the entry so far, ``started`` and
+    ``command``, to pass on."""
     started, t0 = datetime.now(timezone.utc), time.perf_counter()
     ended: str | None = "failed"
     try:
-        yield
+        yield {"started": started.strftime(STARTED), "command": command}
         ended = "finished"
     except KeyboardInterrupt:
         ended = "interrupted"
@@ -45,7 +50,7 @@ def logged(run: Path, command: str) -> Iterator[None]:
         raise
     finally:
         if ended is not None and Path(run).is_dir():
-            entry = {"started": started.strftime("%Y-%m-%d %H:%M:%S UTC"), "command": command,
+            entry = {"started": started.strftime(STARTED), "command": command,
                      "seconds": round(time.perf_counter() - t0, 1), "ended": ended}
             with open(Path(run) / LOG, "a") as fh:
                 fh.write(json.dumps(entry) + "\n")

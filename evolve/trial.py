@@ -17,9 +17,11 @@ from tailwalker.controller.reference import ReferenceController
 from tailwalker.model.engine import engine
 from tailwalker.model.gait import summarize
 from tailwalker.model.parameters import ModelParameters
+from tailwalker.model.status import SOLVER_FAILED
 
 from .loop import cosimulate
 from .scenarios import Scenario
+from .walking import Progress
 
 ControllerKind = Literal["fmu", "reference"]
 
@@ -79,6 +81,14 @@ def run_trial(genes: Sequence[float], scenario: Scenario, settings: TrialSetting
     # eq. 15 to the last solved state: equal to the series' own distance, except after a solver
     # failure when not every step was recorded
     gait["distance_m"] = co.distance
+    # beside it the signed forward progress: the torso's x at the last sample less at the first
+    # (negative: it went backwards), which eq. 15's distance cannot tell; unknown (NaN) after a solver
+    # failure when only the first state was recorded
+    unrecorded_end = co.status == SOLVER_FAILED and not keep_series
+    forward = math.nan if unrecorded_end else Progress.of(co.series).forward
+    keys = list(gait)
+    keys.insert(keys.index("distance_m") + 1, "forward_m")
+    gait = {k: forward if k == "forward_m" else gait[k] for k in keys}
     if not keep_series:  # two samples: the tail energy's trapezoid would be meaningless
         gait["tail_energy_J"] = float("nan")
     summary = {**gait, "fitness_m": gait["distance_m"], "status": co.status, "message": co.message,

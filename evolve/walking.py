@@ -66,7 +66,20 @@ def ending(status: str, series: dict[str, Any]) -> str:
     return f"{status} at {float(series['t'][-1]):.1f} s on {math.degrees(float(series['slope'][-1])):g} deg"
 
 
-def trial_title(name: str, status: str, series: dict[str, Any], distance: float) -> str:
-    """A figure title that says how the trial ended and where the torso went, e.g.
-    ``scenario-a: ok, forward -0.45 m, lateral +0.37 m (eq. 15 distance 0.58 m)``."""
-    return f"{name}: {ending(status, series)}, {Progress.of(series).text()} (eq. 15 distance {distance:.2f} m)"
+#: what the built-in scenarios whose names could read as a claim are, for titles
+SCENARIO_GLOSS = {"paper": "the paper's trial", "paper-reversed": "the paper's trial backwards"}
+
+
+def scenario_label(name: str) -> str:
+    """A scenario named as a scenario, so that its name never reads as a claim of the paper:
+    ``scenario paper (the paper's trial)``, ``scenario scenario-a``, ``scenario hills``."""
+    gloss = SCENARIO_GLOSS.get(name)
+    return f"scenario {name}" + (f" ({gloss})" if gloss else "")
+
+
+def trial_title(name: str, status: str, series: dict[str, Any], distance: float, part: str = "") -> str:
+    """A figure title that names the scenario, says how the trial ended and where the torso went, e.g.
+    ``scenario scenario-a: ok, forward -0.45 m, lateral +0.37 m (eq. 15 distance 0.58 m)``; ``part``
+    says which part of the trial is shown (``first 5 s``)."""
+    head = scenario_label(name) + (f", {part}" if part else "")
+    return f"{head}: {ending(status, series)}, {Progress.of(series).text()} (eq. 15 distance {distance:.2f} m)"

@@ -6,6 +6,7 @@ import json
 import math
 import sys
 from pathlib import Path
+from typing import TextIO
 
 from .ankle import ANKLE_REFERENCES
 from .arguments import add_engine_option, float_list, positive
@@ -74,6 +75,51 @@ def schedule(args: argparse.Namespace):
     return at
 
 
+#: in a log (standard error not a terminal): one progress line per this many simulated seconds
+LOG_EVERY = 5.0
+
+
+class Progress:
+    """The run's progress on ``stream`` (standard error by default): on a terminal a counter redrawn
+    in place every simulated second; in a log, where a carriage return would run every update into
+    one line, a plain line every :data:`LOG_EVERY` simulated seconds."""
+
+    def __init__(self, duration: float, stream: TextIO | None = None, terminal: bool | None = None) -> None:
+        self.duration = duration
+        self.stream = stream if stream is not None else sys.stderr
+        self.terminal = (bool(getattr(self.stream, "isatty", lambda: False)()) if terminal is None else terminal)
+        self._last = -1
+
+    def __call__(self, t: float) -> None:
+        if self.terminal:
+            if int(t) != self._last:
+                self._last = int(t)
+                self.stream.write(f"\rsimulate: {t:5.1f} / {self.duration:.1f} s")
+                self.stream.flush()
+        elif int(t // LOG_EVERY) != self._last:
+            self._last = int(t // LOG_EVERY)
+            self.stream.write(f"simulate: {t:.1f} / {self.duration:.1f} s\n")
+            self.stream.flush()
+
+    def close(self) -> None:
+        """End the redrawn line on a terminal (a log's lines are whole already)."""
+        if self.terminal:
+            self.stream.write("\n")
+            self.stream.flush()
+
+
+def with_forward(summary: dict, forward: float) -> dict:
+    """The summary with ``forward_m`` (the torso's x at the end less at the start, signed: negative
+    when it went backwards) right after eq. 15's unsigned ``distance_m``."""
+    out = {}
+    for k, v in summary.items():
+        out[k] = v
+        if k == "distance_m":
+            out["forward_m"] = finite_or_none(forward)
+    out.setdefault("forward_m", finite_or_none(forward))
+    return out
+
+
 def main(args: argparse.Namespace) -> int:
     solver = {}
     if args.variant:
@@ -95,16 +141,12 @@ def main(args: argparse.Namespace) -> int:
     slope = SlopeProfile(tuple(i * args.slope_period for i in range(len(args.slopes))),
                          tuple(math.radians(d) for d in args.slopes), args.slope_interpolation)
     args.out.mkdir(parents=True, exist_ok=True)
-    last = [-1]
-
-    def progress(t: float) -> None:
-        if int(t) != last[0]:
-            last[0] = int(t)
-            print(f"\rsimulate: {t:5.1f} / {args.duration:.1f} s", end="", file=sys.stderr, flush=True)
-
+    progress = Progress(args.duration)
     result = run(params, plan, slope, args.duration, tail_direction=args.tail_direction, progress=progress)
-    print(file=sys.stderr)
-    summary = {k: finite_or_none(v) if isinstance(v, float) else v for k, v in result.summary.items()}
+    progress.close()
+    forward = float(result.series["torso_x"][-1] - result.series["torso_x"][0])  # signed, unlike eq. 15
+    summary = with_forward({k: finite_or_none(v) if isinstance(v, float) else v for k, v in result.summary.items()},
+                           forward)
     summary["inputs"] = {"f_Hz": args.f, "K_Nm_per_rad": args.K, "b_Nms_per_rad": args.b, "theta0_rad": args.theta0,
                          "slopes_deg": args.slopes, "slope_period_s": args.slope_period,
                          "slope_interpolation": args.slope_interpolation, "duration_s": args.duration,
@@ -116,7 +158,6 @@ def main(args: argparse.Namespace) -> int:
         fh.write("foot,lift_off_s,touch_down_s,length_m,clearance_m,slip_m\n")
         for r in rows:
             fh.write(f"{r['foot']},{r['lift_off']:.4f},{r['touch_down']:.4f},{r['length']:.5f},{r['clearance']:.5f},{r['slip']:.6f}\n")
-    forward = float(result.series["torso_x"][-1] - result.series["torso_x"][0])  # signed, unlike eq. 15
     gait_figure(result.series, args.out / "gait.png",
                 title=f"{engine_label(params)}: {summary['status']}, forward {forward:+.2f} m, lateral "
                       f"{result.summary['lateral_drift_m']:+.2f} m (eq. 15 distance {result.summary['distance_m']:.2f} m)")

@@ -3,7 +3,8 @@
 The one module that chooses matplotlib's backend (Agg, so figures are written on machines without a
 screen; tests/test_layout.py keeps it the only one): figure modules take ``plt`` from here. Also the
 helpers every figure uses: the title wrapped to the figure's width, the legend outside the plot, the
-slope axis, and writing the file.
+slope axis, the axis of a slowly varying signal (never magnified into a large change, never with offset
+tick labels), and writing the file.
 """
 from __future__ import annotations
 
@@ -16,7 +17,10 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-__all__ = ["plt", "save", "finish", "slope_axis", "wrapped_title", "wrapped_ylabel", "legend_outside"]
+# no offset notation ("1e-5+6.998e-1" above the ticks): every tick label reads its own value
+matplotlib.rcParams["axes.formatter.useoffset"] = False
+
+__all__ = ["plt", "save", "finish", "slope_axis", "span_axis", "wrapped_title", "wrapped_ylabel", "legend_outside"]
 
 DPI = 110  #: resolution of every figure file [dots per inch]
 
@@ -41,6 +45,26 @@ def slope_axis(ax, slopes_deg: np.ndarray, margin: float = 1.0) -> None:
     ax.set_ylim(lo - margin, hi + margin)
     ax.yaxis.get_major_locator().set_params(integer=True)
     ax.set_ylabel("slope [deg]")
+
+
+def span_axis(ax, values, span: tuple[float, float] | None = None, least: float | None = None,
+              pad: float = 0.05) -> None:
+    """The y axis of a slowly varying signal over a span a reader can judge, so a nearly constant
+    signal reads as nearly constant instead of filling its panel like a large change: at least
+    ``span`` (lo, hi), e.g. the signal's range in the paper's Table 2, and at least ``least`` wide
+    (centred on the data), widened to include the data; ``pad`` of the width on either side. Tick
+    labels are plain numbers (no offset)."""
+    v = np.asarray(values, dtype=float)
+    v = v[np.isfinite(v)]
+    lo, hi = (float(v.min()), float(v.max())) if v.size else (span or (0.0, 0.0))
+    if span is not None:
+        lo, hi = min(lo, span[0]), max(hi, span[1])
+    if least is not None and hi - lo < least:
+        mid = 0.5 * (lo + hi)
+        lo, hi = mid - 0.5 * least, mid + 0.5 * least
+    margin = pad * (hi - lo) if hi > lo else 1.0
+    ax.set_ylim(lo - margin, hi + margin)
+    ax.ticklabel_format(axis="y", useOffset=False, style="plain")
 
 
 def _chars_across(inches: float, fontsize: float) -> int:

@@ -94,7 +94,7 @@ class Recorder:
 
 
 def save_csv(series: dict[str, np.ndarray], path: Path) -> None:
-    """One column per signal, one row per sample, SI units (see README: output files)."""
+    """One column per signal, one row per sample, SI units (see docs/commands.md, output files)."""
     keys = list(series)
     with open(path, "w", newline="") as fh:
         w = csv.writer(fh)

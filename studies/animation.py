@@ -113,6 +113,6 @@ def main(args: argparse.Namespace) -> int:
     r = run_trial(source.genes, scenario, source.settings, poses=True)
     np.savez_compressed(args.out / "poses.npz", **{k: v for k, v in r.series.items() if k.startswith("pose_") or k == "t"})
     n = animate(r.series, source.config.model.robot, args.out / "walk.gif", args.fps,
-                trial_title(f"{scenario.name}, first {scenario.duration:g} s", r.status, r.series, r.fitness))
+                trial_title(scenario.name, r.status, r.series, r.fitness, f"first {scenario.duration:g} s"))
     print(f"animation: {n} frames; wrote {args.out / 'walk.gif'}")
     return 0

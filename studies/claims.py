@@ -210,6 +210,31 @@ UNSEEN_WHAT = {"level-60": "level ground", "ramp": "0 to 12 deg at 0.25 deg/s",
           "hills": "ramps through 0, 6, -2, 10, 0, 12, 4, -2, 0 deg, 5 s apart"}
 
 
+#: what the other built-in profiles the report shows are, beyond the paper
+BEYOND_WHAT = {**UNSEEN_WHAT, "paper-reversed": "the paper's staircase backwards, 8 down to 0 deg"}
+
+#: the paper's figure of each of its post-evaluation scenarios
+SCENARIO_FIGURES = {"scenario-a": "Fig. 18a", "scenario-b": "Fig. 18b"}
+
+
+def scenario_source(name: str) -> str:
+    """What a scenario's figure shows, for its caption: the paper's figure for scenarios A and B
+    (``paper Fig. 18a``), the paper's trial for ``paper``, else ``beyond the paper:`` and what the
+    profile is (and that no evolution here trains on it, for
+    :data:`~tailwalker.evolve.scenarios.UNSEEN`)."""
+    if name in SCENARIO_FIGURES:
+        return f"paper {SCENARIO_FIGURES[name]}"
+    if name == "paper":
+        return "the paper's trial: section 6, Figs. 11-17"
+    if name in BEYOND_WHAT:
+        what = BEYOND_WHAT[name]
+    elif name.startswith(("constant:", "constant-")):
+        what = f"a constant slope of {name.split(':' if ':' in name else '-', 1)[1]} deg"
+    else:
+        what = "a profile given with --profile"
+    return f"beyond the paper: {what}" + ("; never trained on" if name in UNSEEN else "")
+
+
 def _scenario_claim(row: dict[str, str], what: str, expected: str, duration: float) -> Claim:
     """One scenario of the scenarios study: walked through (ended ok, went forward, ran its whole
     ``duration``), or how it fell."""
@@ -298,8 +323,12 @@ def slope_reading_claims(run: Path) -> list[Claim]:
     what = "theta0 on the same slopes of paper and paper-reversed (does it answer the slope or the time?)"
     row = next((r for r in read_csv(run / STUDIES / "scenarios" / "scenarios.csv") if r["scenario"] == "paper-reversed"), {})
     full = get_scenario("paper-reversed").duration
-    why = (f"paper-reversed shortened to {float(row['duration_s']):g} s" if row and float(row["duration_s"]) < full - 1e-6
-           else f"paper-reversed {row['status']} at {float(row['time_s']):.1f} s" if row and row["status"] != OK
+    # a trial that fell says so first: that it was also shortened does not explain the missing slopes
+    fell_at = (f" on {float(row['end_slope_deg']):g} deg" if row and row.get("end_slope_deg") not in (None, "") else "")
+    shortened = bool(row) and float(row["duration_s"]) < full - 1e-6
+    why = (f"paper-reversed {row['status']} at {float(row['time_s']):.1f} s{fell_at}"
+           + (f" of its {float(row['duration_s']):g} s" if shortened else "") if row and row["status"] != OK
+           else f"paper-reversed shortened to {float(row['duration_s']):g} s" if shortened
            else "the paper trial ended before its last slope")
     if found is None:
         return [Claim(what, "rises with the slope (Fig. 12c)", f"not every slope reached: {why}", f"not measured ({why})")]

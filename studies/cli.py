@@ -60,6 +60,10 @@ USAGE_ERRORS = ("unrecognized arguments", "the following arguments are required"
                 "invalid choice", "not allowed with argument")
 
 
+class _Probe(Exception):
+    """An error or a help request met by the first pass of :func:`reject_unknown`."""
+
+
 class _Parser(argparse.ArgumentParser):
     """argparse that reports errors on one line with exit status 2 (after the usage of the command
     concerned, when the error is about which options were given), shows defaults in ``--help`` and
@@ -71,18 +75,28 @@ class _Parser(argparse.ArgumentParser):
             kwargs["description"] = plain(kwargs["description"])
         super().__init__(*args, **kwargs)
 
+    #: set during :func:`reject_unknown`'s first pass, whose parsers have nothing required: it only
+    #: looks for unknown arguments, and leaves errors and help to the real pass
+    probing = False
+
     def error(self, message: str) -> None:  # noqa: D401 - argparse API
+        if _Parser.probing:
+            raise _Probe(message)
         if message.startswith(USAGE_ERRORS):
             self.print_usage(sys.stderr)
         self.exit(2, f"{self.prog}: error: {message}\n")
 
+    def print_help(self, file=None) -> None:  # noqa: D401 - argparse API
+        if _Parser.probing:
+            raise _Probe("help")
+        super().print_help(file)
+
 
 def _mark_commands(parser: argparse.ArgumentParser) -> None:
     """Let every (sub)command's namespace carry its own parser, so that an unknown option is
-    reported by the command it was given to, with that command's usage."""
+    reported by the command it was given to (the innermost one given), with that command's usage."""
+    parser.set_defaults(command_parser=parser)  # a subcommand's own overrides its parent's
     subs = [a for a in parser._actions if isinstance(a, argparse._SubParsersAction)]
-    if not subs:
-        parser.set_defaults(command_parser=parser)
     for action in subs:
         for sub in action.choices.values():
             _mark_commands(sub)
@@ -99,10 +113,59 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+def _requirements(parser: argparse.ArgumentParser) -> list:
+    """Every required option, positional, group and subcommand choice of ``parser`` and its
+    subcommands (whatever has a ``required`` flag set)."""
+    found = [a for a in parser._actions if a.required]
+    found += [g for g in parser._mutually_exclusive_groups if g.required]
+    for action in parser._actions:
+        if isinstance(action, argparse._SubParsersAction):
+            for sub in action.choices.values():
+                found += _requirements(sub)
+    return found
+
+
+def _missing(command: argparse.ArgumentParser, args: argparse.Namespace) -> list[str]:
+    """What ``command`` requires that ``args`` lacks, as argparse names it (``--out``, ``RUN``, or
+    ``one of --run --genome``)."""
+    missing = [argparse._get_action_name(a) for a in command._actions
+               if a.required and getattr(args, a.dest, None) is None]
+    for group in command._mutually_exclusive_groups:
+        if group.required and all(getattr(args, a.dest, None) in (None, a.default) for a in group._group_actions):
+            missing.append("one of " + " ".join(argparse._get_action_name(a) for a in group._group_actions))
+    return missing
+
+
+def reject_unknown(parser: argparse.ArgumentParser, argv: list[str]) -> None:
+    """Report unknown arguments before missing required ones: argparse checks the required ones
+    first, so ``trial --bogus`` would answer only that ``--genome`` and ``--out`` are required and
+    never name ``--bogus``. A first pass with nothing required finds the unknown arguments; they are
+    reported by the command they were given to, with what it also lacks. Any other error, and a
+    request for help, the first pass leaves to the real one (its usage shows what is required)."""
+    relaxed = _requirements(parser)
+    for item in relaxed:
+        item.required = False
+    _Parser.probing = True
+    try:
+        args, unknown = parser.parse_known_args(argv)
+    except _Probe:  # a bad value or --help: the real pass answers it, with the real usage
+        return
+    finally:
+        _Parser.probing = False
+        for item in relaxed:
+            item.required = True
+    if unknown:
+        command = getattr(args, "command_parser", parser)
+        missing = _missing(command, args)
+        also = f" (and the following arguments are required: {', '.join(missing)})" if missing else ""
+        command.error(f"unrecognized arguments: {' '.join(unknown)}{also}")
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of the console script; returns the process exit status."""
     argv = list(sys.argv[1:] if argv is None else argv)
     parser = build_parser()
+    reject_unknown(parser, argv)
     args, unknown = parser.parse_known_args(argv)
     if unknown:
         getattr(args, "command_parser", parser).error(f"unrecognized arguments: {' '.join(unknown)}")

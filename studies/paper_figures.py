@@ -10,7 +10,8 @@ from typing import Any
 import numpy as np
 
 from tailwalker.model.gait import steps
-from tailwalker.model.plotting import finish, legend_outside, plt, slope_axis
+from tailwalker.evolve.figures import OUTPUT_SPANS
+from tailwalker.model.plotting import finish, legend_outside, plt, slope_axis, span_axis
 
 
 def smoothed(t: np.ndarray, v: np.ndarray, window: float) -> np.ndarray:
@@ -67,7 +68,9 @@ def velocity_steps_figure(series: dict[str, np.ndarray], path: Path, title: str)
     a1.set_ylabel("forward velocity [m/s]")
     legend_outside(a1)
     found = steps(series)
-    a2.plot([s.touch_down for s in found], [s.length for s in found], "o-")
+    lengths = [s.length for s in found]
+    a2.plot([s.touch_down for s in found], lengths, "o-")
+    span_axis(a2, lengths, (0.0, 0.0))  # from 0: a step 10 % longer reads as 10 % longer
     a2.set_ylabel("distance between feet at touch-down [m]")
     a2.set_xlabel("time [s]")
     for a in (a1, a2):
@@ -117,9 +120,10 @@ def limit_cycle_figure(series: dict[str, np.ndarray], path: Path, title: str) ->
     finish(fig, path, title, "paper Fig. 17")
 
 
-def slope_trial_figure(series: dict[str, np.ndarray], path: Path, title: str) -> None:
+def slope_trial_figure(series: dict[str, np.ndarray], path: Path, title: str, source: str = "paper Fig. 18") -> None:
     """Fig. 18: torso progress and speed on a changing slope, and the ankle rest angle the controller
-    set (its answer to the slope, if it has one)."""
+    set (its answer to the slope, if it has one; over at least Table 2's theta0 range). ``source``
+    captions it: the paper's figure it reproduces, or what a profile beyond the paper is."""
     t = series["t"]
     fig, (a1, a2, a3) = plt.subplots(3, 1, figsize=(8, 7.5), sharex=True)
     a1.plot(t, series["torso_x"] - series["torso_x"][0], label="forward progress (torso x)")
@@ -135,8 +139,9 @@ def slope_trial_figure(series: dict[str, np.ndarray], path: Path, title: str) ->
     a2.axhline(0, color="k", lw=0.5)
     a2.set_ylabel("forward velocity,\nstride average [m/s]")
     a3.plot(t, series["theta0"], color="tab:green")
+    span_axis(a3, series["theta0"], OUTPUT_SPANS["theta0"])
     a3.set_ylabel("ankle rest angle\ntheta0 [rad]")
     a3.set_xlabel("time [s]")
     for a in (a1, a2, a3):
         a.grid(alpha=0.3)
-    finish(fig, path, title, "paper Fig. 18")
+    finish(fig, path, title, source)

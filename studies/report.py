@@ -22,7 +22,7 @@ from tailwalker.evolve.runlog import read_log
 from tailwalker.evolve.scenarios import get_scenario
 
 from tailwalker.evolve import paper_numbers as paper
-from .claims import STUDIES, Claim, claims, read_csv, read_json
+from .claims import STUDIES, Claim, claims, read_csv, read_json, scenario_source
 
 PACKAGES = ("tailwalker", "exudyn", "fmpy", "numpy", "scipy", "matplotlib")
 
@@ -77,8 +77,17 @@ def figures(run: Path) -> list[Figure]:
     for p in extra:
         section = sections.get(p.parent.name, "Other studies")
         where = max((i for i, f in enumerate(found) if f.section == section), default=len(found) - 1)
-        found.insert(where + 1, Figure(p, section, f"{p.parent.name}: {p.stem}."))
+        found.insert(where + 1, Figure(p, section, extra_caption(p)))
     return found
+
+
+def extra_caption(path: Path) -> str:
+    """The caption of a figure beyond the catalogue: a scenario's says it is beyond the paper and
+    what its profile is (never the paper's Fig. 18 it does not show); another study's names its file."""
+    if path.parent.name == "scenarios":
+        return (f"Scenario {path.stem} ({scenario_source(path.stem).replace('; ', ', ')}): progress, speed and the "
+                "rest angle the controller set.")
+    return f"{path.parent.name}: {path.stem}."
 
 
 def scale_notes(run: Path) -> list[str]:
@@ -103,13 +112,20 @@ def scale_notes(run: Path) -> list[str]:
     return notes
 
 
-def provenance(run: Path) -> dict[str, str]:
-    """Where the report's numbers come from: when it was written, the commands run on the folder, the
-    versions."""
+def provenance(run: Path, running: dict[str, str] | None = None) -> dict[str, str]:
+    """Where the report's numbers come from: when it was written, the commands run on the folder
+    (the log's, then ``running``: the command writing the report, which the log records only once
+    it ends, as ``{"command": ..., "started": ...}``; without ``started`` it is named as the report's
+    writer), the versions."""
     info: dict[str, str] = {"report written": datetime.now(timezone.utc).strftime("%Y-%m-%d %H:%M UTC")}
-    for k, entry in enumerate(read_log(run), 1):
+    log = read_log(run)
+    for k, entry in enumerate(log, 1):
         info[f"command {k}"] = (f"{entry['started']}: {entry['command']} ({entry['ended']} after "
                                 f"{entry['seconds'] / 60:.1f} min)")
+    if running and running.get("started"):
+        info[f"command {len(log) + 1}"] = f"{running['started']}: {running['command']} (running: it wrote this report)"
+    elif running:
+        info["report written by"] = running["command"]
     info.update({"python": platform.python_version(), "platform": platform.platform()})
     for p in PACKAGES:
         try:
@@ -210,15 +226,15 @@ def _html(run: Path, notes: list[str], table: list[Claim], figs: list[Figure], p
 """
 
 
-def write_report(run: Path) -> tuple[Path, Path]:
+def write_report(run: Path, running: dict[str, str] | None = None) -> tuple[Path, Path]:
     """Write ``report.md`` and ``report.html`` from what the evolution and the studies left in ``run``;
-    returns both paths."""
+    ``running`` is the command writing it (see :func:`provenance`); returns both paths."""
     run = Path(run)
     if not run.is_dir():
         raise FileNotFoundError(f"run folder {run} does not exist")
     if not (run / "checkpoint.json").is_file() and not (run / STUDIES).is_dir():
         raise ValueError(f"{run} holds no evolution (checkpoint.json) and no studies/: nothing to report")
-    parts = (run, scale_notes(run), claims(run), figures(run), provenance(run),
+    parts = (run, scale_notes(run), claims(run), figures(run), provenance(run, running),
              config_rows(read_json(run / "config.json") or {}))
     md_path, html_path = run / "report.md", run / "report.html"
     md_path.write_text(_markdown(*parts))

@@ -90,11 +90,13 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
 
 def reproduce(out: Path, preset: Preset, config: Path | None = None, seed: int | None = None, workers: int = 1,
               console: ConsoleProgress | None = None, dask: str | None = None,
-              engine: str | None = None, studies_engine: str | None = None) -> tuple[Path, Path]:
+              engine: str | None = None, studies_engine: str | None = None,
+              running: dict[str, str] | None = None) -> tuple[Path, Path]:
     """The evolution (resumed if the folder holds one; its trials on the Dask scheduler at ``dask``
     if given, else on ``workers`` local processes; in ``engine`` if given, else the config's), every
     study on its best genome (on ``workers``; in ``studies_engine`` if given, else the evolution's)
-    and the report; returns the report's paths."""
+    and the report, whose provenance names ``running`` (the command line and when it started) as
+    the command that wrote it; returns the report's paths."""
     out = Path(out)
     cfg = with_overrides(load_config(config), population=preset.population, generations=preset.generations,
                          seed=seed, duration=preset.trial_duration, engine=engine)
@@ -135,8 +137,8 @@ def reproduce(out: Path, preset: Preset, config: Path | None = None, seed: int |
         r = run_trial(source.genes, get_scenario("paper").with_duration(preset.animation_duration), source.settings,
                       poses=True)
         animation.animate(r.series, cfg.model.robot, st / "animation" / "walk.gif", preset.fps,
-                          trial_title(f"paper, first {preset.animation_duration:g} s", r.status, r.series, r.fitness))
-    return write_report(out)
+                          trial_title("paper", r.status, r.series, r.fitness, f"first {preset.animation_duration:g} s"))
+    return write_report(out, running)
 
 
 def main(args: argparse.Namespace) -> int:
@@ -144,16 +146,16 @@ def main(args: argparse.Namespace) -> int:
     preset = PRESETS[args.preset]
     if args.generations is not None:
         preset = dataclasses.replace(preset, generations=args.generations)
-    with logged(args.out, getattr(args, "command_line", "tailwalker reproduce")):
+    with logged(args.out, getattr(args, "command_line", "tailwalker reproduce")) as entry:
         md, page = reproduce(args.out, preset, args.config, args.seed, args.workers, dask=args.dask,
-                             engine=args.engine, studies_engine=args.studies_engine)
+                             engine=args.engine, studies_engine=args.studies_engine, running=entry)
     print(f"reproduce: wrote {page} and {md}")
     return 0
 
 
 def report_main(args: argparse.Namespace) -> int:
     """Run ``tailwalker report RUN``: write the report of a run folder; returns the exit status."""
-    md, page = write_report(args.run)
+    md, page = write_report(args.run, {"command": getattr(args, "command_line", f"tailwalker report {args.run}")})
     print(f"report: wrote {page} and {md}")
     return 0
 

@@ -3,7 +3,8 @@
 Runs ``scenario-a`` (35 s from 10 degrees down to -2), ``scenario-b`` (40 s from -2 up to 12) and any
 profile given with ``--profile`` (a .toml file with duration, times and slopes_deg, or a CSV file with
 columns time_s,slope_deg). Per scenario it writes ``<name>.csv`` (time series), ``<name>.png`` and
-``<name>_segments.csv`` (per constant-slope segment: distance, speed, steps and the mean f, K,
+``<name>_segments.csv`` (each figure captioned with the paper's Fig. 18a or 18b, or, for a profile
+beyond the paper, with what the profile is; per constant-slope segment: distance, speed, steps and the mean f, K,
 theta0 and b the controller set, so whether it answers the slope can be read off); ``scenarios.csv``
 holds one row each: how it ended, eq. 15's distance, the signed forward progress and lateral drift,
 and whether it walked the scenario through (ended ``ok`` and went forward). A ``:`` in a name
@@ -25,6 +26,7 @@ from tailwalker.model.recording import load_csv, save_series
 from tailwalker.model.status import ERROR
 
 from . import controller_source
+from .claims import scenario_source
 from .jobs import Job, run_jobs
 from .paper_figures import segments, slope_trial_figure
 from .tables import write_rows
@@ -83,7 +85,8 @@ def study(source: controller_source.ControllerSource, out: Path, specs: list[str
         series = load_csv(out / f"{stem}.csv")
         row.update(where_it_went(series))
         slope_trial_figure(series, out / f"{stem}.png",
-                           trial_title(row["scenario"], row["status"], series, row["fitness_m"]))
+                           trial_title(row["scenario"], row["status"], series, row["fitness_m"]),
+                           scenario_source(row["scenario"]))
         write_rows(segments(series), out / f"{stem}_segments.csv")
         row["walks"] = walked_through(row)
     with open(out / "scenarios.csv", "w", newline="") as fh:

@@ -112,10 +112,16 @@ def walk_limits(rows: list[dict[str, Any]]) -> tuple[float | None, float | None]
 def reach(rows: list[dict[str, Any]]) -> str:
     """What a scan walked, for titles and the command line: the range walked outward from 0 without a
     gap when the scan has 0 and walks it, else the slopes walked one by one."""
+    slopes = sorted(r["slope_deg"] for r in rows if walked(r))
     if any(r["slope_deg"] == 0 and walked(r) for r in rows):
         up, down = walk_limits(rows)
-        return f"walks from {down:g} to {up:g} deg"
-    slopes = sorted(r["slope_deg"] for r in rows if walked(r))
+        beyond = [s for s in slopes if not down <= s <= up]
+        gap = f", and beyond a gap {', '.join(f'{s:g}' for s in beyond)} deg" if beyond else ""
+        if up == down:  # level ground, but neither slope next to it: not a range "from 0 to 0"
+            tested = sorted(r["slope_deg"] for r in rows)
+            return ("walks level ground (0 deg) only" if len(tested) == 1 and not gap else
+                    f"walks level ground (0 deg) but not the slopes next to it{gap}")
+        return f"walks from {down:g} to {up:g} deg{gap}"
     return f"walks {', '.join(f'{s:g}' for s in slopes)} deg" if slopes else "walks none of the slopes tested"
 
 

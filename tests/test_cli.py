@@ -13,9 +13,14 @@ def test_simulate_writes_its_outputs(tmp_path):
     assert main(["simulate", "--duration", "1.5", "--variant", "minimal", "--slopes", "0,2",
                  "--slope-period", "1", "--theta0", "0.06,0.07", "--out", str(out)]) == 0
     summary = json.loads((out / "summary.json").read_text())
-    for key in ("distance_m", "mean_speed_mps", "steady_speed_mps", "step_length_m", "status", "realtime_factor",
-                "variant", "inputs"):
+    for key in ("distance_m", "forward_m", "mean_speed_mps", "steady_speed_mps", "step_length_m", "status",
+                "realtime_factor", "variant", "inputs"):
         assert key in summary
+    keys = list(summary)
+    assert keys[keys.index("distance_m") + 1] == "forward_m"  # beside eq. 15's distance
+    x = np.loadtxt(out / "series.csv", delimiter=",", skiprows=1,
+                   usecols=(out / "series.csv").read_text().split("\n", 1)[0].split(",").index("torso_x"))
+    assert summary["forward_m"] == pytest.approx(x[-1] - x[0], abs=1e-5)  # signed: the torso's x, end less start
     assert summary["variant"] == "minimal" and summary["inputs"]["theta0_rad"] == [0.06, 0.07]
     assert summary["exudyn_module"] in ("exudynCPP", "exudynCPPfast") and summary["exudyn"]  # the round-off's source
     for name in ("series.csv", "steps.csv", "gait.png"):
@@ -87,7 +92,12 @@ def test_trial_writes_its_outputs(tmp_path):
     assert main(["trial", "--genome", str(genome), "--scenario", "paper", "--duration", "1",
                  "--variant", "minimal", "--out", str(out)]) == 0
     summary = json.loads((out / "summary.json").read_text())
-    assert {"fitness_m", "status", "realtime_factor", "scenario", "genes", "exudyn", "exudyn_module"} <= set(summary)
+    assert {"fitness_m", "forward_m", "status", "realtime_factor", "scenario", "genes", "exudyn", "exudyn_module"} <= set(summary)
+    keys = list(summary)
+    assert keys[keys.index("distance_m") + 1] == "forward_m"
+    header = (out / "series.csv").read_text().split("\n", 1)[0].split(",")
+    x = np.loadtxt(out / "series.csv", delimiter=",", skiprows=1, usecols=header.index("torso_x"))
+    assert summary["forward_m"] == pytest.approx(x[-1] - x[0], abs=1e-5)
     for name in ("series.csv", "outputs.png", "hidden.png", "ankles.png"):
         assert (out / name).stat().st_size > 0
 
@@ -99,6 +109,96 @@ def test_an_unknown_option_names_its_command_and_shows_its_usage(capsys):
     err = capsys.readouterr().err.strip().splitlines()
     assert err[0].startswith("usage: tailwalker study slope-range")
     assert err[-1] == "tailwalker study slope-range: error: unrecognized arguments: --slopes 0,2"
+
+
+def _commands(parser, path=()):
+    """Every command of the command line that runs something (the leaves), as its argv prefix."""
+    import argparse
+
+    subs = [a for a in parser._actions if isinstance(a, argparse._SubParsersAction)]
+    if not subs:
+        return [list(path)]
+    return [c for a in subs for name, sub in a.choices.items() for c in _commands(sub, (*path, name))]
+
+
+def _every_command():
+    from tailwalker.studies.cli import build_parser
+
+    return _commands(build_parser())
+
+
+def test_the_command_list_has_every_command():
+    found = {" ".join(c) for c in _every_command()}
+    assert {"simulate", "trial", "evolve", "report", "reproduce", "fmu export", "study slope-range"} <= found
+
+
+@pytest.mark.parametrize("command", _every_command(), ids=" ".join)
+def test_an_unknown_option_is_named_even_when_required_ones_are_missing(command, capsys):
+    """argparse checks the required options first: ``trial --bogus`` must still name --bogus."""
+    with pytest.raises(SystemExit) as exc:
+        main([*command, "--bogus"])
+    assert exc.value.code == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert err[0].startswith(f"usage: tailwalker {' '.join(command)}")
+    assert err[-1].startswith(f"tailwalker {' '.join(command)}: error: unrecognized arguments: --bogus")
+
+
+def test_an_unknown_option_and_the_missing_required_ones_are_named_together(capsys):
+    with pytest.raises(SystemExit):
+        main(["trial", "--bogus"])
+    err = capsys.readouterr().err.strip().splitlines()[-1]
+    assert "unrecognized arguments: --bogus" in err and "--genome" in err and "--out" in err
+    with pytest.raises(SystemExit):
+        main(["study", "--bogus"])
+    err = capsys.readouterr().err.strip().splitlines()[-1]
+    assert err.startswith("tailwalker study: error: unrecognized arguments: --bogus") and "NAME" in err
+
+
+def test_help_and_usage_still_show_what_is_required(capsys):
+    """The first pass that looks for unknown arguments has nothing required: help and the usage of
+    another error come from the real pass."""
+    text = help_of(["study", "slope-range"], capsys)
+    assert "--out OUT" in text and "[--out OUT]" not in text and "(--run RUN | --genome GENOME)" in text
+    with pytest.raises(SystemExit):
+        main(["trial", "--genome", "g.json"])
+    err = capsys.readouterr().err
+    assert "--genome GENOME" in err and "[--genome GENOME]" not in err and "required: --out" in err
+
+
+def test_missing_required_options_alone_are_still_reported(capsys):
+    with pytest.raises(SystemExit) as exc:
+        main(["trial"])
+    assert exc.value.code == 2
+    assert capsys.readouterr().err.strip().splitlines()[-1] == (
+        "tailwalker trial: error: the following arguments are required: --genome, --out/-o")
+
+
+class _Stream:
+    def __init__(self, tty):
+        self.text, self.tty = "", tty
+
+    def write(self, s):
+        self.text += s
+
+    def flush(self):
+        pass
+
+    def isatty(self):
+        return self.tty
+
+
+def test_simulate_progress_is_plain_lines_in_a_log_and_a_bar_on_a_terminal():
+    from tailwalker.model.cli import Progress
+
+    log, term = _Stream(False), _Stream(True)
+    for stream in (log, term):
+        p = Progress(12.0, stream)
+        for k in range(1, 1201):
+            p(k * 0.01)
+        p.close()
+    assert "\r" not in log.text
+    assert log.text.splitlines() == ["simulate: 0.0 / 12.0 s", "simulate: 5.0 / 12.0 s", "simulate: 10.0 / 12.0 s"]
+    assert term.text.count("\r") == 13 and term.text.endswith("simulate:  12.0 / 12.0 s\n")
 
 
 def help_of(argv, capsys):

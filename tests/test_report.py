@@ -233,3 +233,74 @@ def test_a_shortened_reverse_is_judged_on_the_slopes_it_reached_and_says_why(tmp
     (tmp_path / "studies" / "scenarios" / "paper-reversed_segments.csv").write_text("slope_deg,mean_theta0\n8,0.06\n")
     (row,) = slope_reading_claims(tmp_path)
     assert row.holds == "not measured (paper-reversed shortened to 12 s)"
+
+
+def test_a_reverse_that_fell_says_it_fell_even_when_shortened(tmp_path):
+    """Fell at 3.3 s of a 12 s reverse: the fall explains the missing slopes, not the shortening."""
+    from tailwalker.studies.claims import slope_reading_claims
+
+    (tmp_path / "studies" / "paper-trial").mkdir(parents=True)
+    segs = [{"slope_deg": s, "mean_theta0": 0.06} for s in (0, 2, 4, 6, 8)]
+    (tmp_path / "studies" / "paper-trial" / "summary.json").write_text(json.dumps({"status": "ok", "segments": segs}))
+    scenarios_csv(tmp_path, ["paper-reversed,False,fell,0.3,0.3,0.0,12,3.3,8,0.1,0.1"])
+    (tmp_path / "studies" / "scenarios" / "paper-reversed_segments.csv").write_text("slope_deg,mean_theta0\n8,0.06\n")
+    (row,) = slope_reading_claims(tmp_path)
+    assert row.holds == "not measured (paper-reversed fell at 3.3 s on 8 deg of its 12 s)"
+    assert "shortened" not in row.ours
+
+
+def test_scenarios_beyond_the_paper_are_captioned_as_such(tmp_path):
+    from tailwalker.studies.claims import scenario_source
+
+    assert scenario_source("scenario-a") == "paper Fig. 18a" and scenario_source("scenario-b") == "paper Fig. 18b"
+    for name in ("hills", "ramp", "level-60", "shuffled-staircase", "paper-reversed", "constant:8", "my-hill"):
+        assert scenario_source(name).startswith("beyond the paper: "), name
+        assert "Fig. 18" not in scenario_source(name)
+    assert "ramps through 0, 6, -2" in scenario_source("hills") and "never trained on" in scenario_source("hills")
+    assert "never trained on" not in scenario_source("paper-reversed")
+    assert "beyond" not in scenario_source("paper") and "the paper's trial" in scenario_source("paper")
+    for name in ("hills", "paper-reversed"):
+        (tmp_path / "studies" / "scenarios").mkdir(parents=True, exist_ok=True)
+        (tmp_path / "studies" / "scenarios" / f"{name}.png").write_bytes(b"png")
+    captions = {f.path.stem: f.caption for f in figures(tmp_path)}
+    assert captions["hills"].startswith("Scenario hills (beyond the paper: ramps through")
+    assert captions["paper-reversed"].startswith("Scenario paper-reversed (beyond the paper: the paper's staircase backwards")
+
+
+def test_the_report_names_the_command_that_wrote_it(tmp_path):
+    """The log's entry of a command is written when it ends, after its report: the running command
+    is passed to the report instead."""
+    from tailwalker.evolve.runlog import logged
+
+    (tmp_path / "studies").mkdir()
+    with logged(tmp_path, "tailwalker reproduce --quick --out r") as entry:
+        md, _ = write_report(tmp_path, entry)
+    assert f"| command 1 | {entry['started']}: tailwalker reproduce --quick --out r (running: it wrote this report) |" \
+        in md.read_text()
+    md, page = write_report(tmp_path, {"command": "tailwalker report r"})
+    text = md.read_text()
+    assert "| command 1 |" in text and "(finished after" in text  # the log's entry, once it ended
+    assert "| report written by | tailwalker report r |" in text and "tailwalker report r" in page.read_text()
+
+
+def test_reproduce_and_report_pass_their_command_line_to_the_report(tmp_path, monkeypatch):
+    from tailwalker.studies import reproduce
+    from tailwalker.studies.cli import main
+
+    got = {}
+
+    def fake(out, *args, running=None, **kwargs):
+        got["running"] = running
+        out.mkdir(parents=True, exist_ok=True)
+        (out / "studies").mkdir(exist_ok=True)
+        return write_report(out, running)
+
+    monkeypatch.setattr(reproduce, "reproduce", fake)
+    run = tmp_path / "run"
+    assert main(["reproduce", "--quick", "--out", str(run)]) == 0
+    assert got["running"]["command"] == f"tailwalker reproduce --quick --out {run}"
+    assert f"tailwalker reproduce --quick --out {run} (running: it wrote this report)" in (run / "report.md").read_text()
+    assert main(["report", str(run)]) == 0
+    text = (run / "report.md").read_text()
+    assert f"| report written by | tailwalker report {run} |" in text
+    assert f"tailwalker reproduce --quick --out {run} (finished after" in text

@@ -27,6 +27,8 @@ def test_everything_is_written(smoke_run):
     assert "mean_theta0" in (st / "scenarios" / "scenario-a_segments.csv").read_text().splitlines()[0]
     report = (smoke_run / "report.md").read_text()
     assert "| best fitness" in report and "## Provenance" in report and "exudyn" in report
+    # the command that made the report, though the log records it only once it has ended
+    assert f"tailwalker reproduce --preset smoke --out {smoke_run} --workers 2 --seed 3 (running: it wrote this report)" in report
     html = (smoke_run / "report.html").read_text()
     assert html.count("data:image/png;base64,") >= 10
 

@@ -28,7 +28,13 @@ def test_reach_names_the_range_from_0_or_else_the_slopes_walked():
         return [{"slope_deg": s, "status": "ok" if s in walking else "fell", "speed_on_slope_mps": 0.05}
                 for s in slopes]
 
-    assert reach(rows({-2, -1, 0, 1, 2, 4}, range(-3, 6))) == "walks from -2 to 2 deg"
+    assert reach(rows({-2, -1, 0, 1, 2}, range(-3, 6))) == "walks from -2 to 2 deg"
+    assert reach(rows({-2, -1, 0, 1, 2, 4}, range(-3, 6))) == "walks from -2 to 2 deg, and beyond a gap 4 deg"
+    # limits both 0: not "walks from 0 to 0 deg"
+    assert reach(rows({0}, range(-2, 3))) == "walks level ground (0 deg) but not the slopes next to it"
+    assert reach(rows({0, 2}, range(-2, 3))) == "walks level ground (0 deg) but not the slopes next to it, and beyond a gap 2 deg"
+    assert reach(rows({0, 1}, range(0, 3))) == "walks from 0 to 1 deg"
+    assert reach(rows({0}, [0])) == "walks level ground (0 deg) only"
     assert reach(rows({7, 8, 10}, range(7, 13))) == "walks 7, 8, 10 deg"
     assert reach(rows({3}, range(-2, 5))) == "walks 3 deg"
     assert reach(rows(set(), range(0, 3))) == "walks none of the slopes tested"
@@ -60,5 +66,8 @@ def test_progress_is_signed_and_a_backwards_run_does_not_walk():
     assert walked_through({"status": "fell", "forward_m": 0.45, "time_s": 35.0}) is False
     assert not walked({"status": "ok", "speed_on_slope_mps": 0.05, "forward_m": -0.1})  # forward on the slope, behind its start
     title = trial_title("scenario-a", "ok", series, distance(series))
-    assert title == "scenario-a: ok, forward -0.45 m, lateral +0.37 m (eq. 15 distance 0.58 m)"
-    assert trial_title("b", "fell", series, 1.0).startswith("b: fell at 35.0 s on -2 deg, forward -0.45 m")
+    assert title == "scenario scenario-a: ok, forward -0.45 m, lateral +0.37 m (eq. 15 distance 0.58 m)"
+    assert trial_title("b", "fell", series, 1.0).startswith("scenario b: fell at 35.0 s on -2 deg, forward -0.45 m")
+    # a scenario's name never reads as a claim of the paper
+    assert trial_title("paper", "fell", series, 1.0).startswith("scenario paper (the paper's trial): fell at 35.0 s")
+    assert trial_title("paper", "ok", series, 1.0, "first 5 s").startswith("scenario paper (the paper's trial), first 5 s: ok")

@@ -98,3 +98,18 @@ def test_an_evolution_config_given_to_trial_sets_its_ranges_and_scenario_a_model
     _, scenario, settings, source = trial_inputs(genome, config=model)
     assert scenario.name == "paper" and settings.controller_settings.ranges.theta0 == (0.05, 0.12)
     assert settings.model.solver.variant == "minimal" and source != GIVEN
+
+
+def test_the_summary_has_the_signed_forward_progress_beside_eq_15s_distance():
+    """forward_m is the torso's x at the end less at the start, signed; the same whether the whole
+    series is kept or only its first and last state (the GA's scoring)."""
+    model = ModelParameters().replace(solver={"variant": "minimal"})
+    genes, scenario = random_genome(np.random.default_rng(5)), get_scenario("paper").with_duration(1.5)
+    full = run_trial(genes, scenario, TrialSettings(model=model))
+    keys = list(full.summary)
+    assert keys[keys.index("distance_m") + 1] == "forward_m"
+    x = full.series["torso_x"]
+    assert full.summary["forward_m"] == float(x[-1] - x[0])
+    assert abs(full.summary["forward_m"]) <= full.summary["distance_m"] + 1e-12
+    scored = run_trial(genes, scenario, TrialSettings(model=model), keep_series=False)
+    assert scored.summary["forward_m"] == full.summary["forward_m"]
