@@ -21,8 +21,8 @@ import numpy as np
 
 from tailwalker.controller.genome import random_genome
 from tailwalker.evolve.config import evolution_settings
-from tailwalker.evolve.scenarios import get_scenario
-from tailwalker.evolve.trial import run_trial
+from tailwalker.model.scenarios import get_scenario
+from tailwalker.trial.trial import run_trial
 from tailwalker.model.engine import engine
 
 #: trials of a paper-scale evolution: 20 in generation 0, then 15 new genomes in each of 69 more

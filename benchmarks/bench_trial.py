@@ -26,9 +26,9 @@ import exudyn as exu
 import numpy as np
 
 from tailwalker.controller.genome import random_genome
-from tailwalker.evolve.loop import cosimulate
-from tailwalker.evolve.scenarios import get_scenario
-from tailwalker.evolve.trial import TrialSettings, run_trial, worker_controller
+from tailwalker.trial.loop import cosimulate
+from tailwalker.model.scenarios import get_scenario
+from tailwalker.trial.trial import TrialSettings, run_trial, worker_controller
 from tailwalker.model.engine import engine
 from tailwalker.model.parameters import ModelParameters
 from tailwalker.model.simulation import BipedSimulation, GaitCommand

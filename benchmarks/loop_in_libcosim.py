@@ -23,7 +23,7 @@ from pathlib import Path
 
 import numpy as np
 
-from tailwalker.evolve.trial import run_trial
+from tailwalker.trial.trial import run_trial
 from tailwalker.fmu.libcosim_run import run_ssp
 from tailwalker.evolve.replay import trial_inputs
 from tailwalker.studies.cli import main as tailwalker

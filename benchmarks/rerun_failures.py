@@ -15,7 +15,7 @@ import json
 from pathlib import Path
 
 from tailwalker.evolve.config import from_mapping
-from tailwalker.evolve.trial import run_trial
+from tailwalker.trial.trial import run_trial
 
 
 def rerun(run: Path) -> collections.Counter:

@@ -11,14 +11,14 @@ from tailwalker.model.arguments import add_engine_option, positive
 from tailwalker.model.parameters import VARIANTS, engine_label
 from tailwalker.model.recording import json_ready, save_series
 
-from .walking import Progress, ending, trial_title
+from tailwalker.trial.walking import Progress, ending, trial_title
 
 from .figures import ankle_figure, hidden_figure, outputs_figure
 from .progress import ConsoleProgress
 from .runlog import logged
 from .replay import trial_inputs
-from .scenarios import BUILT_IN
-from .trial import run_trial
+from tailwalker.model.scenarios import BUILT_IN
+from tailwalker.trial.trial import run_trial
 
 
 def register(sub: argparse._SubParsersAction) -> None:

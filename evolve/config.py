@@ -28,8 +28,8 @@ from tailwalker.model.parameters import (ModelParameters, dataclass_from_table, 
 
 from .evaluate import Scoring
 from .parameters import GAParameters
-from .scenarios import Scenario, get_scenario, recorded_spec
-from .trial import TrialSettings
+from tailwalker.model.scenarios import Scenario, get_scenario, recorded_spec
+from tailwalker.trial.trial import TrialSettings
 
 
 #: the [trial] keys that say how a trial runs (:class:`~.trial.TrialSettings`), and those that set the

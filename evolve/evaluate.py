@@ -20,8 +20,8 @@ from typing import Callable, Protocol, Sequence
 
 from tailwalker.model.status import ERROR, OK
 
-from .scenarios import Scenario
-from .trial import TrialSettings, run_trial
+from tailwalker.model.scenarios import Scenario
+from tailwalker.trial.trial import TrialSettings, run_trial
 
 
 @dataclass(frozen=True)

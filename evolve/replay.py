@@ -16,8 +16,8 @@ from tailwalker.controller.network import Integrator
 from tailwalker.model.config import load_model, read_toml
 
 from .config import RUN_TABLES, EvolutionConfig, config_of_genome_file, load_config
-from .scenarios import Scenario, get_scenario
-from .trial import TrialSettings
+from tailwalker.model.scenarios import Scenario, get_scenario
+from tailwalker.trial.trial import TrialSettings
 
 #: where a genome file's settings come from, as the commands report it
 GIVEN, RECORDED, DEFAULTS = "the config given", "the genome file's run config", "the defaults"

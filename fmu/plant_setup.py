@@ -10,7 +10,7 @@ import json
 from dataclasses import dataclass, field
 from typing import Any, Mapping
 
-from tailwalker.evolve.scenarios import Scenario, get_scenario, normalized_table
+from tailwalker.model.scenarios import Scenario, get_scenario, normalized_table
 from tailwalker.model.parameters import ModelParameters, from_dict, to_dict
 from tailwalker.model.simulation import GaitCommand
 

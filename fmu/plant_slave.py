@@ -5,7 +5,7 @@ imports tailwalker absolutely) inside the host's Python; tailwalker and Exudyn m
 there. The slave reads its setup from ``resources/plant.json`` (:mod:`tailwalker.fmu.plant_setup`).
 
 Each ``do_step(t, dt)`` is one communication step of tailwalker's own master
-(:func:`~tailwalker.evolve.loop.cosimulate`): the inputs f, K, theta0, b and the slope at t are applied,
+(:func:`~tailwalker.trial.loop.cosimulate`): the inputs f, K, theta0, b and the slope at t are applied,
 then the biped advances to t + dt. Times within a nanosecond of a multiple of the first step size
 count as that multiple (:func:`~tailwalker.fmu.plant_setup.communication_time`): a master that sums
 its steps in floating point, or steps by differences of its time grid (fmpy: 0.01 s, then

@@ -183,6 +183,20 @@ class MujocoBiped(GaitInputs, PoseReadings):
     def body_rotation(self, name: str) -> np.ndarray:
         return self.data.xmat[self._bodies[name]].reshape(3, 3).copy()
 
+    def body_angular_velocity(self, name: str) -> np.ndarray:
+        """Angular velocity of a body [rad/s], in the world frame (read-only: the energy balance)."""
+        mj = self._mj
+        v = np.zeros(6)
+        mj.mj_objectVelocity(self.model, self.data, mj.mjtObj.mjOBJ_XBODY, self._bodies[name], v, 0)
+        return v[:3]
+
+    def constraint_power(self) -> float:
+        """Power of all constraint forces on the robot [W]: the contacts and the loop-closing
+        ``connect`` equalities, ``qfrc_constraint . qvel`` (the forces of the step just taken, the
+        velocity it reached: semi-implicit Euler moves each step by h qvel). Read-only: the energy
+        balance."""
+        return float(self.data.qfrc_constraint @ self.data.qvel)
+
     def ankle(self, side: int) -> tuple[float, float, float]:
         """(q, qdot, torque) of one ankle: q the foot hinge's angle, the torque eq. 1's as read."""
         q, qd = float(self.data.qpos[self._ankle_q[side]]), float(self.data.qvel[self._ankle_v[side]])

@@ -91,3 +91,29 @@ class BipedReadings(PoseReadings):
         a = self.params.actuator
         torque = a.tail_kp * (qr - q) + a.tail_kd * (qdr - qd) + self._kff * qddr
         return q, qd, qr, torque
+
+    def body_angular_velocity(self, name: str) -> np.ndarray:
+        """Angular velocity of a body [rad/s], in the world frame (read-only: the energy balance)."""
+        return self.mbs.GetNodeOutput(self._nodes[name], _OUT.AngularVelocity)
+
+    def contact_objects(self) -> list[int]:
+        """The sole corners' contact objects in build order (left foot's four corners, then the
+        right's, each as :func:`~.builder._sole_contacts` makes them); found once by their type."""
+        found = getattr(self, "_contact_objects", None)
+        if found is None:
+            mbs = self.mbs
+            found = [i for i in range(mbs.systemData.NumberOfObjects())
+                     if mbs.GetObject(i)["objectType"].startswith("Contact")]
+            self._contact_objects = found
+        return found
+
+    def contact_forces(self) -> np.ndarray:
+        """(8, 7): per sole corner its gap [m] (negative while the sphere penetrates the ground), the
+        contact force on the foot [N] (applied at the sphere's centre) and the torque on the foot
+        [N m] (friction acting at the contact point), world frame, as Exudyn computes them at the
+        current state. Exudyn's ``Torque`` output is the torque it adds to the equations' left-hand
+        side, so the torque on the foot is its negative (tests/test_energy.py checks it against the
+        force's arm). Read-only: the energy balance."""
+        mbs = self.mbs
+        return np.array([[mbs.GetObjectOutput(i, _OUT.DisplacementLocal), *mbs.GetObjectOutput(i, _OUT.Force),
+                          *(-mbs.GetObjectOutput(i, _OUT.Torque))] for i in self.contact_objects()])

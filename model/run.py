@@ -1,7 +1,7 @@
 """One open-loop run: the biped with a given (constant or scheduled) gait command on a slope profile.
 
 This is what ``tailwalker simulate`` does, and the physics tests' workhorse. The closed loop with the
-CTRNN controller (evolve/loop.py) drives :class:`~.simulation.BipedSimulation` the same way, with the
+CTRNN controller (trial/loop.py) drives :class:`~.simulation.BipedSimulation` the same way, with the
 controller in place of the schedule.
 """
 from __future__ import annotations

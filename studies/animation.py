@@ -12,9 +12,9 @@ from pathlib import Path
 import numpy as np
 from matplotlib.animation import FuncAnimation, PillowWriter
 
-from tailwalker.evolve.scenarios import get_scenario
-from tailwalker.evolve.trial import run_trial
-from tailwalker.evolve.walking import trial_title
+from tailwalker.model.scenarios import get_scenario
+from tailwalker.trial.trial import run_trial
+from tailwalker.trial.walking import trial_title
 from tailwalker.model.geometry import tail_com_distance
 from tailwalker.model.parameters import RobotParameters
 from tailwalker.model.plotting import plt, wrapped_title

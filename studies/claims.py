@@ -18,11 +18,60 @@ from typing import Any
 import numpy as np
 
 from tailwalker.evolve import paper_numbers as paper
-from tailwalker.evolve.scenarios import UNSEEN, get_scenario, spec_name
-from tailwalker.evolve.walking import contiguous_limits
+from tailwalker.model.scenarios import UNSEEN, get_scenario, spec_name
+from tailwalker.trial.walking import contiguous_limits
 from tailwalker.model.status import OK
 
-STUDIES = "studies"
+from . import run_folder
+from .run_folder import RunFolder
+
+STUDIES = run_folder.STUDIES
+
+
+@dataclass(frozen=True)
+class Verdict:
+    """Whether a claim holds: ``yes``, ``no``, ``not measured`` or ``not comparable`` (with the
+    paper), and why in a few words; as text, e.g. ``no (fell at 3.3 s on 10 deg)``."""
+
+    label: str
+    why: str = ""
+
+    def __post_init__(self) -> None:
+        if self.label not in VERDICTS:
+            raise ValueError(f"verdict {self.label!r}: expected one of {', '.join(VERDICTS)}")
+
+    def __str__(self) -> str:
+        return f"{self.label} ({self.why})" if self.why else self.label
+
+    @property
+    def held(self) -> bool | None:
+        """True for yes, False for no, None where nothing was measured against the paper."""
+        return {"yes": True, "no": False}.get(self.label)
+
+    @property
+    def grid(self) -> str:
+        """The verdict as the claims grid shows it: ``yes``, ``no`` or ``other``."""
+        return self.label if self.held is not None else "other"
+
+
+VERDICTS = ("yes", "no", "not measured", "not comparable")
+
+
+def yes(why: str = "") -> Verdict:
+    return Verdict("yes", why)
+
+
+def no(why: str = "") -> Verdict:
+    return Verdict("no", why)
+
+
+def not_measured(why: str) -> Verdict:
+    return Verdict("not measured", why)
+
+
+def holds_if(condition: bool) -> Verdict:
+    """yes or no, as ``condition`` says."""
+    return yes() if condition else no()
 
 
 @dataclass(frozen=True)
@@ -30,10 +79,10 @@ class Claim:
     """One row of the report's comparison: what was measured, the paper's number, this run's, and whether
     it holds."""
 
-    what: str    #: what was measured, on which slope and part of the trial
-    paper: str   #: the paper's number and where it is stated
-    ours: str    #: this run's number
-    holds: str   #: "yes", "no", "no (...)" or "not measured (...)"
+    what: str       #: what was measured, on which slope and part of the trial
+    paper: str      #: the paper's number and where it is stated
+    ours: str       #: this run's number
+    holds: Verdict  #: whether it holds, and why not
 
 
 def read_json(path: Path) -> dict[str, Any] | None:
@@ -85,27 +134,28 @@ AGGREGATE_WORDS = {"mean": "mean", "min": "smallest", "ok-mean": "mean (a fall c
 
 def fitness_claims(run: Path) -> list[Claim]:
     """The best fitness and when it was reached (Fig. 10), compared only for the paper's trial."""
-    best, gens = read_json(run / "best.json"), read_csv(run / "generations.csv")
+    folder = RunFolder(run)
+    best, gens = read_json(folder.best), read_csv(folder.generations)
     if not (best and gens):
         return []
     # generations.csv holds 6 decimals; generation 0 is the random initial population
     reached = next((int(g["generation"]) for g in gens if float(g["best_m"]) >= float(best["fitness_m"]) - 1e-6), None)
     last = int(gens[-1]["generation"])
-    trial = (read_json(run / "config.json") or {}).get("trial", {})
+    trial = (read_json(folder.config) or {}).get("trial", {})
     names = [spec_name(x) for x in (trial.get("scenario", "paper"), *trial.get("extra_scenarios", []))]
     duration = trial.get("duration") or get_scenario(trial.get("scenario", "paper")).duration
     if len(names) > 1:
         what = (f"best fitness: {AGGREGATE_WORDS[trial.get('aggregate', 'mean')]} eq. 15 distance over {len(names)} "
                 f"profiles ({', '.join(names)}), {duration:g} s each")
-        verdict = "not comparable (the paper scores one profile)"
+        verdict = Verdict("not comparable", "the paper scores one profile")
     else:
         what = f"best fitness: eq. 15 distance in {duration:g} s on {names[0]}"
         if not paper.is_paper_trial(trial):
-            verdict = f"not measured ({duration:g} s trials, not the paper's {paper.TRIAL_DURATION.text()})"
+            verdict = not_measured(f"{duration:g} s trials, not the paper's {paper.TRIAL_DURATION.text()}")
         elif len(gens) < paper.GENERATIONS.value:
-            verdict = f"not measured ({len(gens)} generations, not the paper's {paper.GENERATIONS.value:g})"
+            verdict = not_measured(f"{len(gens)} generations, not the paper's {paper.GENERATIONS.value:g}")
         else:
-            verdict = "yes" if best["fitness_m"] >= paper.PLATEAU.value * (1 - paper.TOLERANCE) else "no"
+            verdict = holds_if(best["fitness_m"] >= paper.PLATEAU.value * (1 - paper.TOLERANCE))
     return [Claim(what, cited(paper.PLATEAU, f"about {paper.PLATEAU.text(1)} in {paper.TRIAL_DURATION.text()}, "
                                               f"plateau after generation {paper.PLATEAU_GENERATION.value:g} "
                                               f"of {paper.GENERATIONS.value:g}"),
@@ -137,21 +187,21 @@ def _on_segment(summary: dict[str, Any], slope_deg: float, key: str, number: pap
     what = f"{label} on the {slope_deg:g} deg step"
     if seg is None:
         return Claim(what, cited(number), f"never on {slope_deg:g} deg ({fall or 'trial ended before it'})",
-                     f"no ({fall})" if fall else "not measured (trial ended before it)")
+                     no(fall) if fall else not_measured("trial ended before it"))
     what += f", {seg['t_start_s']:.1f}-{seg['t_end_s']:.1f} s"
     value = seg.get(key)
     unit = number.unit
     fell_here = bool(fall) and seg is summary["segments"][-1]
     ours = f"{fmt(value)} {unit}" + (f" until it {fall}" if fell_here else "")
     if fell_here:
-        return Claim(what, cited(number), ours, f"no ({fall})")
-    return Claim(what, cited(number), ours, "yes" if paper.within(value, number) else "no")
+        return Claim(what, cited(number), ours, no(fall))
+    return Claim(what, cited(number), ours, holds_if(paper.within(value, number)))
 
 
 def paper_trial_claims(run: Path) -> list[Claim]:
     """The paper trial's claims (Figs. 14a, 14b): walked through; speeds and step lengths on level
     ground and on the last step, each measured on its own slope."""
-    pt = read_json(run / STUDIES / "paper-trial" / "summary.json")
+    pt = read_json(RunFolder(run).paper_trial)
     if not pt:
         return []
     fall = _fall(pt)
@@ -162,10 +212,10 @@ def paper_trial_claims(run: Path) -> list[Claim]:
                     f"{paper.TRIAL_SLOPE_STEP.text()} more every 5 s",
                     "walks it through (section 6, Figs. 11-17)",
                     f"{fall or OK}{moved} (eq. 15 distance {pt['fitness_m']:.2f} m)",
-                    "yes" if not fall and (pt.get("forward_m") is None or pt["forward_m"] > 0) else f"no ({fall or 'went backwards'})")
+                    yes() if not fall and (pt.get("forward_m") is None or pt["forward_m"] > 0) else no(fall or "went backwards"))
     start = pt.get("step_length_start_m")
     first_steps = Claim(f"step length: the first 3 steps, on {level:g} deg", cited(paper.STEP_START),
-                        f"{fmt(start)} m", "yes" if paper.within(start, paper.STEP_START) else "no")
+                        f"{fmt(start)} m", holds_if(paper.within(start, paper.STEP_START)))
     return [through,
             _on_segment(pt, level, "mean_velocity_mps", paper.SPEED_LEVEL, "mean speed"),
             _on_segment(pt, last, "mean_velocity_mps", paper.SPEED_LAST_SLOPE, "mean speed", -1),
@@ -182,17 +232,17 @@ def slope_claims(run: Path) -> list[Claim]:
     """The paper's slope-range claims against the slope-range and initial-conditions studies of ``run``."""
     out = []
     for name, what, up_ok, down_ok in SLOPE_STUDIES:
-        rows = read_csv(run / STUDIES / name / f"{name}.csv")
+        rows = read_csv(RunFolder(run).table(name))
         if not rows:
             continue
         up, down = limits(rows)
         tested = [float(r["slope_deg"]) for r in rows]
         if up is not None and down is not None and up >= up_ok.value and down <= down_ok.value:
-            verdict = "yes"
+            verdict = yes()
         elif max(tested) < up_ok.value and up == max(tested) or min(tested) > down_ok.value and down == min(tested):
-            verdict = f"not measured (slopes {min(tested):g} to {max(tested):g} deg tested)"
+            verdict = not_measured(f"slopes {min(tested):g} to {max(tested):g} deg tested")
         else:
-            verdict = "no"
+            verdict = no()
         durations = {r.get("duration_s") for r in rows} - {None, ""}
         length = f", {float(durations.pop()):g} s trials" if len(durations) == 1 else ""
         out.append(Claim(f"{what} ({min(tested):g} to {max(tested):g} deg tested{length})",
@@ -204,7 +254,7 @@ def slope_claims(run: Path) -> list[Claim]:
 #: the post-evaluation scenarios of Fig. 18
 SCENARIOS = {"scenario-a": paper.SCENARIO_A_DURATION, "scenario-b": paper.SCENARIO_B_DURATION}
 
-#: beyond the paper: what each profile no evolution here trains on is (:data:`~tailwalker.evolve.scenarios.UNSEEN`)
+#: beyond the paper: what each profile no evolution here trains on is (:data:`~tailwalker.model.scenarios.UNSEEN`)
 UNSEEN_WHAT = {"level-60": "level ground", "ramp": "0 to 12 deg at 0.25 deg/s",
           "shuffled-staircase": "the paper's steps as 4, 0, 8, 2, 6 deg, 5 s each",
           "hills": "ramps through 0, 6, -2, 10, 0, 12, 4, -2, 0 deg, 5 s apart"}
@@ -221,7 +271,7 @@ def scenario_source(name: str) -> str:
     """What a scenario's figure shows, for its caption: the paper's figure for scenarios A and B
     (``paper Fig. 18a``), the paper's trial for ``paper``, else ``beyond the paper:`` and what the
     profile is (and that no evolution here trains on it, for
-    :data:`~tailwalker.evolve.scenarios.UNSEEN`)."""
+    :data:`~tailwalker.model.scenarios.UNSEEN`)."""
     if name in SCENARIO_FIGURES:
         return f"paper {SCENARIO_FIGURES[name]}"
     if name == "paper":
@@ -247,20 +297,20 @@ def _scenario_claim(row: dict[str, str], what: str, expected: str, duration: flo
             + (f", forward {forward:+.2f} m, lateral {float(row['lateral_m']):+.2f} m" if forward is not None else "")
             + f" (eq. 15 distance {float(row['fitness_m']):.2f} m)" + ("" if fell else f" in {time_s:.1f} s"))
     if fell:
-        verdict = f"no ({row['status']}{end})"
+        verdict = no(f"{row['status']}{end}")
     elif row.get("walks", "True") != "True":
-        verdict = "no (went backwards)" if forward is not None and forward < 0 else "no (did not go forward)"
+        verdict = no("went backwards" if forward is not None and forward < 0 else "did not go forward")
     elif ran < duration - 1e-6:
-        verdict = f"not measured (shortened to {ran:g} s)"
+        verdict = not_measured(f"shortened to {ran:g} s")
     else:
-        verdict = "yes"
+        verdict = yes()
     return Claim(what, expected, ours, verdict)
 
 
 def scenario_claims(run: Path) -> list[Claim]:
     """Scenarios A and B of Fig. 18, walked through."""
     out = []
-    for row in read_csv(run / STUDIES / "scenarios" / "scenarios.csv"):
+    for row in read_csv(RunFolder(run).scenarios):
         number = SCENARIOS.get(row["scenario"])
         if number is not None:
             out.append(_scenario_claim(row, f"{row['scenario']}: {number.text()}, {number.what.split(': ', 1)[1]}",
@@ -271,7 +321,7 @@ def scenario_claims(run: Path) -> list[Claim]:
 def unseen_claims(run: Path) -> list[Claim]:
     """Beyond the paper: the profiles no evolution here trains on, walked through."""
     out = []
-    for row in read_csv(run / STUDIES / "scenarios" / "scenarios.csv"):
+    for row in read_csv(RunFolder(run).scenarios):
         if row["scenario"] in UNSEEN:
             full = get_scenario(row["scenario"]).duration
             out.append(_scenario_claim(row, f"{row['scenario']}: {full:g} s, {UNSEEN_WHAT[row['scenario']]} "
@@ -315,13 +365,14 @@ def slope_or_clock(paper_rows: list[dict[str, Any]], reversed_rows: list[dict[st
 def slope_reading_claims(run: Path) -> list[Claim]:
     """Beyond the paper's numbers: whether theta0 answers the slope (the paper's Fig. 12c shows it
     rising with the slope), from the paper trial and ``paper-reversed`` of the scenarios study."""
-    pt = read_json(run / STUDIES / "paper-trial" / "summary.json")
-    rev = read_csv(run / STUDIES / "scenarios" / "paper-reversed_segments.csv")
+    folder = RunFolder(run)
+    pt = read_json(folder.paper_trial)
+    rev = read_csv(folder.segments("paper-reversed"))
     if not (pt and rev):
         return []
     found = slope_or_clock(pt.get("segments", []), rev)
     what = "theta0 on the same slopes of paper and paper-reversed (does it answer the slope or the time?)"
-    row = next((r for r in read_csv(run / STUDIES / "scenarios" / "scenarios.csv") if r["scenario"] == "paper-reversed"), {})
+    row = next((r for r in read_csv(folder.scenarios) if r["scenario"] == "paper-reversed"), {})
     full = get_scenario("paper-reversed").duration
     # a trial that fell says so first: that it was also shortened does not explain the missing slopes
     fell_at = (f" on {float(row['end_slope_deg']):g} deg" if row and row.get("end_slope_deg") not in (None, "") else "")
@@ -331,13 +382,13 @@ def slope_reading_claims(run: Path) -> list[Claim]:
            else f"paper-reversed shortened to {float(row['duration_s']):g} s" if shortened
            else "the paper trial ended before its last slope")
     if found is None:
-        return [Claim(what, "rises with the slope (Fig. 12c)", f"not every slope reached: {why}", f"not measured ({why})")]
+        return [Claim(what, "rises with the slope (Fig. 12c)", f"not every slope reached: {why}", not_measured(why))]
     partial = f" on the {len(found['reached'])} slopes it reached ({why})" if len(found["reached"]) < len(found["slopes"]) else ""
     ours = (f"{', '.join(f'{v:.3f}' for v in found['paper'])} rad on {found['slopes'][0]:g}-{found['slopes'][-1]:g} deg "
             f"(paper); differs by {found['slope_error']:.4f} rad on the same slope, {found['time_error']:.4f} at the "
             f"same time of paper-reversed{partial}")
     return [Claim(what, "rises with the slope (Fig. 12c)", ours,
-                  "yes (follows the slope)" if found["verdict"] == "follows the slope" else f"no ({found['verdict']})")]
+                  yes("follows the slope") if found["verdict"] == "follows the slope" else no(found["verdict"]))]
 
 
 def claims(run: Path) -> list[Claim]:

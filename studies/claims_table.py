@@ -17,7 +17,7 @@ from typing import Any
 
 from tailwalker.model.plotting import plt, save, wrapped_title
 
-from .claims import claims
+from .claims import Verdict, claims
 
 #: the grid's colours: held, not held, not measured (or not run)
 COLOURS = {"yes": "#4caf50", "no": "#e57373", "other": "#d0d0d0"}
@@ -26,16 +26,6 @@ COLOURS = {"yes": "#4caf50", "no": "#e57373", "other": "#d0d0d0"}
 def add_arguments(p: argparse.ArgumentParser) -> None:
     """The study's options: the run folders."""
     p.add_argument("--runs", type=Path, nargs="+", required=True, help="run folders with their studies (reproduce)")
-
-
-def verdict(holds: str) -> str:
-    """``yes``, ``no`` or ``other`` (not measured, or not comparable with the paper) from a claim's
-    ``holds`` text."""
-    if holds.startswith("yes"):
-        return "yes"
-    if holds == "no" or holds.startswith("no ("):
-        return "no"
-    return "other"
 
 
 def table(runs: list[Path]) -> list[dict[str, Any]]:
@@ -70,7 +60,7 @@ def figure(rows: list[dict[str, Any]], path: Path) -> None:
     fig, ax = plt.subplots(figsize=(6.5 + 0.9 * len(runs), 1.4 + 0.3 * len(rows)), layout="constrained")
     for i, row in enumerate(rows):
         for j, cell in enumerate(row["runs"]):
-            v = verdict(cell["holds"]) if cell["holds"] else "other"
+            v = cell["holds"].grid if cell["holds"] else "other"
             ax.add_patch(plt.Rectangle((j, i), 1, 1, facecolor=COLOURS[v], edgecolor="white"))
             ax.text(j + 0.5, i + 0.5, {"yes": "yes", "no": "no", "other": "-"}[v], ha="center", va="center", fontsize=7)
     ax.set_xlim(0, len(runs))
@@ -92,17 +82,21 @@ def study(runs: list[Path], out: Path) -> list[dict[str, Any]]:
         w = csv.writer(fh)
         w.writerow(["claim", "paper"] + [f"{r['run']}: {k}" for r in (rows[0]["runs"] if rows else []) for k in ("ours", "holds")])
         for row in rows:
-            w.writerow([row["what"], row["paper"]] + [v for cell in row["runs"] for v in (cell["ours"], cell["holds"])])
-    (out / "claims.json").write_text(json.dumps(rows, indent=1) + "\n")
+            w.writerow([row["what"], row["paper"]] + [v for cell in row["runs"] for v in (cell["ours"], _text(cell["holds"]))])
+    (out / "claims.json").write_text(json.dumps(rows, indent=1, default=str) + "\n")
     figure(rows, out / "claims.png")
     return rows
+
+
+def _text(verdict: Verdict | None) -> str | None:
+    return None if verdict is None else str(verdict)
 
 
 def main(args: argparse.Namespace) -> int:
     """``tailwalker study claims``: write the files, print per run how many claims hold."""
     rows = study(args.runs, args.out)
     for j, run in enumerate(args.runs):
-        measured = [(row["what"], verdict(row["runs"][j]["holds"])) for row in rows if row["runs"][j]["holds"]]
+        measured = [(row["what"], row["runs"][j]["holds"].grid) for row in rows if row["runs"][j]["holds"]]
         held = sum(v == "yes" for _, v in measured)
         other = sum(v == "other" for _, v in measured)
         failed = [what for what, v in measured if v == "no"]

@@ -20,7 +20,7 @@ from typing import Sequence
 #: Modules that contribute subcommands, in the order ``--help`` lists them.
 SUBCOMMAND_MODULES: tuple[str, ...] = (
     "tailwalker.model.cli",
-    "tailwalker.fmu.cli",
+    "tailwalker.studies.fmu_cli",
     "tailwalker.evolve.cli",
     "tailwalker.studies.study_cli",
     "tailwalker.studies.reproduce",

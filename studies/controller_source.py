@@ -18,7 +18,7 @@ from tailwalker.evolve.config import EvolutionConfig, load_config, with_override
 from tailwalker.model.arguments import add_engine_option
 from tailwalker.evolve.evolution import config_of_run
 from tailwalker.evolve.replay import read_genome_file
-from tailwalker.evolve.trial import TrialSettings
+from tailwalker.trial.trial import TrialSettings
 
 
 @dataclass(frozen=True)

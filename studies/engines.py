@@ -26,7 +26,7 @@ from typing import Any
 
 import numpy as np
 
-from tailwalker.evolve.walking import walks
+from tailwalker.trial.walking import walks
 from tailwalker.model.command import GaitCommand
 from tailwalker.model.parameters import ENGINES, ModelParameters
 from tailwalker.model.plotting import plt, save

@@ -16,9 +16,9 @@ from pathlib import Path
 from typing import Any
 
 from tailwalker.evolve.figures import ankle_figure, hidden_figure, outputs_figure
-from tailwalker.evolve.scenarios import get_scenario
-from tailwalker.evolve.trial import run_trial
-from tailwalker.evolve.walking import Progress, trial_title
+from tailwalker.model.scenarios import get_scenario
+from tailwalker.trial.trial import run_trial
+from tailwalker.trial.walking import Progress, trial_title
 from tailwalker.model.gait import steps
 from tailwalker.model.recording import json_ready, load_csv, save_series
 

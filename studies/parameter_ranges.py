@@ -17,7 +17,7 @@ from typing import Any
 
 import numpy as np
 
-from tailwalker.evolve import walking
+from tailwalker.trial import walking
 from tailwalker.evolve.paper_numbers import TABLE_2
 from tailwalker.model.parameters import ModelParameters
 from tailwalker.model.plotting import plt, save

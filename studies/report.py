@@ -19,10 +19,11 @@ from pathlib import Path
 from typing import Any
 
 from tailwalker.evolve.runlog import read_log
-from tailwalker.evolve.scenarios import get_scenario
+from tailwalker.model.scenarios import get_scenario
 
 from tailwalker.evolve import paper_numbers as paper
 from .claims import STUDIES, Claim, claims, read_csv, read_json, scenario_source
+from .run_folder import RunFolder
 
 PACKAGES = ("tailwalker", "exudyn", "fmpy", "numpy", "scipy", "matplotlib")
 
@@ -72,7 +73,7 @@ def figures(run: Path) -> list[Figure]:
     found = [Figure(run / rel, section, caption) for section, rel, caption in CATALOGUE if (run / rel).is_file()]
     known = {f.path for f in found}
     sections = {Path(rel).parent.name: section for section, rel, _ in CATALOGUE}
-    st = run / STUDIES
+    st = RunFolder(run).studies
     extra = sorted(p for p in st.glob("*/*") if p.suffix in (".png", ".gif") and p not in known) if st.is_dir() else []
     for p in extra:
         section = sections.get(p.parent.name, "Other studies")
@@ -93,7 +94,7 @@ def extra_caption(path: Path) -> str:
 def scale_notes(run: Path) -> list[str]:
     """How this run is smaller than the paper's (generations, population, trial length, shortened
     studies); empty for a run at the paper's scale."""
-    cfg = read_json(run / "config.json") or {}
+    cfg = read_json(RunFolder(run).config) or {}
     ga, trial = cfg.get("evolution", {}), cfg.get("trial", {})
     notes = []
     if ga and (ga.get("generations", 70) < paper.GENERATIONS.value or ga.get("population", 20) < paper.POPULATION.value):
@@ -101,12 +102,12 @@ def scale_notes(run: Path) -> list[str]:
                      f"{paper.GENERATIONS.value:g} of {paper.POPULATION.value:g})")
     if trial and trial.get("duration") and trial["duration"] < paper.TRIAL_DURATION.value:
         notes.append(f"{trial['duration']:g} s evolution trials (the paper: {paper.TRIAL_DURATION.text()})")
-    for row in read_csv(run / STUDIES / "scenarios" / "scenarios.csv"):
+    for row in read_csv(RunFolder(run).scenarios):
         full = get_scenario(row["scenario"]).duration if row["scenario"] in ("scenario-a", "scenario-b") else None
         if full and float(row["duration_s"]) < full - 1e-6:
             notes.append(f"{row['scenario']} shortened to {float(row['duration_s']):g} s (the paper: {full:g} s)")
     for name in ("slope-range", "initial-conditions"):
-        durations = {float(r["duration_s"]) for r in read_csv(run / STUDIES / name / f"{name}.csv") if r.get("duration_s")}
+        durations = {float(r["duration_s"]) for r in read_csv(RunFolder(run).table(name)) if r.get("duration_s")}
         if durations and max(durations) < paper.TRIAL_DURATION.value:
             notes.append(f"{name} trials of {max(durations):g} s")
     return notes
@@ -132,7 +133,7 @@ def provenance(run: Path, running: dict[str, str] | None = None) -> dict[str, st
             info[p] = metadata.version(p)
         except metadata.PackageNotFoundError:
             info[p] = "not installed"
-    cp = read_json(run / "checkpoint.json")
+    cp = read_json(RunFolder(run).checkpoint)
     if cp:
         info["seed"] = str(cp["config"]["evolution"]["seed"])
         info.update({f"run {k}": v for k, v in cp.get("code_version", {}).items()})
@@ -202,7 +203,7 @@ def _html(run: Path, notes: list[str], table: list[Claim], figs: list[Figure], p
           config: list[tuple[str, str]]) -> str:
     e = html.escape
     rows = "".join(f"<tr><td>{e(c.what)}</td><td>{e(c.paper)}</td><td>{e(c.ours)}</td>"
-                   f"<td class='{c.holds.split()[0]}'>{e(c.holds)}</td></tr>" for c in table)
+                   f"<td class='{c.holds.grid if c.holds.grid != 'other' else 'not'}'>{e(str(c.holds))}</td></tr>" for c in table)
     body, section = [], None
     for f in figs:
         if f.section != section:
@@ -232,10 +233,11 @@ def write_report(run: Path, running: dict[str, str] | None = None) -> tuple[Path
     run = Path(run)
     if not run.is_dir():
         raise FileNotFoundError(f"run folder {run} does not exist")
-    if not (run / "checkpoint.json").is_file() and not (run / STUDIES).is_dir():
+    folder = RunFolder(run)
+    if not folder.checkpoint.is_file() and not folder.studies.is_dir():
         raise ValueError(f"{run} holds no evolution (checkpoint.json) and no studies/: nothing to report")
     parts = (run, scale_notes(run), claims(run), figures(run), provenance(run, running),
-             config_rows(read_json(run / "config.json") or {}))
+             config_rows(read_json(folder.config) or {}))
     md_path, html_path = run / "report.md", run / "report.html"
     md_path.write_text(_markdown(*parts))
     html_path.write_text(_html(*parts))

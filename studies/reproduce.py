@@ -21,15 +21,16 @@ from tailwalker.evolve.evaluate import make_evaluator
 from tailwalker.evolve.evolution import config_of_run, evolve
 from tailwalker.evolve.progress import ConsoleProgress
 from tailwalker.evolve.runlog import logged
-from tailwalker.evolve.scenarios import UNSEEN
-from tailwalker.evolve.walking import trial_title
+from tailwalker.model.scenarios import UNSEEN
+from tailwalker.trial.walking import trial_title
 from tailwalker.model.arguments import add_engine_option
 from tailwalker.model.parameters import ENGINES
 
 from . import animation, paper_trial, parameter_ranges, scenarios, slopes
 from .controller_source import of_run
 from .jobs import rerun_hint
-from .report import STUDIES, write_report
+from .report import write_report
+from .run_folder import RunFolder
 from .report import __doc__ as report_doc
 
 
@@ -117,7 +118,7 @@ def reproduce(out: Path, preset: Preset, config: Path | None = None, seed: int |
     source = of_run(out)
     if studies_engine:
         source = dataclasses.replace(source, config=with_overrides(source.config, engine=studies_engine))
-    st = out / STUDIES
+    st = RunFolder(out).studies
     say("reproduce: paper-trial")
     paper_trial.study(source, st / "paper-trial")
     for name in ("slope-range", "initial-conditions"):
@@ -131,8 +132,8 @@ def reproduce(out: Path, preset: Preset, config: Path | None = None, seed: int |
     say("reproduce: animation")
     (st / "animation").mkdir(parents=True, exist_ok=True)
     if not (st / "animation" / "walk.gif").is_file():
-        from tailwalker.evolve.scenarios import get_scenario
-        from tailwalker.evolve.trial import run_trial
+        from tailwalker.model.scenarios import get_scenario
+        from tailwalker.trial.trial import run_trial
 
         r = run_trial(source.genes, get_scenario("paper").with_duration(preset.animation_duration), source.settings,
                       poses=True)

@@ -19,9 +19,9 @@ import math
 from pathlib import Path
 from typing import Any
 
-from tailwalker.evolve.scenarios import file_stem, get_scenario
-from tailwalker.evolve.trial import TrialSettings, run_trial
-from tailwalker.evolve.walking import Progress, trial_title, walks
+from tailwalker.model.scenarios import file_stem, get_scenario
+from tailwalker.trial.trial import TrialSettings, run_trial
+from tailwalker.trial.walking import Progress, trial_title, walks
 from tailwalker.model.recording import load_csv, save_series
 from tailwalker.model.status import ERROR
 

@@ -10,9 +10,9 @@ from typing import Any
 
 import numpy as np
 
-from tailwalker.evolve.scenarios import Scenario
-from tailwalker.evolve.trial import TrialSettings, run_trial
-from tailwalker.evolve.walking import MIN_SPEED, Progress, contiguous_limits, walks
+from tailwalker.model.scenarios import Scenario
+from tailwalker.trial.trial import TrialSettings, run_trial
+from tailwalker.trial.walking import MIN_SPEED, Progress, contiguous_limits, walks
 from tailwalker.model.plotting import plt, save
 from tailwalker.model.slope import SlopeProfile
 from tailwalker.model.status import ERROR, FELL, OK, SOLVER_FAILED

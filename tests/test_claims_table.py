@@ -3,7 +3,8 @@ import csv
 
 import pytest
 
-from tailwalker.studies.claims_table import column_label, study, verdict
+from tailwalker.studies.claims import Verdict
+from tailwalker.studies.claims_table import column_label, study
 
 from test_report import scenarios_csv, slope_csv
 
@@ -21,11 +22,11 @@ def test_one_row_per_claim_and_a_column_pair_per_run(tmp_path):
     rows = study(runs(tmp_path), tmp_path / "out")
     by_what = {r["what"].split(" (")[0].split(":")[0]: r for r in rows}
     slopes = by_what["constant slopes walked onto after level ground"]["runs"]
-    assert [verdict(c["holds"]) for c in slopes] == ["yes", "no"]
+    assert [c["holds"].grid for c in slopes] == ["yes", "no"]
     scen = by_what["scenario-a"]["runs"]
-    assert scen[0]["holds"] == "yes" and scen[1]["holds"].startswith("no (fell at 12.5 s")
+    assert scen[0]["holds"] == Verdict("yes") and str(scen[1]["holds"]).startswith("no (fell at 12.5 s")
     level = by_what["level-60"]["runs"]
-    assert level[0]["holds"] == "yes" and level[1] == {"run": "seed2", "ours": None, "holds": None}  # not run there
+    assert level[0]["holds"].held is True and level[1] == {"run": "seed2", "ours": None, "holds": None}  # not run there
     with open(tmp_path / "out" / "claims.csv", newline="") as fh:
         table = list(csv.reader(fh))
     assert table[0] == ["claim", "paper", "seed1: ours", "seed1: holds", "seed2: ours", "seed2: holds"]
@@ -39,15 +40,20 @@ def test_a_missing_run_folder_is_named(tmp_path):
         study([tmp_path / "nowhere"], tmp_path / "out")
 
 
-@pytest.mark.parametrize("holds, expected", [("yes", "yes"), ("yes (follows the slope)", "yes"), ("no", "no"),
-                                             ("no (fell at 3.4 s on 10 deg)", "no"),
-                                             ("not measured (paper-reversed fell at 2.6 s)", "other"),
-                                             ("not measured (slopes 0 to 8 deg tested)", "other"),
-                                             ("not comparable (the paper scores one profile)", "other")])
-def test_not_measured_is_neither_held_nor_failed(holds, expected):
+@pytest.mark.parametrize("holds, text, expected", [
+    (Verdict("yes"), "yes", "yes"), (Verdict("yes", "follows the slope"), "yes (follows the slope)", "yes"),
+    (Verdict("no"), "no", "no"), (Verdict("no", "fell at 3.4 s on 10 deg"), "no (fell at 3.4 s on 10 deg)", "no"),
+    (Verdict("not measured", "paper-reversed fell at 2.6 s"), "not measured (paper-reversed fell at 2.6 s)", "other"),
+    (Verdict("not comparable", "the paper scores one profile"), "not comparable (the paper scores one profile)", "other")])
+def test_not_measured_is_neither_held_nor_failed(holds, text, expected):
     """A claim the run could not measure, or one with no paper counterpart (a fitness over several
-    profiles), shows as "-" in the grid, not as "no"."""
-    assert verdict(holds) == expected
+    profiles), shows as "-" in the grid, not as "no"; the verdict's text is what the tables print."""
+    assert holds.grid == expected and str(holds) == text
+
+
+def test_a_verdict_is_one_of_four():
+    with pytest.raises(ValueError, match="verdict 'maybe'"):
+        Verdict("maybe")
 
 
 def test_long_run_names_wrap_at_their_hyphens():

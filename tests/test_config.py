@@ -75,7 +75,7 @@ def test_shipped_study_configs_load(monkeypatch):
     repository root (where docs/results.md runs them), and each config's scenarios resolve."""
     from pathlib import Path
 
-    from tailwalker.evolve.scenarios import get_scenario
+    from tailwalker.model.scenarios import get_scenario
 
     root = Path(__file__).resolve().parents[1]
     monkeypatch.chdir(root)
@@ -104,7 +104,7 @@ def test_a_profile_file_is_recorded_as_its_table(tmp_path, monkeypatch):
     its own dict (a checkpoint's copy) needs no file and gives the same slopes to the bit, and an
     edited file is a changed config."""
     from tailwalker.evolve.config import from_mapping
-    from tailwalker.evolve.scenarios import get_scenario
+    from tailwalker.model.scenarios import get_scenario
 
     (tmp_path / "cfg").mkdir()
     (tmp_path / "cfg" / "steep.toml").write_text(PROFILE)

@@ -14,7 +14,7 @@ from tailwalker.evolve import evaluate as ev
 from tailwalker.evolve.config import load_config, with_overrides
 from tailwalker.evolve.evaluate import PoolEvaluator, SerialEvaluator
 from tailwalker.evolve.evolution import evolve
-from tailwalker.evolve.scenarios import get_scenario
+from tailwalker.model.scenarios import get_scenario
 
 import evolve_helpers
 

@@ -1,4 +1,4 @@
-"""``tailwalker fmu export`` (tailwalker.fmu.cli)."""
+"""``tailwalker fmu export`` (tailwalker.studies.fmu_cli)."""
 import json
 
 import pytest

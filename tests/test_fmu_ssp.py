@@ -10,9 +10,9 @@ import pytest
 from fmpy.ssp.ssd import read_ssd
 
 from tailwalker.evolve.config import config_of_genome_file
-from tailwalker.evolve.scenarios import get_scenario
+from tailwalker.model.scenarios import get_scenario
 from tailwalker.fmu.libcosim_run import run_ssp
-from tailwalker.evolve.loop import cosimulate
+from tailwalker.trial.loop import cosimulate
 from tailwalker.fmu.slave import FmuController
 from tailwalker.fmu.ssp import NAMESPACES, SSD_NAME, connections
 from tailwalker.studies.cli import main
@@ -54,7 +54,7 @@ def test_fmpy_accepts_the_ssd_and_it_holds_the_loop(package):
 
 
 def test_libcosim_runs_the_loop_as_tailwalker_does(package):
-    """The same controller outputs and torso trajectory, to the bit, as evolve/loop.py's cosimulate
+    """The same controller outputs and torso trajectory, to the bit, as trial/loop.py's cosimulate
     with the settings `tailwalker trial` takes from the genome file."""
     cfg = config_of_genome_file(READER)
     settings = cfg.settings

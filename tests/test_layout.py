@@ -5,7 +5,7 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
 #: the subpackages of tailwalker and their folders (pyproject.toml's package-dir)
-SUBPACKAGES = ("model", "controller", "fmu", "evolve", "studies")
+SUBPACKAGES = ("model", "controller", "fmu", "trial", "evolve", "studies")
 
 
 def modules() -> dict[str, ast.Module]:
@@ -81,5 +81,30 @@ def test_one_module_chooses_the_matplotlib_backend():
 def test_the_walk_finds_the_package():
     """The rules above read every module: the walk sees the command lines and the plotting module."""
     found = modules()
-    assert {"tailwalker.model.cli", "tailwalker.studies.cli", "tailwalker.fmu.plant_cli", "tailwalker.model.plotting"} <= set(found)
-    assert is_cli("tailwalker.fmu.plant_cli") and not is_cli("tailwalker.studies.claims")
+    assert {"tailwalker.model.cli", "tailwalker.studies.cli", "tailwalker.studies.plant_cli", "tailwalker.model.plotting"} <= set(found)
+    assert is_cli("tailwalker.studies.plant_cli") and not is_cli("tailwalker.studies.claims")
+
+
+#: the layers, bottom up: a module imports only from its own layer or the layers below it. The
+#: model (the plant and its engines, the slope profiles) at the bottom, the controller (which sets
+#: the model's gait command) on it, the FMUs (of the controller and of the plant), the trial (one
+#: controller and one plant in closed loop), the evolution, and the studies with the command line
+LAYERS: dict[str, int] = {"model": 0, "controller": 1, "fmu": 2, "trial": 3, "evolve": 4, "studies": 5}
+
+
+def test_every_import_runs_down_the_layers():
+    assert set(LAYERS) == set(SUBPACKAGES)
+    wrong = []
+    for name, tree in modules().items():
+        here = LAYERS[name.split(".")[1]]
+        for target in imported(name, tree):
+            parts = target.split(".")
+            if len(parts) > 1 and parts[0] == "tailwalker" and parts[1] in LAYERS and LAYERS[parts[1]] > here:
+                wrong.append(f"{name} imports {target}")
+    assert not wrong, "an import runs back up the layers: " + "; ".join(sorted(set(wrong)))
+
+
+def test_the_layer_rule_would_see_an_upward_import():
+    """The rule reads real imports: a model module importing the trial is caught."""
+    tree = ast.parse("from tailwalker.trial.trial import run_trial\n")
+    assert "tailwalker.trial.trial" in imported("tailwalker.model.run", tree)

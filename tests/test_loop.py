@@ -4,9 +4,9 @@ import pytest
 
 from tailwalker.controller.genome import random_genome
 from tailwalker.controller.reference import ReferenceController
-from tailwalker.evolve.loop import cosimulate
-from tailwalker.evolve.scenarios import get_scenario
-from tailwalker.evolve.trial import TrialSettings, run_trial
+from tailwalker.trial.loop import cosimulate
+from tailwalker.model.scenarios import get_scenario
+from tailwalker.trial.trial import TrialSettings, run_trial
 from tailwalker.model.parameters import ModelParameters
 
 MODEL = ModelParameters().replace(solver={"variant": "minimal"})

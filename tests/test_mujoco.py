@@ -11,8 +11,8 @@ import pytest
 import mujoco  # the test extra installs it: a missing mujoco is a failure, not a skip
 
 from tailwalker.evolve.config import load_config, with_overrides
-from tailwalker.evolve.scenarios import get_scenario
-from tailwalker.evolve.trial import TrialSettings, run_trial
+from tailwalker.model.scenarios import get_scenario
+from tailwalker.trial.trial import TrialSettings, run_trial
 from tailwalker.model.command import GaitCommand
 from tailwalker.model.geometry import static_lean
 from tailwalker.model.mujoco_model import mjcf
@@ -123,8 +123,8 @@ def test_the_engine_is_recorded_and_a_mujoco_trial_replays_to_the_bit(tmp_path):
     scenario = get_scenario("paper").with_duration(3.0)
     a, b = run_trial(genes, scenario, settings), run_trial(genes, scenario, settings)
     assert a.fitness == b.fitness and a.summary["engine"] == "mujoco" and a.summary["mujoco"] == mujoco.__version__
-    code = ("import sys, json; from tailwalker.evolve.trial import TrialSettings, run_trial; "
-            "from tailwalker.evolve.scenarios import get_scenario; from tailwalker.model.parameters import ModelParameters; "
+    code = ("import sys, json; from tailwalker.trial.trial import TrialSettings, run_trial; "
+            "from tailwalker.model.scenarios import get_scenario; from tailwalker.model.parameters import ModelParameters; "
             "s = TrialSettings(model=ModelParameters().replace(solver={'engine': 'mujoco'}), controller='reference'); "
             f"print(repr(run_trial({genes!r}, get_scenario('paper').with_duration(3.0), s).fitness))")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout

@@ -44,10 +44,10 @@ def test_a_paper_trial_that_walked_through(tmp_path):
     paper_trial(tmp_path, "ok", [segment(0, 0, 4.99, 0.16, 0.11), segment(2, 5, 9.99, 0.1, 0.1),
                                  segment(8, 20, 24.99, 0.05, 0.07)], 25.0, 8.0)
     got = by_what(tmp_path)
-    assert got["paper trial: 25 s on 0-8 deg"].holds == "yes"
-    assert got["mean speed on the 0 deg step"].holds == "yes"           # 0.16 is within 20 % of 0.17
-    assert got["mean speed on the 8 deg step"].holds == "no"            # 0.05 is far below 0.08
-    assert got["mean step length on the 8 deg step"].holds == "yes"     # 0.07 is within 20 % of 0.08
+    assert str(got["paper trial: 25 s on 0-8 deg"].holds) == "yes"
+    assert str(got["mean speed on the 0 deg step"].holds) == "yes"           # 0.16 is within 20 % of 0.17
+    assert str(got["mean speed on the 8 deg step"].holds) == "no"            # 0.05 is far below 0.08
+    assert str(got["mean step length on the 8 deg step"].holds) == "yes"     # 0.07 is within 20 % of 0.08
     assert "20.0-25.0 s" in next(c.what for c in claims(tmp_path) if c.what.startswith("mean speed on the 8"))
 
 
@@ -57,23 +57,23 @@ def test_a_paper_trial_that_fell_on_the_6_degree_step_shows_the_fall(tmp_path):
     paper_trial(tmp_path, "fell", [segment(0, 0, 4.99, 0.17, 0.12), segment(2, 5, 9.99, 0.12, 0.1),
                                    segment(4, 10, 14.99, 0.1, 0.09), segment(6, 15, 16.4, 0.09, 0.08)], 16.4, 6.0)
     got = by_what(tmp_path)
-    assert got["paper trial: 25 s on 0-8 deg"].holds == "no (fell at 16.4 s on 6 deg)"
+    assert str(got["paper trial: 25 s on 0-8 deg"].holds) == "no (fell at 16.4 s on 6 deg)"
     for name in ("mean speed on the 8 deg step", "mean step length on the 8 deg step"):
-        assert got[name].holds == "no (fell at 16.4 s on 6 deg)", name
+        assert str(got[name].holds) == "no (fell at 16.4 s on 6 deg)", name
         assert got[name].ours.startswith("never on 8 deg") and "0.09" not in got[name].ours
-    assert got["mean speed on the 0 deg step"].holds == "yes"
+    assert str(got["mean speed on the 0 deg step"].holds) == "yes"
 
 
 def test_a_fall_on_the_last_step_is_a_fall_there(tmp_path):
     paper_trial(tmp_path, "fell", [segment(0, 0, 4.99, 0.17, 0.12), segment(8, 20, 22.0, 0.09, 0.09)], 22.0, 8.0)
     speed = by_what(tmp_path)["mean speed on the 8 deg step"]
-    assert speed.holds == "no (fell at 22.0 s on 8 deg)" and "until it fell" in speed.ours
+    assert str(speed.holds) == "no (fell at 22.0 s on 8 deg)" and "until it fell" in speed.ours
 
 
 def test_a_backwards_paper_trial_does_not_walk(tmp_path):
     paper_trial(tmp_path, "ok", [segment(0, 0, 24.99, -0.02, 0.05)], 25.0, 0.0, forward=-0.4)
     trial = by_what(tmp_path)["paper trial: 25 s on 0-8 deg"]
-    assert trial.holds == "no (went backwards)" and "forward -0.40 m" in trial.ours
+    assert str(trial.holds) == "no (went backwards)" and "forward -0.40 m" in trial.ours
 
 
 def test_slope_studies_against_the_paper(tmp_path):
@@ -81,8 +81,8 @@ def test_slope_studies_against_the_paper(tmp_path):
     slope_csv(st / "slope-range" / "slope-range.csv", {s: -2 <= s <= 12 for s in range(-6, 15)})
     slope_csv(st / "initial-conditions" / "initial-conditions.csv", {s: 0 <= s <= 6 for s in range(-6, 15)})
     got = by_what(tmp_path)
-    assert got["constant slopes walked onto after level ground (-6 to 14 deg tested"].holds == "yes"
-    assert got["constant slopes started on at rest (-6 to 14 deg tested"].holds == "no"
+    assert str(got["constant slopes walked onto after level ground (-6 to 14 deg tested"].holds) == "yes"
+    assert str(got["constant slopes started on at rest (-6 to 14 deg tested"].holds) == "no"
     md, page = write_report(tmp_path)
     assert "| constant slopes walked onto" in md.read_text() and page.read_text().startswith("<!doctype html>")
 
@@ -99,8 +99,8 @@ def test_a_scenario_that_slid_backwards_does_not_walk_it_through(tmp_path):
                              "scenario-b,False,fell,1.1,1.0,0.1,40,18.7,4,0.1,0.08"])
     got = by_what(tmp_path)
     a, b = got["scenario-a: 35 s"], got["scenario-b: 40 s"]
-    assert a.holds == "no (went backwards)" and "forward -0.45 m, lateral +0.37 m" in a.ours and "0.58" in a.ours
-    assert b.holds == "no (fell at 18.7 s on 4 deg)"
+    assert str(a.holds) == "no (went backwards)" and "forward -0.45 m, lateral +0.37 m" in a.ours and "0.58" in a.ours
+    assert str(b.holds) == "no (fell at 18.7 s on 4 deg)"
 
 
 def test_the_unseen_profiles_are_claims_beyond_the_paper(tmp_path):
@@ -110,9 +110,9 @@ def test_the_unseen_profiles_are_claims_beyond_the_paper(tmp_path):
                              "hills,True,ok,1.2,1.2,0.0,10,10,3,0.1,0.1"])
     got = by_what(tmp_path)
     level = got["level-60: 60 s"]
-    assert level.holds == "yes" and level.paper == "not in the paper" and "in 60.0 s" in level.ours
-    assert got["ramp: 48 s"].holds == "no (fell at 30.2 s on 7.55 deg)"
-    assert got["hills: 40 s"].holds == "not measured (shortened to 10 s)"
+    assert str(level.holds) == "yes" and level.paper == "not in the paper" and "in 60.0 s" in level.ours
+    assert str(got["ramp: 48 s"].holds) == "no (fell at 30.2 s on 7.55 deg)"
+    assert str(got["hills: 40 s"].holds) == "not measured (shortened to 10 s)"
     assert not any(w.startswith("shuffled") for w in got)  # not run: no row
 
 
@@ -122,16 +122,16 @@ def test_fitness_is_compared_only_for_the_papers_trial(tmp_path):
     config = {"trial": {"scenario": "paper"}}
     (tmp_path / "config.json").write_text(json.dumps(config))
     (single,) = claims(tmp_path)
-    assert single.holds == "yes" and "25 s on paper" in single.what and "generation 0 (generations 0-69)" in single.ours
+    assert str(single.holds) == "yes" and "25 s on paper" in single.what and "generation 0 (generations 0-69)" in single.ours
     config["trial"]["duration"] = 10.0
     (tmp_path / "config.json").write_text(json.dumps(config))
     (short,) = claims(tmp_path)
-    assert "10 s on paper" in short.what and short.holds.startswith("not measured (10 s trials")
+    assert "10 s on paper" in short.what and str(short.holds).startswith("not measured (10 s trials")
     config["trial"] = {"scenario": "paper", "extra_scenarios": ["paper-reversed"]}
     (tmp_path / "config.json").write_text(json.dumps(config))
     (mean,) = claims(tmp_path)
     assert "mean eq. 15 distance" in mean.what and "paper-reversed" in mean.what
-    assert mean.holds.startswith("not comparable")
+    assert str(mean.holds).startswith("not comparable")
 
 
 def test_a_shortened_run_says_so_and_a_paper_scale_run_does_not(tmp_path):
@@ -173,7 +173,7 @@ def test_config_is_a_table_of_dotted_keys():
 
 
 def test_the_papers_numbers_are_the_scenarios_the_code_runs():
-    from tailwalker.evolve.scenarios import get_scenario
+    from tailwalker.model.scenarios import get_scenario
 
     assert get_scenario("paper").duration == paper.TRIAL_DURATION.value
     assert get_scenario("scenario-a").duration == paper.SCENARIO_A_DURATION.value
@@ -216,7 +216,7 @@ def test_the_slope_reading_row_reads_the_paper_trial_and_its_reverse(tmp_path):
     from tailwalker.studies.claims import slope_reading_claims
 
     (row,) = slope_reading_claims(tmp_path)
-    assert row.holds == "yes (follows the slope)" and "0.060, 0.080, 0.100, 0.120, 0.140 rad on 0-8 deg" in row.ours
+    assert str(row.holds) == "yes (follows the slope)" and "0.060, 0.080, 0.100, 0.120, 0.140 rad on 0-8 deg" in row.ours
 
 
 def test_a_shortened_reverse_is_judged_on_the_slopes_it_reached_and_says_why(tmp_path):
@@ -229,10 +229,10 @@ def test_a_shortened_reverse_is_judged_on_the_slopes_it_reached_and_says_why(tmp
     (tmp_path / "studies" / "scenarios" / "paper-reversed_segments.csv").write_text(
         "slope_deg,mean_theta0\n8,0.06\n6,0.06\n4,0.06\n")
     (row,) = slope_reading_claims(tmp_path)
-    assert row.holds == "no (one posture)" and row.ours.endswith("on the 3 slopes it reached (paper-reversed shortened to 12 s)")
+    assert str(row.holds) == "no (one posture)" and row.ours.endswith("on the 3 slopes it reached (paper-reversed shortened to 12 s)")
     (tmp_path / "studies" / "scenarios" / "paper-reversed_segments.csv").write_text("slope_deg,mean_theta0\n8,0.06\n")
     (row,) = slope_reading_claims(tmp_path)
-    assert row.holds == "not measured (paper-reversed shortened to 12 s)"
+    assert str(row.holds) == "not measured (paper-reversed shortened to 12 s)"
 
 
 def test_a_reverse_that_fell_says_it_fell_even_when_shortened(tmp_path):
@@ -245,7 +245,7 @@ def test_a_reverse_that_fell_says_it_fell_even_when_shortened(tmp_path):
     scenarios_csv(tmp_path, ["paper-reversed,False,fell,0.3,0.3,0.0,12,3.3,8,0.1,0.1"])
     (tmp_path / "studies" / "scenarios" / "paper-reversed_segments.csv").write_text("slope_deg,mean_theta0\n8,0.06\n")
     (row,) = slope_reading_claims(tmp_path)
-    assert row.holds == "not measured (paper-reversed fell at 3.3 s on 8 deg of its 12 s)"
+    assert str(row.holds) == "not measured (paper-reversed fell at 3.3 s on 8 deg of its 12 s)"
     assert "shortened" not in row.ours
 
 

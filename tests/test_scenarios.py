@@ -3,7 +3,7 @@ import re
 
 import pytest
 
-from tailwalker.evolve.scenarios import get_scenario
+from tailwalker.model.scenarios import get_scenario
 
 
 def test_paper_scenario():
@@ -30,7 +30,7 @@ def test_post_evaluation_scenarios():
 
 
 def test_scenario_file_names_hold_no_character_windows_forbids():
-    from tailwalker.evolve.scenarios import file_stem
+    from tailwalker.model.scenarios import file_stem
 
     assert file_stem("constant:-3.5") == "constant--3.5"
     assert file_stem("paper-reversed") == "paper-reversed"
@@ -39,7 +39,7 @@ def test_scenario_file_names_hold_no_character_windows_forbids():
 
 def test_the_unseen_profiles():
     """level-60, ramp, shuffled-staircase and hills: the slopes and durations their docs give."""
-    from tailwalker.evolve.scenarios import UNSEEN, BUILT_IN
+    from tailwalker.model.scenarios import UNSEEN, BUILT_IN
 
     assert set(UNSEEN) <= set(BUILT_IN)
     level, ramp, shuffled, hills = (get_scenario(n) for n in UNSEEN)

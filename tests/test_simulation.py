@@ -241,8 +241,8 @@ def test_a_refused_contact_step_is_solved_again_not_a_solver_failure(monkeypatch
     from pathlib import Path
 
     from tailwalker.evolve.config import load_config
-    from tailwalker.evolve.scenarios import get_scenario
-    from tailwalker.evolve.trial import run_trial
+    from tailwalker.model.scenarios import get_scenario
+    from tailwalker.trial.trial import run_trial
 
     # the trial was found on the robot before the calibration, and is kept on it
     root = Path(__file__).resolve().parents[1]

@@ -4,7 +4,7 @@ import math
 import pytest
 
 from tailwalker.studies.slopes import reach, scenario_for, walk_limits, walked
-from tailwalker.evolve.walking import MIN_SPEED
+from tailwalker.trial.walking import MIN_SPEED
 
 
 def test_walked_needs_ok_status_and_forward_speed():
@@ -54,7 +54,7 @@ def test_progress_is_signed_and_a_backwards_run_does_not_walk():
 
     from tailwalker.model.gait import distance
     from tailwalker.studies.scenarios import walked_through
-    from tailwalker.evolve.walking import Progress, trial_title
+    from tailwalker.trial.walking import Progress, trial_title
 
     series = {"t": np.array([0.0, 35.0]), "torso_x": np.array([0.02, -0.43]), "torso_z": np.array([0.0, 0.37]),
               "slope": np.radians([10.0, -2.0])}

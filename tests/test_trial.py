@@ -5,8 +5,8 @@ import numpy as np
 import pytest
 
 from tailwalker.controller.genome import GenomeError, random_genome
-from tailwalker.evolve.scenarios import get_scenario
-from tailwalker.evolve.trial import TrialSettings, run_trial
+from tailwalker.model.scenarios import get_scenario
+from tailwalker.trial.trial import TrialSettings, run_trial
 from tailwalker.model.parameters import ModelParameters
 
 

@@ -1,7 +1,7 @@
-"""evolve/walking.py: the slope limits counted outward from 0."""
+"""trial/walking.py: the slope limits counted outward from 0."""
 import pytest
 
-from tailwalker.evolve.walking import contiguous_limits
+from tailwalker.trial.walking import contiguous_limits
 
 
 @pytest.mark.parametrize("walks, expected", [

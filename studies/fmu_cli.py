@@ -9,7 +9,7 @@ from tailwalker.controller.network import Integrator
 from tailwalker.evolve.replay import genome_settings
 from tailwalker.model.arguments import positive
 
-from .export import export_fmu
+from tailwalker.fmu.export import export_fmu
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:

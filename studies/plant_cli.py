@@ -9,14 +9,14 @@ from typing import Any, Sequence
 from tailwalker.controller.interface import ControllerSettings
 from tailwalker.controller.reference import ReferenceController
 from tailwalker.evolve.replay import genome_settings, read_genome_file, trial_inputs
-from tailwalker.evolve.scenarios import BUILT_IN, recorded_spec
+from tailwalker.model.scenarios import BUILT_IN, recorded_spec
 from tailwalker.model.arguments import positive
 from tailwalker.model.config import load_model
 from tailwalker.model.parameters import VARIANTS, ModelParameters
 from tailwalker.model.simulation import GaitCommand
 
-from .plant_setup import FLAT_GROUND_COMMAND, PlantSetup, scenario_text
-from .plant_variables import SLOPE_FROM_INPUT, SLOPE_FROM_SCENARIO
+from tailwalker.fmu.plant_setup import FLAT_GROUND_COMMAND, PlantSetup, scenario_text
+from tailwalker.fmu.plant_variables import SLOPE_FROM_INPUT, SLOPE_FROM_SCENARIO
 
 SLOPE_SOURCES = {"scenario": SLOPE_FROM_SCENARIO, "input": SLOPE_FROM_INPUT}
 
@@ -87,7 +87,7 @@ def plant_setup(args: argparse.Namespace) -> tuple[PlantSetup, str]:
 
 
 def run_export_plant(args: argparse.Namespace) -> int:
-    from .plant_export import export_plant_fmu
+    from tailwalker.fmu.plant_export import export_plant_fmu
 
     setup, source = plant_setup(args)
     path = export_plant_fmu(args.output, setup)
@@ -99,7 +99,7 @@ def run_export_plant(args: argparse.Namespace) -> int:
 def run_export_loop(args: argparse.Namespace) -> int:
     """The package runs what ``tailwalker trial`` runs for the same options: the same genome, model,
     controller settings, scenario, duration and communication step (:func:`~tailwalker.evolve.replay.trial_inputs`)."""
-    from .ssp import Loop, export_loop_ssp
+    from tailwalker.fmu.ssp import Loop, export_loop_ssp
 
     genes, scenario, settings, source = trial_inputs(args.genome, args.scenario, args.duration, args.config,
                                                      args.variant)

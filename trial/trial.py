@@ -20,7 +20,7 @@ from tailwalker.model.parameters import ModelParameters
 from tailwalker.model.status import SOLVER_FAILED
 
 from .loop import cosimulate
-from .scenarios import Scenario
+from tailwalker.model.scenarios import Scenario
 from .walking import Progress
 
 ControllerKind = Literal["fmu", "reference"]
