@@ -28,11 +28,11 @@ import tailwalker.model.simulation as simulation
 from tailwalker.model.engine import engine
 from tailwalker.model.parameters import ModelParameters
 from tailwalker.model.run import run
-from tailwalker.model.simulation import GaitCommand
+from tailwalker.model.command import FLAT_GAIT
 from tailwalker.model.slope import SlopeProfile
 
 #: the physics tests' gait (tests/conftest.py WALK), inside the paper's Table 2 ranges
-WALK = GaitCommand(frequency=0.6, stiffness=9.5, theta0=0.06, damping=0.5)
+WALK = FLAT_GAIT
 
 Patch = Callable[[exu.SimulationSettings], None]
 
@@ -210,8 +210,8 @@ def main() -> None:
     d = ModelParameters()
     print(f"# {platform.machine()}, Python {platform.python_version()}, Exudyn {exu.__version__} ({engine()['exudyn_module']}), "
           f"{os.cpu_count()} cores, load average {os.getloadavg()[0]:.2f} at start")
-    print(f"# {args.duration:g} s flat walk (f {WALK.frequency}, K {WALK.stiffness}, theta0 {WALK.theta0}, "
-          f"b {WALK.damping}); defaults: step {d.solver.step_size * 1e3:g} ms, Newton rel. tol. "
+    print(f"# {args.duration:g} s flat walk (f {WALK.f}, K {WALK.K}, theta0 {WALK.theta0}, "
+          f"b {WALK.b}); defaults: step {d.solver.step_size * 1e3:g} ms, Newton rel. tol. "
           f"{d.solver.newton_relative_tolerance:g}, max. it. {getattr(d.solver, 'newton_max_iterations', 25)}, spectral radius "
           f"{d.solver.spectral_radius:g}, contact k {d.contact.stiffness:g} d {d.contact.damping:g}, "
           f"friction zone {d.contact.friction_zone:g} m/s; median of {args.repeats}")

@@ -31,11 +31,12 @@ from tailwalker.model.scenarios import get_scenario
 from tailwalker.trial.trial import TrialSettings, run_trial, worker_controller
 from tailwalker.model.engine import engine
 from tailwalker.model.parameters import ModelParameters
-from tailwalker.model.simulation import BipedSimulation, GaitCommand
+from tailwalker.model.command import FLAT_GAIT
+from tailwalker.model.simulation import BipedSimulation
 from tailwalker.model.solver import quiet
 
 #: the flat walk of the benchmarks without a controller (bench_model.py's, inside Table 2's ranges)
-FLAT_WALK = GaitCommand(0.6, 9.5, 0.06, 0.5)
+FLAT_WALK = FLAT_GAIT
 #: the communication step of every loop timed here [s] (the master's default)
 STEP = 0.01
 
@@ -137,11 +138,11 @@ def print_cold_costs(model: ModelParameters, steps: int = 300) -> None:
             it.endTime = sim.time + STEP
             solver.SolveSteps(mbs, settings)
             sim.time += STEP
-            t0 = t(); sim.set_inputs(0.6, 9.5 + 1e-9 * (k % 2), 0.06, 0.5); inputs_cold += t() - t0
+            t0 = t(); sim.apply(FLAT_GAIT._replace(K=9.5 + 1e-9 * (k % 2))); inputs_cold += t() - t0
     n = 2000
     t0 = t()
     for k in range(n):
-        sim.set_inputs(0.6, 9.5 + 1e-9 * (k % 2), 0.06, 0.5)
+        sim.apply(FLAT_GAIT._replace(K=9.5 + 1e-9 * (k % 2)))
     inputs_warm = (t() - t0) / n
     t0 = t()
     for _ in range(n):
@@ -149,8 +150,8 @@ def print_cold_costs(model: ModelParameters, steps: int = 300) -> None:
     fall_warm = (t() - t0) / n
     print(f"# right after SolveSteps ({model.solver.variant}, mean of {steps} communication steps) [us]: "
           + "; ".join(f"{name} {1e6 * v / steps:.1f}" for name, v in cold.items())
-          + f"; set_inputs (six SetObjectParameter) {1e6 * inputs_cold / steps:.1f}")
-    print(f"# warm, repeated {n} times [us]: set_inputs {1e6 * inputs_warm:.1f}; the fall check {1e6 * fall_warm:.1f}")
+          + f"; apply (six SetObjectParameter) {1e6 * inputs_cold / steps:.1f}")
+    print(f"# warm, repeated {n} times [us]: apply {1e6 * inputs_warm:.1f}; the fall check {1e6 * fall_warm:.1f}")
 
 
 def print_genome_batch(settings: TrialSettings, scenario, n: int, seed: int = 11) -> None:

@@ -28,7 +28,7 @@ def walk(name: str, step: float, duration: float, nudge: float = 0.0) -> dict[st
     """One walk's gait statistics and torso trajectory (``nudge`` added to theta0 for the first 10 ms)."""
     from tailwalker.model.parameters import ModelParameters
     from tailwalker.model.run import run
-    from tailwalker.model.simulation import GaitCommand
+    from tailwalker.model.command import GaitCommand
     from tailwalker.model.slope import SlopeProfile
 
     slope, f, theta0 = WALKS[name]

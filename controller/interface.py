@@ -21,8 +21,14 @@ from typing import Protocol, Sequence, runtime_checkable
 
 from .genome import TAU_MAPS, check_tau_map
 from .network import Integrator
-from .outputs import ControllerOutputs, OutputRanges
+from tailwalker.model.command import GaitCommand
 
+from .outputs import OutputRanges
+
+
+#: the communication step of the co-simulation loop [s]: the controller holds the slope and the plant
+#: the gait command over it (a tenth of the fastest time constant, far below a stride of about 1.7 s)
+COMMUNICATION_STEP = 0.01
 
 #: slope unit -> factor from radians (the controller's input is always given in radians)
 SLOPE_SCALES = {"rad": 1.0, "deg": 180.0 / math.pi}
@@ -117,10 +123,10 @@ class StateProperties:
 class Controller(Protocol):
     """What the co-simulation master needs from a controller (see the module docstring for timing)."""
 
-    def reset(self, genes: Sequence[float], y0: Sequence[float] | None = None) -> ControllerOutputs:
+    def reset(self, genes: Sequence[float], y0: Sequence[float] | None = None) -> GaitCommand:
         """Start a trial with this genome at t = 0; return the outputs at t = 0."""
 
-    def step(self, slope_rad: float, dt: float) -> ControllerOutputs:
+    def step(self, slope_rad: float, dt: float) -> GaitCommand:
         """Advance by one communication step dt [s] with the slope [rad] held; return new outputs."""
 
     @property
@@ -128,7 +134,7 @@ class Controller(Protocol):
         """Current time [s] since reset."""
 
     @property
-    def outputs(self) -> ControllerOutputs:
+    def outputs(self) -> GaitCommand:
         """Physical outputs at the current state."""
 
     @property

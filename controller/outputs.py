@@ -1,4 +1,5 @@
-"""The controller's four physical outputs and the linear map from the network's out_1..out_4.
+"""The controller's four physical outputs (the plant's :class:`~tailwalker.model.command.GaitCommand`)
+and the linear map from the network's out_1..out_4.
 
 out_k in (0, 1) (a sigmoid, paper eq. 12) maps linearly onto [low, high] of its output:
 out_1 -> tail frequency f, out_2 -> ankle stiffness K, out_3 -> ankle spring offset theta0,
@@ -9,7 +10,9 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, fields
 from functools import cached_property
-from typing import NamedTuple, Sequence
+from typing import Sequence
+
+from tailwalker.model.command import GaitCommand
 
 
 @dataclass(frozen=True)
@@ -28,16 +31,6 @@ OUTPUT_SPECS: tuple[OutputSpec, ...] = (
     OutputSpec("theta0", "rad", "ankle spring equilibrium angle"),
     OutputSpec("b", "N.m.s/rad", "ankle damping"),
 )
-
-
-class ControllerOutputs(NamedTuple):
-    """Physical controller outputs. A NamedTuple (not a dataclass) because one is built per
-    communication step in the co-simulation loop and tuple construction is the cheapest."""
-
-    f: float  # tail frequency [Hz]
-    K: float  # ankle stiffness [N m/rad]
-    theta0: float  # ankle spring offset [rad]
-    b: float  # ankle damping [N m s/rad]
 
 
 @dataclass(frozen=True)
@@ -70,10 +63,10 @@ class OutputRanges:
         """(f_min, f_max, K_min, K_max, theta0_min, theta0_max, b_min, b_max)."""
         return tuple(v for pair in self.pairs() for v in pair)
 
-    def scale(self, out: Sequence[float]) -> ControllerOutputs:
+    def scale(self, out: Sequence[float]) -> GaitCommand:
         """Map network outputs out_1..out_4 onto physical outputs."""
         (f0, f1), (k0, k1), (t0, t1), (b0, b1) = self.pairs()
-        return ControllerOutputs(
+        return GaitCommand(
             f0 + (f1 - f0) * out[0],
             k0 + (k1 - k0) * out[1],
             t0 + (t1 - t0) * out[2],

@@ -9,7 +9,8 @@ from typing import Sequence
 from .genome import decode
 from .interface import ControllerSettings, NetworkState, StateProperties, check_finite
 from .network import CtrnnDynamics
-from .outputs import ControllerOutputs
+from tailwalker.model.command import GaitCommand
+
 
 
 class ReferenceController(StateProperties):
@@ -22,7 +23,7 @@ class ReferenceController(StateProperties):
         self._slope = 0.0
         self._time = 0.0
 
-    def reset(self, genes: Sequence[float], y0: Sequence[float] | None = None) -> ControllerOutputs:
+    def reset(self, genes: Sequence[float], y0: Sequence[float] | None = None) -> GaitCommand:
         """Decode the genome (raises GenomeError if invalid) and start at t = 0, y = y0 (default 0)."""
         self._dyn = CtrnnDynamics(decode(genes, self.settings.tau_map))
         if y0 is None:
@@ -40,7 +41,7 @@ class ReferenceController(StateProperties):
             raise RuntimeError("ReferenceController.reset(genes) must be called before stepping")
         return self._dyn
 
-    def step(self, slope_rad: float, dt: float) -> ControllerOutputs:
+    def step(self, slope_rad: float, dt: float) -> GaitCommand:
         """Advance by dt with the slope held; return the outputs from the new state."""
         dyn = self._dynamics()
         slope = check_finite("slope", slope_rad)
@@ -63,5 +64,5 @@ class ReferenceController(StateProperties):
         return self._y
 
     @property
-    def outputs(self) -> ControllerOutputs:
+    def outputs(self) -> GaitCommand:
         return self.settings.ranges.scale(self.out)

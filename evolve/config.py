@@ -23,7 +23,7 @@ from typing import Any
 from tailwalker.controller.interface import ControllerInputError, ControllerSettings
 from tailwalker.controller.outputs import OutputRanges
 from tailwalker.model.config import read_toml
-from tailwalker.model.parameters import (ModelParameters, dataclass_from_table, from_dict, from_record,
+from tailwalker.model.parameters import (EVOLUTION_VARIANT, ModelParameters, dataclass_from_table, from_dict, from_record,
                                          recorded_dict, to_dict)
 
 from .evaluate import Scoring
@@ -70,7 +70,7 @@ def evolution_model() -> ModelParameters:
     """The robot for evolution: the ``minimal`` joint variant, which tests/test_simulation.py shows
     to move like the redundant reference (0.1 mm over 2 s, gait statistics within 5 %) at about
     2.5 times its speed. ``[model.solver] variant = "redundant"`` selects the reference."""
-    return ModelParameters().replace(solver={"variant": "minimal"})
+    return ModelParameters().replace(solver={"variant": EVOLUTION_VARIANT})
 
 
 def evolution_settings() -> TrialSettings:

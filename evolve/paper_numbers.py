@@ -10,6 +10,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Any, Mapping
 
+from tailwalker.controller.outputs import OutputRanges
+
 
 @dataclass(frozen=True)
 class PaperNumber:
@@ -44,8 +46,11 @@ START_UP = PaperNumber(10.0, "deg", "steepest slope started on (not 12 deg)", "s
 START_DOWN = PaperNumber(-2.0, "deg", "steepest downhill slope started on", "section 6")
 SCENARIO_A_DURATION = PaperNumber(35.0, "s", "scenario A: from 10 deg, 2 deg less every 5 s, down to -2", "Fig. 18a")
 SCENARIO_B_DURATION = PaperNumber(40.0, "s", "scenario B: from -2 deg, 2 deg more every 5 s, up to 12", "Fig. 18b")
-#: Table 2: ranges of the constant parameters that walk up the constant slopes (theta0 per slope band)
-TABLE_2 = {"f": (0.5, 0.7), "K": (9.0, 10.0), "b": (0.4, 0.6), "theta0_0_6": (0.05, 0.07), "theta0_6_8": (0.07, 0.12)}
+#: Table 2: ranges of the constant parameters that walk up the constant slopes (theta0 per slope band);
+#: the ranges themselves are the controller's default output ranges (controller/outputs.py), split at 6 deg
+_TABLE_2 = OutputRanges()
+TABLE_2 = {"f": _TABLE_2.f, "K": _TABLE_2.K, "b": _TABLE_2.b, "theta0_0_6": (_TABLE_2.theta0[0], 0.07),
+           "theta0_6_8": (0.07, _TABLE_2.theta0[1])}
 TABLE_2_WHERE = "section 6, Table 2"
 
 #: every single number above, for listings and tests

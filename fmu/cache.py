@@ -16,6 +16,7 @@ from typing import Sequence
 from tailwalker.controller.interface import ControllerSettings
 
 from .build import CFLAGS, find_compiler, platform_folder
+from .sources import FMI_VERSION
 from .export import export_fmu, fmu_files
 
 #: Environment variable that overrides the cache folder.
@@ -40,7 +41,7 @@ def cache_key(fmi_version: int, genes: Sequence[float] | None = None,
     return h.hexdigest()[:16]
 
 
-def cached_fmu(fmi_version: int = 2, genes: Sequence[float] | None = None,
+def cached_fmu(fmi_version: int = FMI_VERSION, genes: Sequence[float] | None = None,
                settings: ControllerSettings | None = None) -> Path:
     """Path of a built FMU for these inputs, exporting it into the cache the first time."""
     folder = cache_dir()

@@ -8,6 +8,7 @@ from typing import Sequence
 from tailwalker.controller.interface import ControllerSettings
 
 from .build import compile_library, library_extension, platform_folder
+from .sources import FMI_VERSION
 from .codegen import generate_header
 from .model_description import build_description, generation_time, model_description_fmi2, model_description_fmi3
 from .packaging import check_output_path, write_zip
@@ -42,7 +43,7 @@ def binary_path(fmi_version: int) -> str:
     return f"binaries/{platform_folder(fmi_version)}/{MODEL_IDENTIFIER}{library_extension()}"
 
 
-def export_fmu(path: str | Path, fmi_version: int = 2, genes: Sequence[float] | None = None,
+def export_fmu(path: str | Path, fmi_version: int = FMI_VERSION, genes: Sequence[float] | None = None,
                settings: ControllerSettings | None = None) -> Path:
     """Build the FMU and write it to ``path``; returns the path.
 

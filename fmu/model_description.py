@@ -5,6 +5,8 @@ import datetime
 import xml.etree.ElementTree as ET
 from typing import Sequence
 
+from tailwalker.controller.interface import COMMUNICATION_STEP
+
 from .variables import MODEL_IDENTIFIER, UNITS, Variable
 
 DESCRIPTION = (
@@ -12,7 +14,7 @@ DESCRIPTION = (
     "input ground slope, outputs tail frequency and ankle spring parameters"
 )
 #: Default experiment: the paper's 25 s trial at a 10 ms communication step.
-DEFAULT_EXPERIMENT = {"startTime": "0", "stopTime": "25", "stepSize": "0.01"}
+DEFAULT_EXPERIMENT = {"startTime": "0", "stopTime": "25", "stepSize": repr(COMMUNICATION_STEP)}
 FMI3_TYPES = {"Real": "Float64", "Integer": "Int32"}
 
 

@@ -23,6 +23,8 @@ import zipfile
 from pathlib import Path
 from typing import Iterator
 
+from tailwalker.controller.interface import COMMUNICATION_STEP
+
 from .model_description import unit_definitions, xml_text
 from .packaging import check_output_path, write_zip
 from .plant_setup import RESOURCE_NAME, PlantSetup, parse_scenario
@@ -31,7 +33,7 @@ from .plant_variables import PLANT_IDENTIFIER, PLANT_UNITS, PLANT_VARIABLES
 GENERATION_TOOL = "tailwalker.fmu.plant_export"
 SLAVE_SOURCE = Path(__file__).resolve().parent / "plant_slave.py"
 #: The plant FMU's default experiment step [s]: tailwalker's communication step.
-DEFAULT_STEP = 0.01
+DEFAULT_STEP = COMMUNICATION_STEP
 DESCRIPTION = ("Exudyn biped with a tail (Zappa): inputs tail frequency and ankle spring parameters, "
                "outputs torso position, distance (paper eq. 15), tail power and status")
 
@@ -79,7 +81,7 @@ def complete_description(text: bytes, setup: PlantSetup, guid: str) -> str:
     root.insert(list(root).index(variables), experiment)
     table = {v.name: v for v in PLANT_VARIABLES}
     c = setup.command  # pythonfmu writes 16 digits; 17 (repr) give the start values to the bit
-    starts = {"f": c.frequency, "K": c.stiffness, "theta0": c.theta0, "b": c.damping, "slope_in": 0.0}
+    starts = {**c._asdict(), "slope_in": 0.0}
     index: dict[str, int] = {}
     for i, sv in enumerate(variables.findall("ScalarVariable"), start=1):
         v = table[sv.get("name")]

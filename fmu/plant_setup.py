@@ -12,7 +12,7 @@ from typing import Any, Mapping
 
 from tailwalker.model.scenarios import Scenario, get_scenario, normalized_table
 from tailwalker.model.parameters import ModelParameters, from_dict, to_dict
-from tailwalker.model.simulation import GaitCommand
+from tailwalker.model.command import FLAT_GAIT, GaitCommand
 
 from .plant_variables import SLOPE_FROM_INPUT, SLOPE_FROM_SCENARIO
 from .variables import TIME_TOLERANCE
@@ -21,7 +21,7 @@ from .variables import TIME_TOLERANCE
 RESOURCE_NAME = "plant.json"
 #: The paper's flat-ground gait (f 0.6 Hz, K 9.5 N m/rad, theta0 0.06 rad, b 0.5 N m s/rad): the
 #: inputs' start values when no controller gives them.
-FLAT_GROUND_COMMAND = GaitCommand(frequency=0.6, stiffness=9.5, theta0=0.06, damping=0.5)
+FLAT_GROUND_COMMAND = FLAT_GAIT
 
 
 def scenario_text(spec: str | Mapping[str, Any]) -> str:
@@ -82,7 +82,7 @@ class PlantSetup:
     def to_json(self) -> str:
         c = self.command
         return json.dumps({"model": to_dict(self.model), "scenario": self.scenario, "slope_source": self.slope_source,
-                           "command": {"f": c.frequency, "K": c.stiffness, "theta0": c.theta0, "b": c.damping}},
+                           "command": c._asdict()},
                           indent=1, sort_keys=True)
 
     @classmethod

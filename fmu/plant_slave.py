@@ -46,7 +46,7 @@ class TailwalkerPlant(Fmi2Slave):
         self.modelName = PLANT_IDENTIFIER
         self.setup = PlantSetup.from_json((Path(self.resources) / RESOURCE_NAME).read_text(encoding="utf-8"))
         c = self.setup.command
-        self.f, self.K, self.theta0, self.b = c.frequency, c.stiffness, c.theta0, c.damping
+        self.f, self.K, self.theta0, self.b = c
         self.slope_in = 0.0
         self.slope_source = self.setup.slope_source
         self.scenario = self.setup.scenario
@@ -106,7 +106,7 @@ class TailwalkerPlant(Fmi2Slave):
             self.log(f"do_step at t = {current_time!r} s, but the plant is at {here!r} s", Fmi2Status.error)
             return False
         try:
-            sim.set_inputs(*self._command_values())
+            sim.apply(self._command())
             sim.set_slope(self._slope_at(start))
         except ValueError as exc:
             self.log(f"do_step at t = {current_time!r} s: {exc}", Fmi2Status.error)

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from tailwalker.model.command import GaitCommand
 from tailwalker.model.status import FELL, OK, SOLVER_FAILED
 
 #: The model identifier (binary and FMU name).
@@ -78,5 +79,5 @@ _ROWS = (
 #: Every variable, in value-reference order.
 PLANT_VARIABLES: tuple[PlantVariable, ...] = tuple(
     PlantVariable(name=n, type=t, causality=c, variability=v, unit=u, description=d) for n, t, c, v, u, d in _ROWS)
-#: The command inputs, in GaitCommand's order (frequency, stiffness, theta0, damping).
-COMMAND_INPUTS = ("f", "K", "theta0", "b")
+#: The command inputs: the gait command's fields, by name (f, K, theta0, b).
+COMMAND_INPUTS: tuple[str, ...] = GaitCommand._fields

@@ -18,9 +18,9 @@ from typing import Iterable, Mapping, Sequence
 
 from tailwalker.controller.genome import GENE_COUNT
 from tailwalker.controller.interface import ControllerSettings, NetworkState, StateProperties
-from tailwalker.controller.outputs import ControllerOutputs
+from tailwalker.model.command import GaitCommand
 
-from .sources import check_fmi_version
+from .sources import FMI_VERSION, check_fmi_version
 from .variables import group_names
 
 _STATUS = ("OK", "Warning", "Discard", "Error", "Fatal", "Pending")
@@ -153,7 +153,7 @@ class FmuController(StateProperties):
     for ``fmi_version``. ``settings`` (integrator, time-constant map, internal step, output ranges, slope scale) are set at every reset.
     """
 
-    def __init__(self, fmu_path: str | Path | None = None, fmi_version: int = 2,
+    def __init__(self, fmu_path: str | Path | None = None, fmi_version: int = FMI_VERSION,
                  settings: ControllerSettings | None = None, instance_name: str = "ctrnn") -> None:
         import fmpy
         from fmpy.fmi2 import FMU2Slave
@@ -218,7 +218,7 @@ class FmuController(StateProperties):
         self._int_param_vr = _references(vr[n] for n in group_names("integrator", "tau_map"))
         self._int_param = (ctypes.c_int32 * 2)()
 
-    def reset(self, genes: Sequence[float], y0: Sequence[float] | None = None) -> ControllerOutputs:
+    def reset(self, genes: Sequence[float], y0: Sequence[float] | None = None) -> GaitCommand:
         """fmiReset, set settings, genes and y0, initialise at t = 0; return the outputs at t = 0."""
         if len(genes) != GENE_COUNT:  # the parameter array's shape; the values are the FMU's to check
             raise ValueError(f"genome has {len(genes)} genes, expected {GENE_COUNT}")
@@ -239,11 +239,11 @@ class FmuController(StateProperties):
         self._initialised = True
         return self.outputs
 
-    def step(self, slope_rad: float, dt: float) -> ControllerOutputs:
+    def step(self, slope_rad: float, dt: float) -> GaitCommand:
         """setReal(slope) if it differs from the last one sent, doStep(t, dt), getReal(f, K, theta0, b)."""
         values = self._step(slope_rad, self._time, dt)
         self._time += dt
-        return ControllerOutputs(*values)
+        return GaitCommand(*values)
 
     def network_state(self) -> NetworkState:
         """y, delta and out in one getReal of the FMU's eight state variables."""
@@ -252,10 +252,10 @@ class FmuController(StateProperties):
         return (s[0], s[1]), (s[2], s[3]), (s[4], s[5], s[6], s[7])
 
     @property
-    def outputs(self) -> ControllerOutputs:
+    def outputs(self) -> GaitCommand:
         """The physical outputs f, K, theta0, b at the current state."""
         self.api.call("get", self._out_vr, self._out)
-        return ControllerOutputs(*self._out[:])
+        return GaitCommand(*self._out[:])
 
     def get(self, names: Sequence[str]) -> dict[str, float]:
         """Read Real variables by name (slow path, for inspection)."""

@@ -18,6 +18,9 @@ COMMON_SOURCES = ("ctrnn_core.c", "ctrnn_instance.c")
 COMMON_HEADERS = ("ctrnn_core.h", "ctrnn_instance.h")
 #: The wrapper of each FMI version.
 WRAPPERS = {2: "fmi2_wrapper.c", 3: "fmi3_wrapper.c"}
+#: the FMI version every export and the trial's controller use unless told otherwise (the one more
+#: tools import; FMI 3.0 is the other)
+FMI_VERSION = 2
 
 
 def check_fmi_version(fmi_version: int) -> int:

@@ -16,7 +16,7 @@ from pathlib import Path
 from typing import Sequence
 
 from tailwalker.controller.genome import check_genome
-from tailwalker.controller.interface import ControllerSettings
+from tailwalker.controller.interface import COMMUNICATION_STEP, ControllerSettings
 from tailwalker.controller.outputs import OUTPUT_SPECS
 
 from .export import export_fmu
@@ -45,7 +45,7 @@ class Loop:
     controller_settings: ControllerSettings
     plant: PlantSetup
     duration: float = 25.0          #: s
-    communication_step: float = 0.01  #: s
+    communication_step: float = COMMUNICATION_STEP  #: s
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "genes", check_genome(self.genes))

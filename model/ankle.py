@@ -31,7 +31,7 @@ class AnkleSpring:
 
     stiffness: float  #: [N m/rad]
     damping: float    #: [N m s/rad]
-    offset: float     #: rest angle of the joint, from the foot [rad]
+    rest_angle: float  #: the joint angle from the foot at which the spring is relaxed [rad]
 
 
 def ankle_spring(reference: str, split: str, stiffness: float, theta0: float, damping: float,
@@ -39,8 +39,8 @@ def ankle_spring(reference: str, split: str, stiffness: float, theta0: float, da
     """Each ankle's spring for the commanded K, theta0, b on ground of ``slope`` [rad], with q's zero
     ``zero`` [rad] from the foot."""
     share = 0.5 if split == "shared" else 1.0
-    offset = theta0 + zero + (slope if reference == "gravity" else 0.0)
-    return AnkleSpring(stiffness=share * stiffness, damping=share * damping, offset=offset)
+    rest_angle = theta0 + zero + (slope if reference == "gravity" else 0.0)
+    return AnkleSpring(stiffness=share * stiffness, damping=share * damping, rest_angle=rest_angle)
 
 
 def check_reading(reference: str, split: str) -> None:

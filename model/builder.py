@@ -249,11 +249,12 @@ def _roll_stop(mbs: exu.MainSystem, robot: RobotParameters, left_top: int, torso
     return fn
 
 
-def build(mbs: exu.MainSystem, params: ModelParameters, lean: float, theta0: float, stiffness: float,
+def build(mbs: exu.MainSystem, params: ModelParameters, lean: float, rest_angle: float, stiffness: float,
           damping: float, tail: TailReference, slope: float = 0.0) -> BipedHandles:
     """Add the robot to an empty ``mbs`` standing at ankle angle ``lean`` on ground of ``slope``.
 
-    The ankle springs start with ``stiffness``, ``theta0`` and ``damping``; the tail servo follows
+    The ankle springs start with ``stiffness``, ``damping`` and ``rest_angle`` (the joint angle from
+    the foot at which each is relaxed, :func:`~.ankle.ankle_spring`); the tail servo follows
     ``tail`` (its symbolic variables are read at every Newton iteration), starting at rest on the
     centre line. Returns the handles; ``mbs`` is not yet assembled. The parts are added in a fixed
     order (ground, each leg with its sole contacts, frontal chain, tail, roll stop): the objects'
@@ -269,7 +270,7 @@ def build(mbs: exu.MainSystem, params: ModelParameters, lean: float, theta0: flo
     tops: dict[int, int] = {}
     springs: dict[int, int] = {}
     for side in SIDES:
-        foot, tops[side], springs[side] = _leg(a, side, ref, start, inertias, lean, (stiffness, damping, theta0))
+        foot, tops[side], springs[side] = _leg(a, side, ref, start, inertias, lean, (stiffness, damping, rest_angle))
         _sole_contacts(mbs, foot, ground, params, sole)
     torso = _frontal_chain(a, ref, start, inertias, tops)
     servo, tail_pivot_inertia, servo_fn = _tail(a, params, ref, start, inertias["tail"], torso, tail)

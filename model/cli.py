@@ -16,7 +16,7 @@ from .gait import steps_table
 from .parameters import VARIANTS, engine_label
 from .recording import finite_or_none, save_series
 from .run import run
-from .command import GaitCommand
+from .command import FLAT_GAIT, GaitCommand
 from .slope import SlopeProfile
 
 
@@ -24,11 +24,11 @@ def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("simulate", help="one run of the biped with constant or scheduled gait parameters",
                        description=__doc__)
     p.add_argument("--config", type=Path, help="TOML file with [robot], [contact], [actuator], [solver], [fall] tables")
-    p.add_argument("--f", type=float_list, default=[0.6], help="tail frequency [Hz]; a list gives one value per "
+    p.add_argument("--f", type=float_list, default=[FLAT_GAIT.f], help="tail frequency [Hz]; a list gives one value per "
                                                              "slope of --slopes (as many values as slopes)")
-    p.add_argument("--K", type=float_list, default=[9.5], help="ankle stiffness [N m/rad]; list as for --f")
-    p.add_argument("--b", type=float_list, default=[0.5], help="ankle damping [N m s/rad]; list as for --f")
-    p.add_argument("--theta0", type=float_list, default=[0.06], help="ankle rest angle [rad]; list as for --f")
+    p.add_argument("--K", type=float_list, default=[FLAT_GAIT.K], help="ankle stiffness [N m/rad]; list as for --f")
+    p.add_argument("--b", type=float_list, default=[FLAT_GAIT.b], help="ankle damping [N m s/rad]; list as for --f")
+    p.add_argument("--theta0", type=float_list, default=[FLAT_GAIT.theta0], help="eq. 1's theta0 [rad]; list as for --f")
     p.add_argument("--slopes", type=float_list, default=[0.0], help="slopes [deg], one per period of --slope-period, e.g. 0,2,4,6,8")
     p.add_argument("--slope-period", type=positive, default=5.0, help="seconds per slope value [s]")
     p.add_argument("--slope-interpolation", choices=("constant", "linear"), default="constant",
@@ -47,18 +47,17 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.set_defaults(func=main)
 
 
-#: the schedulable options: gait command field -> command-line option
-SCHEDULED = {"frequency": "f", "stiffness": "K", "theta0": "theta0", "damping": "b"}
+#: the schedulable options: the gait command's fields, each its own command-line option
+SCHEDULED = GaitCommand._fields
 
 
 def schedule(args: argparse.Namespace):
     """The gait command as a function of time: list values change every slope period. A list must
     have one value, or one per slope of ``--slopes``: any other length is refused, since the values
     past the last slope, or the slopes past the last value, would apply silently."""
-    lists = {field: getattr(args, option) for field, option in SCHEDULED.items()}
-    for field, values in lists.items():
+    lists = {field: getattr(args, field) for field in SCHEDULED}
+    for option, values in lists.items():
         if len(values) not in (1, len(args.slopes)):
-            option = SCHEDULED[field]
             raise ValueError(f"--{option} {','.join(f'{v:g}' for v in values)}: {len(values)} values for "
                              f"{len(args.slopes)} slopes (--slopes {','.join(f'{v:g}' for v in args.slopes)}); "
                              "expected one value, or one per slope")
@@ -68,10 +67,10 @@ def schedule(args: argparse.Namespace):
         i = int(t // period)
         return GaitCommand(**{k: v[min(i, len(v) - 1)] for k, v in lists.items()})
 
-    at(0.0)  # validates the first values before any simulation
+    at(0.0).checked()  # validates the first values before any simulation, and then every other one
     for k, v in lists.items():
         for x in v:
-            GaitCommand(**{**{kk: vv[0] for kk, vv in lists.items()}, k: x})
+            GaitCommand(**{**{kk: vv[0] for kk, vv in lists.items()}, k: x}).checked()
     return at
 
 

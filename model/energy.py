@@ -156,12 +156,12 @@ def energy_state(plant: Plant) -> EnergyState:
     trans, rot, pot = body_energies(plant, params)
     a = params.actuator
     command = plant.command
-    spring = ankle_spring(a.ankle_reference, a.ankle_split, command.stiffness, command.theta0, command.damping,
+    spring = ankle_spring(a.ankle_reference, a.ankle_split, command.K, command.theta0, command.b,
                           plant.slope, a.ankle_zero)
     springs = dampers = 0.0
     for side in SIDES:
         q, qd, _ = plant.ankle(side)
-        springs += 0.5 * spring.stiffness * (q - spring.offset) ** 2
+        springs += 0.5 * spring.stiffness * (q - spring.rest_angle) ** 2
         dampers -= spring.damping * qd * qd
     roll_elastic, roll_power = roll_stop(plant, params)
     contact_elastic, contact_power = contacts(plant, params)

@@ -51,7 +51,7 @@ class MujocoBiped(GaitInputs, PoseReadings):
         self._steps = 0
         robot, actuator = params.robot, params.actuator
         self.tail = TailReference(amplitude=actuator.tail_amplitude, ramp_time=actuator.tail_ramp_time,
-                                  direction=tail_direction, frequency=command.frequency, phase0=tail_phase)
+                                  direction=tail_direction, frequency=command.f, phase0=tail_phase)
         sole = -robot.m_total * 9.81 * math.cos(slope) / (8 * params.contact.stiffness)
         self.model = mj.MjModel.from_xml_string(mjcf(params, sole))
         self.data = mj.MjData(self.model)
@@ -78,10 +78,10 @@ class MujocoBiped(GaitInputs, PoseReadings):
                       robot.roll_damping)
         self._reading = (actuator.ankle_reference, actuator.ankle_split)
         self._zero = actuator.ankle_zero
-        self._inputs = (command.frequency, command.stiffness, command.theta0, command.damping)
+        self._command = GaitCommand(*command).checked()
         self._set_springs()
         m.opt.gravity[:] = gravity_vector(slope)
-        self._start(static_lean(robot, self._spring.stiffness, self._spring.offset, slope))
+        self._start(static_lean(robot, self._spring.stiffness, self._spring.rest_angle, slope))
         self.torso_ground_position = self._torso_ground()
 
     def _start(self, lean: float) -> None:
@@ -99,12 +99,12 @@ class MujocoBiped(GaitInputs, PoseReadings):
     # ---- inputs -------------------------------------------------------------------------------
     def _set_springs(self) -> None:
         """Eq. 1 as :mod:`.ankle` reads it, as the foot hinges' stiffness, rest angle and damping."""
-        _, K, theta0, b = self._inputs
+        _, K, theta0, b = self._command
         spring = self._spring = ankle_spring(*self._reading, K, theta0, b, self.slope, self._zero)
         m = self.model
         for side, j in self._ankles.items():
             m.jnt_stiffness[j] = spring.stiffness
-            m.qpos_spring[self._ankle_q[side]] = spring.offset
+            m.qpos_spring[self._ankle_q[side]] = spring.rest_angle
             m.dof_damping[self._ankle_v[side]] = spring.damping
 
     def set_slope(self, slope: float) -> None:
@@ -201,7 +201,7 @@ class MujocoBiped(GaitInputs, PoseReadings):
         """(q, qdot, torque) of one ankle: q the foot hinge's angle, the torque eq. 1's as read."""
         q, qd = float(self.data.qpos[self._ankle_q[side]]), float(self.data.qvel[self._ankle_v[side]])
         s = self._spring
-        return q, qd, -s.stiffness * (q - s.offset) - s.damping * qd
+        return q, qd, -s.stiffness * (q - s.rest_angle) - s.damping * qd
 
     def tail_state(self) -> tuple[float, float, float, float]:
         """(q, qdot, q_ref, servo torque on the tail) of the tail joint."""

@@ -17,6 +17,9 @@ from .ankle import check_reading
 #: the joint formulations (module docstring of :mod:`.builder`)
 Variant = Literal["redundant", "minimal"]
 VARIANTS: tuple[Variant, ...] = get_args(Variant)
+#: the variant evolution and the open-loop studies simulate: the minimal one, which moves like the
+#: redundant reference at about 2.5 times its speed (tests/test_simulation.py)
+EVOLUTION_VARIANT: Variant = "minimal"
 #: the multibody engines that can simulate the biped (:mod:`.plant`): Exudyn, the reference, and
 #: MuJoCo, the fast one (:mod:`.mujoco_model`)
 Engine = Literal["exudyn", "mujoco"]

@@ -81,7 +81,7 @@ class BipedReadings(PoseReadings):
         q = self.mbs.GetObjectOutput(handle, _OUT.Rotation)
         qd = self.mbs.GetObjectOutput(handle, _OUT.AngularVelocityLocal)
         spring = self._spring
-        return q, qd, -spring.stiffness * (q - spring.offset) - spring.damping * qd
+        return q, qd, -spring.stiffness * (q - spring.rest_angle) - spring.damping * qd
 
     def tail_state(self) -> tuple[float, float, float, float]:
         """(q, qdot, q_ref, servo torque on the tail) of the tail joint."""

@@ -64,7 +64,7 @@ class Recorder:
         self._last_power, self._last_time = power, sim.time
         row.update(tail_q=q, tail_qd=qd, tail_q_ref=qr, tail_torque=tau, tail_power=power, tail_energy=self._energy)
         c = sim.command
-        row.update(f=c.frequency, K=c.stiffness, theta0=c.theta0, b=c.damping)
+        row.update(f=c.f, K=c.K, theta0=c.theta0, b=c.b)
         if extra:
             row.update(extra)
         if self.poses:

@@ -44,21 +44,21 @@ class BipedSimulation(GaitInputs, BipedReadings):
     def __init__(self, params: ModelParameters, command: GaitCommand, slope: float = 0.0,
                  tail_direction: float = 1.0, tail_phase: float = 0.0) -> None:
         self.params = params
-        self._inputs = (command.frequency, command.stiffness, command.theta0, command.damping)
+        self._command = GaitCommand(*command).checked()
         self.slope = slope
         self.status = OK
         self.message = ""
         self.tail = TailReference(amplitude=params.actuator.tail_amplitude,
                                   ramp_time=params.actuator.tail_ramp_time, direction=tail_direction,
-                                  frequency=command.frequency, phase0=tail_phase)
+                                  frequency=command.f, phase0=tail_phase)
         self.container = exu.SystemContainer()
         self.mbs = self.container.AddSystem()
         self._reading = (params.actuator.ankle_reference, params.actuator.ankle_split)
         self._zero = params.actuator.ankle_zero
-        spring = self._spring = ankle_spring(*self._reading, command.stiffness, command.theta0, command.damping, slope,
+        spring = self._spring = ankle_spring(*self._reading, command.K, command.theta0, command.b, slope,
                                              self._zero)
-        lean = static_lean(params.robot, spring.stiffness, spring.offset, slope)
-        self.handles = build(self.mbs, params, lean, spring.offset, spring.stiffness, spring.damping, self.tail, slope)
+        lean = static_lean(params.robot, spring.stiffness, spring.rest_angle, slope)
+        self.handles = build(self.mbs, params, lean, spring.rest_angle, spring.stiffness, spring.damping, self.tail, slope)
         self.mbs.Assemble()
         self.settings = solver_settings(params)
         self.solver = exu.MainSolverImplicitSecondOrder()
@@ -88,13 +88,13 @@ class BipedSimulation(GaitInputs, BipedReadings):
     # ---- inputs -------------------------------------------------------------------------------
     def _set_springs(self) -> None:
         """Pass eq. 1, as :mod:`.ankle` reads it for the inputs and slope in force, to both ankles."""
-        _, K, theta0, b = self._inputs
+        _, K, theta0, b = self._command
         spring = self._spring = ankle_spring(*self._reading, K, theta0, b, self.slope, self._zero)
         mbs = self.mbs
         for handle in self._springs:
             mbs.SetObjectParameter(handle, "stiffness", spring.stiffness)
             mbs.SetObjectParameter(handle, "damping", spring.damping)
-            mbs.SetObjectParameter(handle, "offset", spring.offset)
+            mbs.SetObjectParameter(handle, "offset", spring.rest_angle)
 
     def set_slope(self, slope: float) -> None:
         """Change the ground slope [rad] from now on (gravity is rotated)."""

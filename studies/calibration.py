@@ -167,7 +167,7 @@ def walk(overrides: dict[str, dict[str, Any]], walk_spec: dict[str, Any], tail_d
     (:data:`STATS`). With ``staircase`` (theta0 per 5 s step) the walk climbs the paper's 0-8 degree
     staircase instead of its constant slope."""
     from tailwalker.model.run import run
-    from tailwalker.model.simulation import GaitCommand
+    from tailwalker.model.command import GaitCommand
     from tailwalker.model.slope import SlopeProfile
 
     w = Walk(**walk_spec)
@@ -176,7 +176,7 @@ def walk(overrides: dict[str, dict[str, Any]], walk_spec: dict[str, Any], tail_d
         plan = lambda t: GaitCommand(w.frequency, w.stiffness, staircase[min(int(t // 5.0), 4)], w.damping)  # noqa: E731
         slope = SlopeProfile.staircase([0, 2, 4, 6, 8], 5.0)
     else:
-        plan, slope = GaitCommand(w.frequency, w.stiffness, w.theta0, w.damping), SlopeProfile.constant(math.radians(w.slope_deg))
+        plan, slope = GaitCommand(w.frequency, w.stiffness, w.theta0, w.damping).checked(), SlopeProfile.constant(math.radians(w.slope_deg))
     result = run(params, plan, slope, w.duration, tail_direction=tail_direction)
     return {k: result.summary[k] for k in STATS}
 

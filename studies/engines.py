@@ -28,7 +28,7 @@ import numpy as np
 
 from tailwalker.trial.walking import walks
 from tailwalker.model.command import GaitCommand
-from tailwalker.model.parameters import ENGINES, ModelParameters
+from tailwalker.model.parameters import ENGINES, EVOLUTION_VARIANT, ModelParameters
 from tailwalker.model.plotting import plt, save
 from tailwalker.model.run import run
 from tailwalker.model.slope import SlopeProfile
@@ -77,7 +77,7 @@ CASES: tuple[WalkCase, ...] = (
 def walk(engine: str, slope_deg: float, f: float, K: float, theta0: float, b: float, direction: int,
          duration: float) -> dict[str, Any]:
     """One open-loop run from rest in ``engine``: how it ended and its gait numbers."""
-    params = ModelParameters().replace(solver={"engine": engine, "variant": "minimal"})
+    params = ModelParameters().replace(solver={"engine": engine, "variant": EVOLUTION_VARIANT})
     r = run(params, GaitCommand(f, K, theta0, b), SlopeProfile.constant(math.radians(slope_deg)), duration,
             tail_direction=direction)
     s = r.summary

@@ -6,6 +6,7 @@ import argparse
 from pathlib import Path
 
 from tailwalker.controller.network import Integrator
+from tailwalker.fmu.sources import FMI_VERSION, WRAPPERS
 from tailwalker.evolve.replay import genome_settings
 from tailwalker.model.arguments import positive
 
@@ -22,7 +23,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     export = sub.add_parser("export", help="build and write the controller FMU",
                             description="Compile the controller with the system C compiler and write an FMU "
                                         "(sources included, so other platforms can rebuild it).")
-    export.add_argument("--fmi-version", type=int, choices=(2, 3), default=2, help="FMI version (default 2)")
+    export.add_argument("--fmi-version", type=int, choices=tuple(WRAPPERS), default=FMI_VERSION, help=f"FMI version (default {FMI_VERSION})")
     export.add_argument("--genome", type=Path, metavar="FILE",
                         help='JSON file {"genes": [24 numbers in [0, 1]]}: the genes\' start values')
     export.add_argument("--integrator", choices=[i.name.lower() for i in Integrator],

@@ -18,7 +18,7 @@ from typing import Any
 from tailwalker.model.parameters import ModelParameters
 from tailwalker.model.plotting import plt, save
 from tailwalker.model.run import run
-from tailwalker.model.simulation import GaitCommand
+from tailwalker.model.command import FLAT_GAIT, GaitCommand
 from tailwalker.model.slope import SlopeProfile
 from tailwalker.model.status import OK
 
@@ -33,7 +33,7 @@ def walk(robot: dict[str, Any], scenario: str, duration: float, variant: str = "
     """One open-loop run of a geometry: ``flat`` or ``stairs``; returns the gait statistics."""
     params = ModelParameters().replace(robot=robot, solver={"variant": variant})
     if scenario == "flat":
-        plan, slope = GaitCommand(0.6, 9.5, 0.06, 0.5), SlopeProfile.constant(0.0)
+        plan, slope = FLAT_GAIT, SlopeProfile.constant(0.0)
     else:
         plan = lambda t: GaitCommand(0.6, 9.5, STAIR_THETA0[min(int(t // 5.0), 4)], 0.5)  # noqa: E731
         slope = SlopeProfile.staircase([0, 2, 4, 6, 8], 5.0)

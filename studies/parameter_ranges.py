@@ -19,7 +19,7 @@ import numpy as np
 
 from tailwalker.trial import walking
 from tailwalker.evolve.paper_numbers import TABLE_2
-from tailwalker.model.parameters import ModelParameters
+from tailwalker.model.parameters import EVOLUTION_VARIANT, VARIANTS, ModelParameters
 from tailwalker.model.plotting import plt, save
 from tailwalker.model.run import run
 from tailwalker.model.arguments import add_engine_option
@@ -49,7 +49,7 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--theta0", default="0.05,0.07,0.09,0.12", help="ankle rest angles [rad]")
     p.add_argument("--slopes", default="0,2,4,6,8", help="slopes [deg]")
     p.add_argument("--duration", type=float, default=15.0, help="run duration [s]")
-    p.add_argument("--variant", default="minimal", choices=("minimal", "redundant"), help="joint formulation")
+    p.add_argument("--variant", default=EVOLUTION_VARIANT, choices=VARIANTS, help="joint formulation")
     add_engine_option(p, "exudyn")
 
 
@@ -73,7 +73,7 @@ def study(out: Path, grid: dict[str, list[float]], slopes: list[float], duration
     """Run every combination of the grid on every slope (resumable) and write the table and figure of Table
     2."""
     for K in grid["K"]:
-        GaitCommand(grid["f"][0], K, grid["theta0"][0], grid["b"][0])
+        GaitCommand(grid["f"][0], K, grid["theta0"][0], grid["b"][0]).checked()
     combos = [dict(zip(("f", "K", "b", "theta0"), c)) for c in itertools.product(grid["f"], grid["K"], grid["b"],
                                                                                  grid["theta0"])]
     jobs = [Job(f"s{s:g}:f{c['f']:g}:K{c['K']:g}:b{c['b']:g}:t{c['theta0']:g}", constant_run,

@@ -13,7 +13,7 @@ from tailwalker.model.scenarios import BUILT_IN, recorded_spec
 from tailwalker.model.arguments import positive
 from tailwalker.model.config import load_model
 from tailwalker.model.parameters import VARIANTS, ModelParameters
-from tailwalker.model.simulation import GaitCommand
+from tailwalker.model.command import GaitCommand
 
 from tailwalker.fmu.plant_setup import FLAT_GROUND_COMMAND, PlantSetup, scenario_text
 from tailwalker.fmu.plant_variables import SLOPE_FROM_INPUT, SLOPE_FROM_SCENARIO

@@ -7,11 +7,11 @@ import pytest
 
 from tailwalker.model.parameters import ModelParameters
 from tailwalker.model.run import run
-from tailwalker.model.simulation import GaitCommand
+from tailwalker.model.command import FLAT_GAIT
 from tailwalker.model.slope import SlopeProfile
 
 #: Constant gait inside the paper's Table 2 ranges.
-WALK = GaitCommand(frequency=0.6, stiffness=9.5, theta0=0.06, damping=0.5)
+WALK = FLAT_GAIT
 
 
 @functools.lru_cache(maxsize=None)

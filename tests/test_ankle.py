@@ -6,26 +6,27 @@ import pytest
 from tailwalker.model.ankle import ankle_spring
 from tailwalker.model.geometry import GRAVITY, leaning_mass_moment, static_lean
 from tailwalker.model.parameters import ModelParameters
-from tailwalker.model.simulation import BipedSimulation, GaitCommand
+from tailwalker.model.command import GaitCommand
+from tailwalker.model.simulation import BipedSimulation
 
 
 def test_the_foot_reading_is_the_joint_angle():
     s = ankle_spring("foot", "each", 9.5, 0.06, 0.5, math.radians(8))
-    assert (s.stiffness, s.offset, s.damping) == (9.5, 0.06, 0.5)
+    assert (s.stiffness, s.rest_angle, s.damping) == (9.5, 0.06, 0.5)
 
 
 def test_the_gravity_reading_adds_the_slope_and_shared_halves_the_spring():
     gamma = math.radians(8)
     s = ankle_spring("gravity", "each", 9.5, 0.06, 0.5, gamma)
-    assert s.offset == pytest.approx(0.06 + gamma, abs=1e-15)
+    assert s.rest_angle == pytest.approx(0.06 + gamma, abs=1e-15)
     half = ankle_spring("foot", "shared", 9.5, 0.06, 0.5, gamma)
-    assert (half.stiffness, half.damping, half.offset) == (4.75, 0.25, 0.06)
+    assert (half.stiffness, half.damping, half.rest_angle) == (4.75, 0.25, 0.06)
 
 
 def test_the_zero_of_q_shifts_the_rest_angle_from_the_foot_in_either_reading():
     gamma = math.radians(8)
-    assert ankle_spring("foot", "each", 9.5, 0.06, 0.5, gamma, zero=0.08).offset == pytest.approx(0.14, abs=1e-15)
-    assert ankle_spring("gravity", "each", 9.5, 0.06, 0.5, gamma, zero=-0.02).offset == pytest.approx(
+    assert ankle_spring("foot", "each", 9.5, 0.06, 0.5, gamma, zero=0.08).rest_angle == pytest.approx(0.14, abs=1e-15)
+    assert ankle_spring("gravity", "each", 9.5, 0.06, 0.5, gamma, zero=-0.02).rest_angle == pytest.approx(
         0.04 + gamma, abs=1e-15)
     with pytest.raises(ValueError, match="ankle_zero"):
         ModelParameters().replace(actuator={"ankle_zero": 0.9})
@@ -50,8 +51,8 @@ def test_the_statics_of_each_reading():
     for theta0 in (0.07, 0.12):
         foot = ankle_spring("foot", "each", 9.5, theta0, 0.5, gamma)
         grav = ankle_spring("gravity", "each", 9.5, theta0, 0.5, gamma)
-        back = static_lean(robot, foot.stiffness, foot.offset, gamma) - gamma
-        ahead = static_lean(robot, grav.stiffness, grav.offset, gamma) - gamma
+        back = static_lean(robot, foot.stiffness, foot.rest_angle, gamma) - gamma
+        ahead = static_lean(robot, grav.stiffness, grav.rest_angle, gamma) - gamma
         assert back < 0 < ahead
         assert back == pytest.approx(gain * (theta0 - gamma), rel=0.02)
         assert ahead == pytest.approx(gain * theta0, rel=0.02)
@@ -69,14 +70,14 @@ def test_the_model_stands_at_each_readings_analytic_lean(reference, split, slope
                                                  "ankle_zero": zero})
     K, theta0 = 9.5, 0.10
     spring = ankle_spring(reference, split, K, theta0, 2.0, gamma, zero)
-    expected = static_lean(params.robot, spring.stiffness, spring.offset, gamma)
+    expected = static_lean(params.robot, spring.stiffness, spring.rest_angle, gamma)
     sim = BipedSimulation(params, GaitCommand(0.0, K, theta0 - 0.02, 2.0), slope=gamma)
     sim.apply(GaitCommand(0.0, K, theta0, 2.0))
     assert sim.advance_to(6.0)
     for side in (-1, 1):
         q, qd, tau = sim.ankle(side)
         assert q == pytest.approx(expected, abs=3e-4)
-        assert tau == pytest.approx(-spring.stiffness * (q - spring.offset) - spring.damping * qd, abs=1e-12)
+        assert tau == pytest.approx(-spring.stiffness * (q - spring.rest_angle) - spring.damping * qd, abs=1e-12)
 
 
 def test_a_slope_change_moves_the_gravity_readings_rest_angle():

@@ -8,9 +8,10 @@ from tailwalker.model.ankle import ankle_spring
 from tailwalker.model.geometry import static_lean
 from tailwalker.model.parameters import ModelParameters
 from tailwalker.model.recording import Recorder
-from tailwalker.model.simulation import BipedSimulation, GaitCommand
+from tailwalker.model.command import GaitCommand
+from tailwalker.model.simulation import BipedSimulation
 
-STAND = GaitCommand(frequency=0.0, stiffness=9.5, theta0=0.06, damping=0.5)
+STAND = GaitCommand(f=0.0, K=9.5, theta0=0.06, b=0.5)
 
 
 @pytest.mark.parametrize("variant, redundant", [("redundant", 9), ("minimal", 0)])
@@ -50,7 +51,7 @@ def test_static_lean_matches_the_analytic_equilibrium(K, theta0, slope_deg):
     params = ModelParameters().replace(solver={"variant": "minimal", "step_size": 2e-3})
     a = params.actuator
     spring = ankle_spring(a.ankle_reference, a.ankle_split, K, theta0, 2.0, slope, a.ankle_zero)
-    expected = static_lean(params.robot, spring.stiffness, spring.offset, slope)
+    expected = static_lean(params.robot, spring.stiffness, spring.rest_angle, slope)
     # start 0.02 rad away from the equilibrium: the model must find it by itself
     sim = BipedSimulation(params, GaitCommand(0.0, K, theta0 - 0.02 * (1 + 2 * K / 19), 2.0), slope=slope)
     sim.apply(GaitCommand(0.0, K, theta0, 2.0))

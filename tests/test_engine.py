@@ -4,7 +4,6 @@ import os
 import subprocess
 import sys
 
-import exudyn as exu
 import pytest
 
 from tailwalker.model.engine import FAST_MODULE_VALUE, FAST_MODULE_VARIABLE, engine

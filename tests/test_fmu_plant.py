@@ -18,7 +18,7 @@ from tailwalker.fmu.plant_setup import FLAT_GROUND_COMMAND, PlantSetup, communic
 from tailwalker.fmu.plant_variables import PLANT_VARIABLES, SLOPE_FROM_INPUT
 from tailwalker.model.parameters import ModelParameters
 from tailwalker.model.run import run
-from tailwalker.model.simulation import GaitCommand
+from tailwalker.model.command import GaitCommand
 from tailwalker.model.slope import SlopeProfile
 
 MINIMAL = ModelParameters().replace(solver={"variant": "minimal"})
@@ -58,7 +58,7 @@ def test_each_setup_has_its_own_guid_and_start_values_to_the_bit(tmp_path, plant
     md = read_model_description(str(other))
     assert md.guid != read_model_description(str(plant)).guid
     starts = {v.name: v.start for v in md.modelVariables}
-    assert float(starts["f"]) == command.frequency and float(starts["theta0"]) == 0.1 + 0.2
+    assert float(starts["f"]) == command.f and float(starts["theta0"]) == 0.1 + 0.2
 
 
 def test_fmpy_runs_it_as_the_python_plant(plant):
@@ -150,7 +150,7 @@ print("alive")
     out = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=120)
     text = out.stdout + out.stderr
     assert out.returncode == 0 and "alive" in text and text.count("raised:") == 2
-    assert "stiffness = -1.0" in text and "status 2" in text  # fmi2Discard
+    assert "K = -1.0" in text and "status 2" in text  # fmi2Discard
     assert "unknown scenario 'nowhere'" in text
 
 

@@ -88,3 +88,21 @@ def test_a_bad_recording_rate_is_named(every):
     with pytest.raises(ValueError, match="record_every"):
         cosimulate(ReferenceController(), random_genome(np.random.default_rng(1)), MODEL,
                    get_scenario("paper").slope, 0.1, record_every=every)
+
+
+def test_one_gait_command_by_name_from_the_network_to_the_spring():
+    """The controller's outputs are the plant's gait command (one type, its fields named as the
+    paper names them), the FMUs' output and input names are those fields, and the spring's rest angle
+    from the foot has a name of its own: theta0 plus q's zero (plus the slope when read from gravity)."""
+    from tailwalker.controller.outputs import OUTPUT_SPECS, OutputRanges
+    from tailwalker.fmu.plant_variables import COMMAND_INPUTS
+    from tailwalker.model.ankle import ankle_spring
+    from tailwalker.model.command import GaitCommand
+
+    out = OutputRanges().scale([0.0, 1.0, 0.5, 0.25])
+    assert type(out) is GaitCommand and out._asdict() == pytest.approx({"f": 0.5, "K": 10.0, "theta0": 0.085, "b": 0.45})
+    assert tuple(o.name for o in OUTPUT_SPECS) == GaitCommand._fields == COMMAND_INPUTS == ("f", "K", "theta0", "b")
+    spring = ankle_spring("foot", "each", out.K, out.theta0, out.b, 0.1, zero=0.08)
+    assert spring.rest_angle == pytest.approx(0.085 + 0.08, abs=1e-12) and not hasattr(spring, "theta0")
+    with pytest.raises(ValueError, match="K = -1"):
+        GaitCommand(0.6, -1, 0.06, 0.5).checked()

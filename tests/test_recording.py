@@ -3,7 +3,8 @@ import pytest
 
 from tailwalker.model.parameters import ModelParameters
 from tailwalker.model.recording import Recorder, load_csv, save_series
-from tailwalker.model.simulation import BipedSimulation, GaitCommand
+from tailwalker.model.command import GaitCommand
+from tailwalker.model.simulation import BipedSimulation
 
 
 def test_series_round_trip(tmp_path):

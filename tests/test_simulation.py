@@ -14,7 +14,8 @@ import pytest
 
 from tailwalker.model.parameters import ModelParameters
 from tailwalker.model.run import run
-from tailwalker.model.simulation import BipedSimulation, GaitCommand
+from tailwalker.model.command import GaitCommand
+from tailwalker.model.simulation import BipedSimulation
 from tailwalker.model.slope import SlopeProfile
 
 from conftest import WALK, walk

@@ -20,20 +20,13 @@ from typing import Sequence
 
 import numpy as np
 
-from tailwalker.controller.interface import Controller
-from tailwalker.controller.outputs import ControllerOutputs
+from tailwalker.controller.interface import COMMUNICATION_STEP, Controller
 from tailwalker.model.parameters import ModelParameters
 from tailwalker.model.recording import Recorder
-from tailwalker.model.command import GaitCommand
 from tailwalker.model.plant import open_plant
 from tailwalker.model.solver import quiet
 from tailwalker.model.slope import SlopeProfile
 from tailwalker.model.status import SOLVER_FAILED
-
-
-def command(out: ControllerOutputs) -> GaitCommand:
-    """The plant's inputs from the controller's outputs."""
-    return GaitCommand(frequency=out.f, stiffness=out.K, theta0=out.theta0, damping=out.b)
 
 
 @dataclass
@@ -64,7 +57,7 @@ class CosimulationResult:
 
 
 def cosimulate(controller: Controller, genes: Sequence[float], params: ModelParameters,
-               slope: SlopeProfile, duration: float, dt: float = 0.01,
+               slope: SlopeProfile, duration: float, dt: float = COMMUNICATION_STEP,
                record_every: int = 1, poses: bool = False) -> CosimulationResult:
     """Run one closed-loop trial; a fall or a solver failure ends it early, never raises.
 
@@ -80,7 +73,7 @@ def cosimulate(controller: Controller, genes: Sequence[float], params: ModelPara
         raise ValueError(f"record_every {record_every!r}: expected a whole number >= 0 (0: first and last state only)")
     wall0 = time.perf_counter()
     out = controller.reset(genes)
-    sim = open_plant(params, command(out), slope=slope(0.0))
+    sim = open_plant(params, out, slope=slope(0.0))
     rec = Recorder(poses=poses)
 
     def network() -> dict[str, float]:
@@ -99,7 +92,7 @@ def cosimulate(controller: Controller, genes: Sequence[float], params: ModelPara
     with quiet():
         for k in range(n):
             gamma = slopes[k]
-            sim.set_inputs(*out)  # ControllerOutputs is (f, K, theta0, b)
+            sim.apply(out)
             sim.set_slope(gamma)
             t0 = time.perf_counter()
             out = controller.step(gamma, dt)

@@ -12,7 +12,8 @@ from dataclasses import dataclass, field
 from typing import Literal, Sequence
 
 from tailwalker.controller.genome import check_genome
-from tailwalker.controller.interface import Controller, ControllerSettings
+from tailwalker.controller.interface import COMMUNICATION_STEP, Controller, ControllerSettings
+from tailwalker.fmu.sources import FMI_VERSION
 from tailwalker.controller.reference import ReferenceController
 from tailwalker.model.engine import engine
 from tailwalker.model.gait import summarize
@@ -32,9 +33,9 @@ class TrialSettings:
 
     model: ModelParameters = field(default_factory=ModelParameters)
     controller: ControllerKind = "fmu"
-    fmi_version: int = 2
+    fmi_version: int = FMI_VERSION
     controller_settings: ControllerSettings = field(default_factory=ControllerSettings)
-    communication_step: float = 0.01  #: s
+    communication_step: float = COMMUNICATION_STEP  #: s
 
     def __post_init__(self) -> None:
         if self.controller not in ("fmu", "reference"):
