@@ -59,12 +59,17 @@ NUMBERS: tuple[PaperNumber, ...] = (
     PLATEAU_GENERATION, SPEED_LEVEL, SPEED_LAST_SLOPE, STEP_START, STEP_END, SLOPE_UP, SLOPE_DOWN, START_UP,
     START_DOWN, SCENARIO_A_DURATION, SCENARIO_B_DURATION)
 
-#: how close a measured speed or step length must come to the paper's to count as holding (our rule)
+#: how close a measured speed or step length must come to the paper's to count as holding (our rule):
+#: one-sided, a floor at the paper's value less this fraction, with no ceiling
 TOLERANCE = 0.2
 
 
 def within(measured: float | None, paper: PaperNumber) -> bool:
-    """Whether a speed or step length reaches the paper's value less :data:`TOLERANCE` (or more)."""
+    """Whether a speed or step length reaches the paper's value less :data:`TOLERANCE` (or more).
+
+    One-sided, deliberately: a floor, not a band. 0.122 m/s on 8 degrees holds against the paper's
+    0.08 m/s as 0.064 does; the report and the claims grid state the rule (studies/claims.py
+    ``FLOOR_RULE``) and each such claim's row names its floor."""
     return measured is not None and measured == measured and measured >= paper.value * (1 - TOLERANCE)
 
 

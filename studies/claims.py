@@ -3,7 +3,9 @@ evolution and the studies wrote (nothing is simulated here).
 
 Each row says what was measured, over which part of which trial (slope and time), the paper's
 number with where it is stated (evolve/paper_numbers.py), this run's number, and whether the
-claim holds. A trial that fell shows as a fall, with the time and slope it fell on; a number
+claim holds. A speed, step length or fitness is a one-sided claim (:data:`FLOOR_RULE`): it holds
+from the paper's value less :data:`~tailwalker.evolve.paper_numbers.TOLERANCE` up, and its row's
+paper column names that floor (``0.08 m/s (section 6, Fig. 14a); holds from 0.064``). A trial that fell shows as a fall, with the time and slope it fell on; a number
 measured on a slope the trial never reached is not measured; a run that went backwards does not walk.
 """
 from __future__ import annotations
@@ -110,6 +112,27 @@ def cited(number: paper.PaperNumber, text: str | None = None) -> str:
     return f"{text or number.text()} ({number.where})"
 
 
+def floor(number: paper.PaperNumber) -> float:
+    """The least value that holds a one-sided claim on ``number`` (:func:`~tailwalker.evolve.paper_numbers.within`):
+    the paper's value less :data:`~tailwalker.evolve.paper_numbers.TOLERANCE`, e.g. 0.064 for 0.08 m/s."""
+    return round(number.value * (1 - paper.TOLERANCE), 9)
+
+
+def cited_floor(number: paper.PaperNumber, text: str | None = None) -> str:
+    """A one-sided claim's paper column: the cited number and the floor it holds from, e.g.
+    ``0.08 m/s (section 6, Fig. 14a); holds from 0.064``."""
+    return f"{cited(number, text)}; holds from {floor(number):g}"
+
+
+#: the rule of the one-sided claims, as the report and the claims grid state it
+FLOOR_RULE = (f"Speeds, step lengths and the fitness are one-sided claims: each holds from "
+              f"{1 - paper.TOLERANCE:g} times the paper's value up, a floor and not a band, so a number above "
+              f"the paper's holds too (a speed of {paper.SPEED_LAST_SLOPE.value * 1.5:g} {paper.SPEED_LAST_SLOPE.unit} "
+              f"on {paper.TRIAL_LAST_SLOPE.value:g} deg holds against the paper's {paper.SPEED_LAST_SLOPE.text()}, "
+              f"any fitness from {floor(paper.PLATEAU):g} {paper.PLATEAU.unit} holds the paper's "
+              f"{paper.PLATEAU.text(1)}); each such row's paper column says where it holds from.")
+
+
 def limits(rows: list[dict[str, str]]) -> tuple[float | None, float | None]:
     """Steepest up and down slope walked without a gap from 0 (from a slope study's CSV)."""
     return contiguous_limits({float(r["slope_deg"]): r["walks"] == "True" for r in rows})
@@ -155,8 +178,8 @@ def fitness_claims(run: Path) -> list[Claim]:
         elif len(gens) < paper.GENERATIONS.value:
             verdict = not_measured(f"{len(gens)} generations, not the paper's {paper.GENERATIONS.value:g}")
         else:
-            verdict = holds_if(best["fitness_m"] >= paper.PLATEAU.value * (1 - paper.TOLERANCE))
-    return [Claim(what, cited(paper.PLATEAU, f"about {paper.PLATEAU.text(1)} in {paper.TRIAL_DURATION.text()}, "
+            verdict = holds_if(paper.within(best["fitness_m"], paper.PLATEAU))
+    return [Claim(what, cited_floor(paper.PLATEAU, f"about {paper.PLATEAU.text(1)} in {paper.TRIAL_DURATION.text()}, "
                                               f"plateau after generation {paper.PLATEAU_GENERATION.value:g} "
                                               f"of {paper.GENERATIONS.value:g}"),
                   f"{best['fitness_m']:.3f} m, first reached in generation {reached} (generations 0-{last})", verdict)]
@@ -186,7 +209,7 @@ def _on_segment(summary: dict[str, Any], slope_deg: float, key: str, number: pap
     fall = _fall(summary)
     what = f"{label} on the {slope_deg:g} deg step"
     if seg is None:
-        return Claim(what, cited(number), f"never on {slope_deg:g} deg ({fall or 'trial ended before it'})",
+        return Claim(what, cited_floor(number), f"never on {slope_deg:g} deg ({fall or 'trial ended before it'})",
                      no(fall) if fall else not_measured("trial ended before it"))
     what += f", {seg['t_start_s']:.1f}-{seg['t_end_s']:.1f} s"
     value = seg.get(key)
@@ -194,8 +217,8 @@ def _on_segment(summary: dict[str, Any], slope_deg: float, key: str, number: pap
     fell_here = bool(fall) and seg is summary["segments"][-1]
     ours = f"{fmt(value)} {unit}" + (f" until it {fall}" if fell_here else "")
     if fell_here:
-        return Claim(what, cited(number), ours, no(fall))
-    return Claim(what, cited(number), ours, holds_if(paper.within(value, number)))
+        return Claim(what, cited_floor(number), ours, no(fall))
+    return Claim(what, cited_floor(number), ours, holds_if(paper.within(value, number)))
 
 
 def paper_trial_claims(run: Path) -> list[Claim]:
@@ -214,7 +237,7 @@ def paper_trial_claims(run: Path) -> list[Claim]:
                     f"{fall or OK}{moved} (eq. 15 distance {pt['fitness_m']:.2f} m)",
                     yes() if not fall and (pt.get("forward_m") is None or pt["forward_m"] > 0) else no(fall or "went backwards"))
     start = pt.get("step_length_start_m")
-    first_steps = Claim(f"step length: the first 3 steps, on {level:g} deg", cited(paper.STEP_START),
+    first_steps = Claim(f"step length: the first 3 steps, on {level:g} deg", cited_floor(paper.STEP_START),
                         f"{fmt(start)} m", holds_if(paper.within(start, paper.STEP_START)))
     return [through,
             _on_segment(pt, level, "mean_velocity_mps", paper.SPEED_LEVEL, "mean speed"),

@@ -3,7 +3,9 @@
 Reads each run folder's results as its report does (:func:`~.claims.claims`; nothing is simulated)
 and writes ``claims.csv`` (one row per claim: what it measures, the paper's number, then per run its
 number and whether it holds), ``claims.json`` and ``claims.png`` (the verdicts as a grid: a row per
-claim, a column per run; held, not held, not measured). For several seeds of one config this is
+claim, a column per run; held, not held, not measured). A speed, step length or fitness is a
+one-sided claim, held from 0.8 times the paper's value up (``FLOOR_RULE`` in studies/claims.py): its paper
+column says so (``holds from 0.064``) and the grid's title states the rule. For several seeds of one config this is
 the table of which claims each seed's controller holds.
 """
 from __future__ import annotations
@@ -15,9 +17,15 @@ import textwrap
 from pathlib import Path
 from typing import Any
 
+from tailwalker.evolve import paper_numbers as paper
 from tailwalker.model.plotting import plt, save, wrapped_title
 
 from .claims import Verdict, claims
+
+#: the grid's title: what its cells say and the rule a speed, step length or fitness holds by
+TITLE = (f"the paper's claims and those beyond it, per run: yes (holds), no, - (not measured); a speed, "
+         f"step length or fitness holds from {1 - paper.TOLERANCE:g} times the paper's value up (a floor, "
+         f"not a band: claims.csv's paper column gives each floor); claims.csv has each number")
 
 #: the grid's colours: held, not held, not measured (or not run)
 COLOURS = {"yes": "#4caf50", "no": "#e57373", "other": "#d0d0d0"}
@@ -69,8 +77,7 @@ def figure(rows: list[dict[str, Any]], path: Path) -> None:
     ax.set_yticks([i + 0.5 for i in range(len(rows))],
                   [r["what"] if len(r["what"]) <= 60 else r["what"][:58] + "..." for r in rows], fontsize=7)
     ax.xaxis.tick_top()
-    wrapped_title(fig, "the paper's claims and those beyond it, per run: yes (holds), no, - (not measured); "
-                       "claims.csv has each number", fontsize=9)
+    wrapped_title(fig, TITLE, fontsize=9)
     save(fig, path)
 
 

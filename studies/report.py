@@ -22,7 +22,7 @@ from tailwalker.evolve.runlog import read_log
 from tailwalker.model.scenarios import get_scenario
 
 from tailwalker.evolve import paper_numbers as paper
-from .claims import STUDIES, Claim, claims, read_csv, read_json, scenario_source
+from .claims import FLOOR_RULE, STUDIES, Claim, claims, read_csv, read_json, scenario_source
 from .run_folder import RunFolder
 
 PACKAGES = ("tailwalker", "exudyn", "fmpy", "numpy", "scipy", "matplotlib")
@@ -187,8 +187,7 @@ def _markdown(run: Path, notes: list[str], table: list[Claim], figs: list[Figure
     return "\n".join(md)
 
 
-RULES = (f"Speeds, step lengths and the fitness count as holding when they reach the paper's value less "
-         f"{paper.TOLERANCE:.0%} or more. "
+RULES = (f"{FLOOR_RULE} "
          "Eq. 15's distance (the fitness) has no sign; forward progress (along the walking direction, +x) and "
          "lateral drift (z) are signed, and a trial that fell or went backwards does not walk.")
 

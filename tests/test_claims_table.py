@@ -3,10 +3,11 @@ import csv
 
 import pytest
 
+from tailwalker.studies import claims_table
 from tailwalker.studies.claims import Verdict
 from tailwalker.studies.claims_table import column_label, study
 
-from test_report import scenarios_csv, slope_csv
+from test_report import paper_trial, scenarios_csv, segment, slope_csv
 
 
 def runs(tmp_path):
@@ -59,3 +60,20 @@ def test_a_verdict_is_one_of_four():
 def test_long_run_names_wrap_at_their_hyphens():
     assert column_label("every-claim-centre-seed1") == "every-claim-\ncentre-seed1"
     assert column_label("paper-seed1") == "paper-seed1"
+
+
+def test_the_grid_states_the_one_sided_rule_and_each_row_its_floor(tmp_path, monkeypatch):
+    """A speed of 0.122 m/s on 8 deg holds the paper's 0.08 m/s: the grid's title says the rule is a
+    floor at 0.8 times the paper's value, and the row's paper column says "holds from 0.064"."""
+    run = tmp_path / "seed1"
+    paper_trial(run, "ok", [segment(0, 0, 4.99, 0.14, 0.11), segment(8, 20, 24.99, 0.122, 0.09)], 25.0, 8.0)
+    titles = []
+    monkeypatch.setattr(claims_table, "wrapped_title", lambda fig, title, **kw: titles.append(title))
+    rows = study([run], tmp_path / "out")
+    assert titles and "holds from 0.8 times the paper's value up (a floor" in titles[0]
+    with open(tmp_path / "out" / "claims.csv", newline="") as fh:
+        table = {r["claim"]: r for r in csv.DictReader(fh)}
+    row = table["mean speed on the 8 deg step, 20.0-25.0 s"]
+    assert row["paper"] == "0.08 m/s (section 6, Fig. 14a); holds from 0.064"
+    assert row["seed1: ours"] == "0.122 m/s" and row["seed1: holds"] == "yes"
+    assert len(rows) == len(table)

@@ -1,5 +1,6 @@
 """The report: the paper's claims beside a run's numbers (each row measured on its own slope, a fall
 shown as a fall), the figures in the paper's order, the note on shortened runs."""
+import html
 import json
 
 import pytest
@@ -304,3 +305,33 @@ def test_reproduce_and_report_pass_their_command_line_to_the_report(tmp_path, mo
     text = (run / "report.md").read_text()
     assert f"| report written by | tailwalker report {run} |" in text
     assert f"tailwalker reproduce --quick --out {run} (finished after" in text
+
+
+def test_the_speed_and_step_claims_show_the_floor_they_hold_from(tmp_path):
+    """The rule is one-sided (a floor at 0.8 times the paper's value): each such row's paper column
+    says where it holds from, so 0.122 m/s on 8 deg reads against "holds from 0.064"."""
+    paper_trial(tmp_path, "ok", [segment(0, 0, 4.99, 0.14, 0.11), segment(8, 20, 24.99, 0.122, 0.09)], 25.0, 8.0)
+    got = by_what(tmp_path)
+    last = got["mean speed on the 8 deg step"]
+    assert last.paper == "0.08 m/s (section 6, Fig. 14a); holds from 0.064" and str(last.holds) == "yes"
+    assert got["mean speed on the 0 deg step"].paper.endswith("; holds from 0.136")
+    assert got["step length: the first 3 steps"].paper.endswith("; holds from 0.096")
+    assert got["mean step length on the 8 deg step"].paper.endswith("; holds from 0.064")
+    assert not got["paper trial: 25 s on 0-8 deg"].paper.count("holds from")  # not a one-sided number
+
+
+def test_the_fitness_claim_shows_its_floor(tmp_path):
+    (tmp_path / "best.json").write_text(json.dumps({"fitness_m": 2.45}))
+    (tmp_path / "generations.csv").write_text("generation,best_m\n" + "".join(f"{g},2.45\n" for g in range(70)))
+    (tmp_path / "config.json").write_text(json.dumps({"trial": {"scenario": "paper"}}))
+    (fitness,) = claims(tmp_path)
+    assert fitness.paper.endswith("; holds from 2.4") and str(fitness.holds) == "yes"
+
+
+def test_the_report_states_the_one_sided_rule_and_its_threshold(tmp_path):
+    paper_trial(tmp_path, "ok", [segment(0, 0, 4.99, 0.14, 0.11), segment(8, 20, 24.99, 0.122, 0.09)], 25.0, 8.0)
+    md, page = write_report(tmp_path, {"command": "tailwalker report r"})
+    for text in (md.read_text(), html.unescape(page.read_text())):
+        assert "one-sided" in text and "0.8 times the paper's value" in text and "a floor and not a band" in text
+        assert "any fitness from 2.4 m holds the paper's 3.0 m" in text
+        assert "0.08 m/s (section 6, Fig. 14a); holds from 0.064" in text
