@@ -57,16 +57,20 @@ class WalkCase:
 
     @property
     def key(self) -> str:
-        return f"s{self.slope_deg:g}:f{self.f:g}:t{self.theta0:g}"
+        spring = "" if (self.K, self.b) == (9.5, 0.5) else f":K{self.K:g}:b{self.b:g}"
+        return f"s{self.slope_deg:g}:f{self.f:g}:t{self.theta0:g}{spring}"
 
     @property
     def label(self) -> str:
-        return f"{self.slope_deg:g} deg, f {self.f:g}, theta0 {self.theta0:g}"
+        spring = "" if (self.K, self.b) == (9.5, 0.5) else f", K {self.K:g}, b {self.b:g}"
+        return f"{self.slope_deg:g} deg, f {self.f:g}, theta0 {self.theta0:g}{spring}"
 
 
 #: level ground at 0.5-0.7 Hz, 2-12 degrees with Table 2's postures, and -2 degrees
 CASES: tuple[WalkCase, ...] = (
     WalkCase(0, 0.5, 0.06), WalkCase(0, 0.6, 0.06), WalkCase(0, 0.7, 0.06),
+    WalkCase(0, 0.7, 0.09), WalkCase(0, 0.7, 0.11, "beyond the level-ground limit of theta0 at 0.7 Hz: both engines fall"),
+    WalkCase(0, 0.7, 0.10, "Table 2's corner (K 10, b 0.4), where the GA in MuJoCo settles", K=10.0, b=0.4),
     WalkCase(2, 0.6, 0.06), WalkCase(4, 0.6, 0.06), WalkCase(6, 0.6, 0.07),
     WalkCase(8, 0.5, 0.10), WalkCase(8, 0.5, 0.06, "Table 2's split: theta0 0.06 barely walks 8 deg (0.03 m/s)"),
     WalkCase(10, 0.6, 0.12), WalkCase(12, 0.6, 0.12, "beyond Table 2: both engines fall"),
@@ -117,7 +121,7 @@ def open_loop(out: Path, cases: tuple[WalkCase, ...] = CASES, duration: float = 
                  "direction": d, "duration": duration})
             for c in cases for e in ENGINES for d in DIRECTIONS]
     results = run_jobs(jobs, out, workers, "engines")
-    rows = [{"case": j.kwargs and WalkCase(j.kwargs["slope_deg"], j.kwargs["f"], j.kwargs["theta0"]).label,
+    rows = [{"case": WalkCase(j.kwargs["slope_deg"], j.kwargs["f"], j.kwargs["theta0"], K=j.kwargs["K"], b=j.kwargs["b"]).label,
              "engine": j.kwargs["engine"], "direction": j.kwargs["direction"], **r}
             for j, r in zip(jobs, results)]
     summary = []
@@ -146,7 +150,7 @@ def figure(rows: list[dict[str, Any]], summary: list[dict[str, Any]], path: Path
         axes[1].plot([], [], "o", color=c, label=e)
     axes[1].plot([], [], "o", color="grey", mfc="none", label="fell or stalled")
     axes[1].legend(loc="lower left", fontsize=8)
-    fig.suptitle("the same robot in two engines: 20 s from rest, K 9.5, b 0.5, both tail starts "
+    fig.suptitle("the same robot in two engines: 20 s from rest, K 9.5, b 0.5 unless given, both tail starts "
                  "(* a gait limit: shown, not held to 5 %)", fontsize=10)
     save(fig, path)
 

@@ -37,6 +37,7 @@ STUDIES: dict[str, Study] = {
     "claims": Study("tailwalker.studies.claims_table", "main", parallel=False),
     "slope-reader": Study("tailwalker.studies.slope_reader", "main", parallel=False),
     "engines": Study("tailwalker.studies.engines", "main"),
+    "sensitivity": Study("tailwalker.studies.sensitivity", "main"),
 }
 
 

@@ -105,8 +105,8 @@ def test_the_open_loop_walks_agree_away_from_the_gaits_limits(tmp_path):
     """engines.CASES on level ground at 0.5-0.7 Hz and on 8 and 10 degrees with Table 2's postures:
     the same verdict, and a cycle of MuJoCo within 5 % of a cycle of Exudyn (both starts) in steady
     speed and step length; the standing lean equal. 12 s walks (the speed is measured after 5 s)."""
-    cases = tuple(c for c in engines.CASES if (c.slope_deg, c.f) in ((0, 0.5), (0, 0.7), (8, 0.5), (10, 0.6))
-                  and not c.boundary)
+    cases = tuple(c for c in engines.CASES if (c.slope_deg, c.f, c.theta0) in ((0, 0.5, 0.06), (0, 0.7, 0.06), (8, 0.5, 0.10),
+                                                                         (10, 0.6, 0.12)) and not c.boundary)
     assert len(cases) == 4
     _, summary = engines.open_loop(tmp_path, cases, duration=12.0, workers=2)
     for s in summary:

@@ -64,6 +64,22 @@ def test_committed_runs_replay_to_the_bit(run, fitness, tmp_path):
     assert json.loads((tmp_path / "summary.json").read_text())["fitness_m"] == fitness
 
 
+@pytest.mark.parametrize("seed, fitness, exudyn", [(1, 3.3752137992633595, "fell"), (2, 3.406091334372343, "fell"),
+                                                  (3, 3.427242056481346, "fell")])
+def test_the_paper_study_screened_in_mujoco_replays_to_the_bit(seed, fitness, exudyn, tmp_path):
+    """The paper's GA evolved in MuJoCo (docs/evolution.md): each best.json replays in the engine it
+    records to the fitness it was scored with, and its confirm.json holds that genome's Exudyn
+    trial, which fell."""
+    from tailwalker.studies.cli import main
+
+    run = RESULTS / "mujoco-paper" / f"seed{seed}"
+    assert main(["trial", "--genome", str(run / "best.json"), "--out", str(tmp_path)]) == 0
+    summary = json.loads((tmp_path / "summary.json").read_text())
+    assert summary["engine"] == "mujoco" and summary["fitness_m"] == fitness
+    best = json.loads((run / "confirm.json").read_text())["rows"][0]
+    assert best["fitness_m"] == fitness and best["exudyn_status"] == exudyn
+
+
 @pytest.mark.slow
 @pytest.mark.parametrize("run, fitness", [("paper-seed1", 3.3741924387736155), ("paper-seed2", 3.487540549180116),
                                           ("paper-seed3", 3.413063516830337),
