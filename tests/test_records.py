@@ -72,12 +72,39 @@ def test_the_paper_study_screened_in_mujoco_replays_to_the_bit(seed, fitness, ex
     trial, which fell."""
     from tailwalker.studies.cli import main
 
-    run = RESULTS / "mujoco-paper" / f"seed{seed}"
+    run = RESULTS / "calibrated-foot" / "mujoco-paper" / f"seed{seed}"
     assert main(["trial", "--genome", str(run / "best.json"), "--out", str(tmp_path)]) == 0
     summary = json.loads((tmp_path / "summary.json").read_text())
     assert summary["engine"] == "mujoco" and summary["fitness_m"] == fitness
     best = json.loads((run / "confirm.json").read_text())["rows"][0]
     assert best["fitness_m"] == fitness and best["exudyn_status"] == exudyn
+
+
+@pytest.mark.parametrize("run, mujoco, exudyn", [("every-claim-f65-seed1", 3.3221785304291274, 3.345102574293566),
+                                                 ("every-claim-f65-seed2", 3.4977462192394846, 2.5419319886744924),
+                                                 ("every-claim-f65-seed3", 3.45741645456559, 3.3612890434042604)])
+def test_the_every_claim_controllers_replay_to_the_bit(run, mujoco, exudyn, tmp_path):
+    """The every-claim-f65 runs (docs/results.md leads with them), screened in MuJoCo: each best.json
+    replays on the paper trial in MuJoCo, the engine it records, to the bit; its paper-trial study,
+    run in Exudyn, holds the distance an Exudyn replay gives (the slow test replays it)."""
+    from tailwalker.studies.cli import main
+
+    folder = RESULTS / "calibrated-foot" / run
+    assert main(["trial", "--genome", str(folder / "best.json"), "--out", str(tmp_path)]) == 0
+    assert json.loads((tmp_path / "summary.json").read_text())["fitness_m"] == mujoco
+    assert json.loads((folder / "studies" / "paper-trial" / "summary.json").read_text())["fitness_m"] == exudyn
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("run, exudyn", [("every-claim-f65-seed1", 3.345102574293566),
+                                         ("every-claim-f65-seed2", 2.5419319886744924),
+                                         ("every-claim-f65-seed3", 3.3612890434042604)])
+def test_the_every_claim_controllers_replay_in_exudyn_to_the_bit(run, exudyn, tmp_path):
+    from tailwalker.studies.cli import main
+
+    folder = RESULTS / "calibrated-foot" / run
+    assert main(["trial", "--genome", str(folder / "best.json"), "--engine", "exudyn", "--out", str(tmp_path)]) == 0
+    assert json.loads((tmp_path / "summary.json").read_text())["fitness_m"] == exudyn
 
 
 @pytest.mark.slow
