@@ -64,15 +64,18 @@ def test_committed_runs_replay_to_the_bit(run, fitness, tmp_path):
     assert json.loads((tmp_path / "summary.json").read_text())["fitness_m"] == fitness
 
 
-@pytest.mark.parametrize("seed, fitness, exudyn", [(1, 3.3752137992633595, "fell"), (2, 3.406091334372343, "fell"),
-                                                  (3, 3.427242056481346, "fell")])
+@pytest.mark.parametrize("seed, fitness, exudyn", [("seed1", 3.3752137992633595, "fell"), ("seed2", 3.406091334372343, "fell"),
+                                                  ("seed3", 3.427242056481346, "fell"),
+                                                  ("cmaes-seed1", 3.533426518051669, "fell"),
+                                                  ("cmaes-seed2", 3.374110135566523, "fell"),
+                                                  ("cmaes-seed3", 3.515191412976287, "fell")])
 def test_the_paper_study_screened_in_mujoco_replays_to_the_bit(seed, fitness, exudyn, tmp_path):
-    """The paper's GA evolved in MuJoCo (docs/evolution.md): each best.json replays in the engine it
+    """The paper's GA and CMA-ES evolved in MuJoCo (docs/evolution.md): each best.json replays in the engine it
     records to the fitness it was scored with, and its confirm.json holds that genome's Exudyn
     trial, which fell."""
     from tailwalker.studies.cli import main
 
-    run = RESULTS / "calibrated-foot" / "mujoco-paper" / f"seed{seed}"
+    run = RESULTS / "calibrated-foot" / "mujoco-paper" / seed
     assert main(["trial", "--genome", str(run / "best.json"), "--out", str(tmp_path)]) == 0
     summary = json.loads((tmp_path / "summary.json").read_text())
     assert summary["engine"] == "mujoco" and summary["fitness_m"] == fitness
