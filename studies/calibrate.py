@@ -29,7 +29,7 @@ from pathlib import Path
 from typing import Any, Callable
 
 from tailwalker.model.ankle import ANKLE_REFERENCES
-from tailwalker.model.arguments import float_list
+from tailwalker.model.arguments import add_engine_option, float_list
 from tailwalker.model.parameters import ModelParameters
 from tailwalker.model.plotting import plt, save
 from tailwalker.model.status import OK
@@ -79,7 +79,10 @@ def _row(index: int, iteration: int, values: dict[str, float], stats: dict[str, 
 
 
 def _searched(overrides: dict[str, dict[str, Any]]) -> dict[str, dict[str, Any]]:
-    """A candidate as the search walks it: at the search's solver step."""
+    """A candidate as the search walks it: at the search's solver step in Exudyn (MuJoCo keeps its
+    1 ms step, which its loop-closing constraints are tuned to)."""
+    if overrides.get("solver", {}).get("engine", "exudyn") != "exudyn":
+        return overrides
     return {**overrides, "solver": {**overrides.get("solver", {}), "step_size": SEARCH_STEP}}
 
 
@@ -90,7 +93,7 @@ def _walks(duration: float) -> list[Walk]:
 def search(out: Path, workers: int, budget: int, seed: int, popsize: int | None = None,
            duration: float = DURATION, say: Callable[[str], None] | None = None,
            executor: Executor | None = None, reading: str = "gravity",
-           search_zero: bool = False) -> list[dict[str, Any]]:
+           search_zero: bool = False, engine: str = "exudyn") -> list[dict[str, Any]]:
     """Run (or replay and continue) the CMA-ES search; one row per candidate, in order; the walks on
     ``executor`` when given (a Dask client's), else on ``workers`` processes; the ankle's zero is
     searched too when ``search_zero``."""
@@ -109,7 +112,7 @@ def search(out: Path, workers: int, budget: int, seed: int, popsize: int | None 
         iteration += 1
         points = es.ask()
         values = [{q.key: q.value(u) for q, u in zip(quantities, x)} for x in points]
-        jobs = [_jobs(_searched(candidate(v, reading)), _walks(duration)) for v in values]
+        jobs = [_jobs(_searched(candidate(v, reading, engine)), _walks(duration)) for v in values]
         t0 = time.perf_counter()
         results = run_jobs([j for js in jobs for j in js], out, workers, label="calibrate", progress=lambda s: None,
                            executor=executor)
@@ -154,13 +157,13 @@ def parse_scan(text: str) -> tuple[str, list[float]]:
 
 def scan(out: Path, workers: int, key: str, values: list[float], duration: float = DURATION,
          say: Callable[[str], None] | None = None, executor: Executor | None = None,
-         reading: str = "gravity") -> list[dict[str, Any]]:
+         reading: str = "gravity", engine: str = "exudyn") -> list[dict[str, Any]]:
     """The cost of the default robot with one quantity ``key`` at each of ``values`` (the rest as the
     defaults hold them): one row per value, scored and recorded as :func:`search` does."""
     say = say or (lambda s: print(s, file=sys.stderr, flush=True))
     base = default_values()
     points = [{**base, key: v} for v in values]
-    jobs = [_jobs(_searched(candidate(p, reading)), _walks(duration)) for p in points]
+    jobs = [_jobs(_searched(candidate(p, reading, engine)), _walks(duration)) for p in points]
     results = run_jobs([j for js in jobs for j in js], out, workers, label="calibrate scan", progress=say,
                        executor=executor)
     by_key = {r["key"]: r for r in results}
@@ -172,12 +175,12 @@ def scan(out: Path, workers: int, key: str, values: list[float], duration: float
 
 
 def check(out: Path, workers: int, values: dict[str, float], duration: float = DURATION,
-          executor: Executor | None = None, reading: str = "gravity") -> list[dict[str, Any]]:
+          executor: Executor | None = None, reading: str = "gravity", engine: str = "exudyn") -> list[dict[str, Any]]:
     """The chosen candidate's checks: the cost walks again (at the model's step, and from the tail's
     other side), constant slopes with Table 2's theta0, flat ground at 0.5 and 0.6 Hz, the paper
     staircase with Table 2 schedules, and the cost walks with each quantity the search held moved to
     either end of its bounds."""
-    overrides = candidate(values, reading)
+    overrides = candidate(values, reading, engine)
     plan: list[tuple[str, list[Job]]] = [("checked: " + w.name, _jobs(overrides, [w])) for w in _walks(duration)]
     plan += [("other side: " + w.name, _jobs(overrides, [w], -1.0)) for w in _walks(duration)]
     plan += [(f"{s:g} deg, theta0 {th:g}", _jobs(overrides, [Walk(f"up{s}", s, th, duration=duration)]))
@@ -310,22 +313,23 @@ def _speed_figure(checks: list[dict[str, Any]], path: Path) -> None:
 
 def study(out: Path, workers: int, budget: int, seed: int, popsize: int | None = None,
           duration: float = DURATION, executor: Executor | None = None, reading: str = "gravity",
-          scanned: tuple[str, list[float]] | None = None, search_zero: bool = False) -> dict[str, Any]:
+          scanned: tuple[str, list[float]] | None = None, search_zero: bool = False,
+          engine: str = "exudyn") -> dict[str, Any]:
     """Search (or, with ``scanned``, walk one quantity along its values), check the best candidate,
     and write every output; returns calibrate.json's content. ``reading``: the reading of eq. 1
     every candidate has (gravity or foot)."""
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     if scanned:
-        rows = scan(out, workers, *scanned, duration, executor=executor, reading=reading)
+        rows = scan(out, workers, *scanned, duration, executor=executor, reading=reading, engine=engine)
     else:
         rows = search(out, workers, budget, seed, popsize, duration, executor=executor, reading=reading,
-                      search_zero=search_zero)
+                      search_zero=search_zero, engine=engine)
     best = min(rows, key=lambda r: r["cost"])
     keys = [q.key for q in searched(search_zero)]
     keys += [scanned[0]] if scanned and scanned[0] not in keys else []
     values = {k: best[k] for k in keys}
-    checks = check(out, workers, values, duration, executor, reading)
+    checks = check(out, workers, values, duration, executor, reading, engine)
     write_rows(checks, out / "chosen.csv")
     _speed_figure(checks, out / "speed.png")
     met = targets_met(checks)
@@ -367,6 +371,7 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--scan", metavar="GROUP.NAME=V1,V2,...",
                    help="instead of the search: the default robot with this one quantity at each value "
                         "(e.g. actuator.ankle_zero=0.06,0.07,0.08), scored by the same walks and cost")
+    add_engine_option(p, "exudyn, the reference; mujoco is about 8 times faster, with its own contact model")
     p.add_argument("--walk-duration", type=float, default=DURATION,
                    help="seconds per walk; shorter than 10 s only for a smoke test (the statistics skip 5 s)")
 
@@ -394,7 +399,8 @@ def main(args: argparse.Namespace) -> int:
     client = _dask_client(args.dask) if args.dask else None
     try:
         summary = study(args.out, args.workers, args.budget, args.seed, args.popsize, args.walk_duration,
-                        client.get_executor() if client else None, args.ankle_reference, scanned, args.search_zero)
+                        client.get_executor() if client else None, args.ankle_reference, scanned, args.search_zero,
+                        args.engine or "exudyn")
     finally:
         if client is not None:
             client.close()

@@ -147,14 +147,19 @@ TARGETS: dict[str, Target] = {
 FALL_PENALTY = 100.0  #: cost of a walk that falls or fails, plus as much again for the time it missed
 
 
-def candidate(u: Mapping[str, float] | list[float], reading: str = "gravity") -> dict[str, dict[str, Any]]:
+def candidate(u: Mapping[str, float] | list[float], reading: str = "gravity",
+              engine: str = "exudyn") -> dict[str, dict[str, Any]]:
     """Model overrides (group -> {name: value}) of a point of the search: a list of coordinates in
     [0, 1] in :data:`SEARCHED` order, or a mapping ``group.name`` -> physical value; ``reading`` is
-    the reading of eq. 1 every candidate has (``actuator.ankle_reference``: gravity or foot)."""
+    the reading of eq. 1 every candidate has (``actuator.ankle_reference``: gravity or foot), and
+    ``engine`` the engine its walks run in (named in the overrides only when not Exudyn, so a
+    calibration folder made in Exudyn keeps its results' keys)."""
     values = (dict(zip((q.key for q in SEARCHED), (q.value(x) for q, x in zip(SEARCHED, u))))
               if not isinstance(u, Mapping) else dict(u))
     groups: dict[str, dict[str, Any]] = {g: dict(v) for g, v in FIXED.items()}
     groups["actuator"]["ankle_reference"] = reading
+    if engine != "exudyn":
+        groups["solver"] = {**groups.get("solver", {}), "engine": engine}
     for key, value in values.items():
         group, name = key.split(".")
         groups.setdefault(group, {})[name] = float(value)

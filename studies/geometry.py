@@ -15,6 +15,7 @@ from pathlib import Path
 from typing import Any
 
 
+from tailwalker.model.arguments import add_engine_option
 from tailwalker.model.parameters import ModelParameters
 from tailwalker.model.plotting import plt, save
 from tailwalker.model.run import run
@@ -29,9 +30,10 @@ STAIR_THETA0 = (0.06, 0.06, 0.07, 0.12, 0.12)
 KEYS = ("steady_speed_mps", "step_length_m", "min_foot_clearance_m", "max_stance_slip_m", "distance_m")
 
 
-def walk(robot: dict[str, Any], scenario: str, duration: float, variant: str = "minimal") -> dict[str, Any]:
+def walk(robot: dict[str, Any], scenario: str, duration: float, variant: str = "minimal",
+         engine: str = "exudyn") -> dict[str, Any]:
     """One open-loop run of a geometry: ``flat`` or ``stairs``; returns the gait statistics."""
-    params = ModelParameters().replace(robot=robot, solver={"variant": variant})
+    params = ModelParameters().replace(robot=robot, solver={"variant": variant, "engine": engine})
     if scenario == "flat":
         plan, slope = FLAT_GAIT, SlopeProfile.constant(0.0)
     else:
@@ -54,21 +56,23 @@ def grid(quick: bool) -> list[dict[str, Any]]:
     return [dict(zip(axes, values)) for values in itertools.product(*axes.values())]
 
 
-def key(robot: dict[str, Any], scenario: str) -> str:
-    """The results key of one geometry on one walk, so a rerun finds the walks already done."""
-    return scenario + ":" + ",".join(f"{k}={v:g}" for k, v in robot.items())
+def key(robot: dict[str, Any], scenario: str, engine: str = "exudyn") -> str:
+    """The results key of one geometry on one walk, so a rerun finds the walks already done (a walk in
+    another engine than Exudyn names it)."""
+    return scenario + ":" + ",".join(f"{k}={v:g}" for k, v in robot.items()) + ("" if engine == "exudyn" else f":{engine}")
 
 
-def study(out: Path, workers: int, quick: bool = False, flat_duration: float = 15.0) -> list[dict[str, Any]]:
+def study(out: Path, workers: int, quick: bool = False, flat_duration: float = 15.0,
+          engine: str = "exudyn") -> list[dict[str, Any]]:
     """Walk every geometry on flat ground and on the paper's staircase; write ``geometry.csv`` and its
     figure."""
     geometries = grid(quick)
-    jobs = [Job(key(g, s), walk, {"robot": g, "scenario": s, "duration": d})
+    jobs = [Job(key(g, s, engine), walk, {"robot": g, "scenario": s, "duration": d, "engine": engine})
             for g in geometries for s, d in (("flat", flat_duration), ("stairs", 25.0))]
     results = {r["key"]: r for r in run_jobs(jobs, out, workers, label="geometry")}
     rows = []
     for g in geometries:
-        flat, stairs = results[key(g, "flat")], results[key(g, "stairs")]
+        flat, stairs = results[key(g, "flat", engine)], results[key(g, "stairs", engine)]
         rows.append({**g, **{f"flat_{k}": flat.get(k) for k in ("status", *KEYS)},
                      "stairs_status": stairs.get("status"), "stairs_distance_m": stairs.get("distance_m"),
                      "stairs_time_s": stairs.get("time_s")})
@@ -105,10 +109,11 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     """The sweep's options: the quick grid and the flat walk's length."""
     p.add_argument("--quick", action="store_true", help="a 2-point grid (seconds, for tests)")
     p.add_argument("--flat-duration", type=float, default=15.0, help="duration of the flat-ground walk [s]")
+    add_engine_option(p, "exudyn")
 
 
 def main(args: argparse.Namespace) -> int:
     """Run the geometry sweep as the options say; returns the exit status."""
-    rows = study(args.out, args.workers, args.quick, args.flat_duration)
+    rows = study(args.out, args.workers, args.quick, args.flat_duration, args.engine or "exudyn")
     print(f"geometry: {len(rows)} geometries; wrote {args.out / 'geometry.csv'} and geometry.png")
     return 0

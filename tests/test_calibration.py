@@ -1,5 +1,6 @@
 """The calibration's cost, its search space and its resumable search (with a stand-in walk)."""
 import csv
+import dataclasses
 import math
 
 import pytest
@@ -171,3 +172,17 @@ def test_the_zero_is_searched_only_when_asked(tmp_path, monkeypatch):
     zeros = [r[ANKLE_ZERO.key] for r in rows]
     assert len(set(zeros)) == 4 and all(ANKLE_ZERO.low <= z <= ANKLE_ZERO.high for z in zeros)
     assert sorted({a["ankle_zero"] for a in calls}) == sorted(zeros)
+
+
+def test_the_engine_reaches_every_walk_and_exudyn_keeps_its_keys(tmp_path):
+    """``--engine mujoco`` walks every candidate in MuJoCo at its own 1 ms step (the search's 2 ms
+    is Exudyn's); with Exudyn the overrides, and so the results' keys of existing folders, are as
+    before (no engine named)."""
+    exudyn, mujoco = candidate({}, "foot"), candidate({}, "foot", "mujoco")
+    assert "engine" not in exudyn["solver"] and mujoco["solver"]["engine"] == "mujoco"
+    assert calibrate._searched(exudyn)["solver"]["step_size"] == calibrate.SEARCH_STEP
+    assert "step_size" not in calibrate._searched(mujoco)["solver"]
+    spec = dataclasses.asdict(dataclasses.replace(WALKS[0], duration=6.0))
+    walked = calibrate.walk(mujoco, spec)
+    assert walked["steady_speed_mps"] == calibrate.walk(mujoco, spec)["steady_speed_mps"]  # deterministic
+    assert calibrate.walk(candidate({}, "foot"), spec)["steady_speed_mps"] != walked["steady_speed_mps"]

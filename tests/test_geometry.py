@@ -37,3 +37,12 @@ def test_static_lean_solves_the_moment_balance():
 def test_too_soft_ankles_are_rejected():
     with pytest.raises(ValueError, match="cannot hold"):
         static_lean(RobotParameters(), 1.0, 0.06)
+
+
+def test_a_walk_in_another_engine_has_its_own_key():
+    """A folder's Exudyn walks keep their keys; a MuJoCo walk of the same geometry is another result."""
+    from tailwalker.studies.geometry import key
+
+    robot = {"foot_width": 0.1}
+    assert key(robot, "flat") == key(robot, "flat", "exudyn") == "flat:foot_width=0.1"
+    assert key(robot, "flat", "mujoco") == "flat:foot_width=0.1:mujoco"
