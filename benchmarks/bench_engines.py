@@ -5,7 +5,9 @@ Each engine scores the same random genomes on the ``paper`` scenario (25 s, FMU 
 scoring mode: only the first and last state recorded), interleaved engine by engine so both see the
 same machine load. Prints per engine: CPU seconds per trial, trials per minute per core, the
 simulated seconds per CPU second, and the CPU time of a paper-scale evolution (1055 trials, the
-paper's GA from generation 0) at the mean simulated length of these trials, divided over 2 cores.
+paper's GA from generation 0) at the mean simulated length of these trials, divided over 2 cores;
+then where a MuJoCo step's time goes: the plant's loop (tail command and roll stop in Python, then
+``mj_step``) against bare ``mj_step`` calls on the same walking state.
 Not a test: run it on an otherwise idle machine and record its output in docs/performance.md.
 
     python benchmarks/bench_engines.py [--genomes 8] [--repeat 2]
@@ -67,6 +69,28 @@ def main() -> None:
               f"{sum(x == 'ok' for x in ended[name])}/{n} |")
     print(f"# MuJoCo is {cpu['exudyn'] / cpu['mujoco']:.1f} times faster per trial (CPU time; the mean simulated length "
           f"of a trial: {simulated['exudyn'] / n:.1f} s in Exudyn, {simulated['mujoco'] / n:.1f} s in MuJoCo)")
+    mujoco_step_cost()
+
+
+def mujoco_step_cost(steps: int = 5000) -> None:
+    """Microseconds per 1 ms step of a level walk (f 0.6, after 5 s): the plant's loop and bare
+    ``mj_step`` from the same state, one after the other."""
+    import mujoco
+
+    from tailwalker.model.command import FLAT_GAIT
+    from tailwalker.model.plant import open_plant
+
+    sim = open_plant(evolution_settings().model.replace(solver={"engine": "mujoco"}), FLAT_GAIT)
+    sim.advance_to(5.0)
+    t = time.process_time()
+    sim.advance_to(5.0 + steps * sim.model.opt.timestep)
+    loop = (time.process_time() - t) / steps
+    t = time.process_time()
+    for _ in range(steps):
+        mujoco.mj_step(sim.model, sim.data)
+    bare = (time.process_time() - t) / steps
+    print(f"# MuJoCo, level walk at 5 s ({sim.data.ncon} contacts, {sim.data.nefc} constraint rows): "
+          f"{loop * 1e6:.1f} us per step in the plant's loop, {bare * 1e6:.1f} us of them in mj_step")
 
 
 if __name__ == "__main__":

@@ -33,6 +33,10 @@ class AnkleSpring:
     damping: float    #: [N m s/rad]
     rest_angle: float  #: the joint angle from the foot at which the spring is relaxed [rad]
 
+    def torque(self, q: float, qd: float) -> float:
+        """Eq. 1 at joint angle ``q`` from the foot and rate ``qd``: -k (q - rest angle) - d qdot."""
+        return -self.stiffness * (q - self.rest_angle) - self.damping * qd
+
 
 def ankle_spring(reference: str, split: str, stiffness: float, theta0: float, damping: float,
                  slope: float, zero: float = 0.0) -> AnkleSpring:

@@ -71,6 +71,20 @@ def tail_inertia(robot: RobotParameters) -> eu.RigidBodyInertia:
     return inertia.Translated([-back * tail_com_distance(robot), 0, 0])
 
 
+def tail_pivot_inertia(robot: RobotParameters, inertia: eu.RigidBodyInertia | None = None) -> float:
+    """The tail's moment of inertia about its pivot's vertical axis [kg m^2]: its inertia about the
+    centre of mass (:func:`tail_inertia`) shifted back to the pivot; the servo's feed-forward gain."""
+    inertia = inertia or tail_inertia(robot)
+    d = tail_com_distance(robot)
+    return float(inertia.InertiaCOM()[1, 1]) + robot.m_tail * d * d
+
+
+def sole_height(params: ModelParameters, slope: float) -> float:
+    """Where the soles start [m]: sunk to the static penetration of the 8 corner contacts on ground
+    of ``slope``, so the robot starts at rest in every engine."""
+    return -params.robot.m_total * 9.81 * math.cos(slope) / (8 * params.contact.stiffness)
+
+
 def _torso(robot: RobotParameters) -> eu.RigidBodyInertia:
     """The torso as a box from ``h_top / 2`` below the hip axes up to ``torso_top``, about the hip
     centre (its centre of mass sits above the axes when it reaches up to H_T)."""
@@ -223,9 +237,7 @@ def _tail(a: _Assembly, params: ModelParameters, ref: Pose, start: Pose, tail_i:
     ref_tail_com = ref.tail_pivot + tail_com_distance(robot) * tail_direction(robot, 0.0)
     tail_body = a.body("tail", tail_i, ref_tail_com, start.tail_pivot + (ref_tail_com - ref.tail_pivot))
     a.revolute(torso, tail_body, ref.tail_pivot, [0, 1, 0])
-    # inertia about the pivot's vertical axis: the COM inertia shifted back to the pivot
-    d = tail_com_distance(robot)
-    pivot_inertia = float(tail_i.InertiaCOM()[1, 1]) + robot.m_tail * d * d
+    pivot_inertia = tail_pivot_inertia(robot, tail_i)
     servo_fn = eu.CreateSymbolicUserFunction(
         a.mbs, symbolic_servo_torque(tail, actuator.tail_kp, actuator.tail_kd,
                                      pivot_inertia if actuator.tail_feedforward else 0.0),
@@ -261,8 +273,7 @@ def build(mbs: exu.MainSystem, params: ModelParameters, lean: float, rest_angle:
     numbering, and so the solver's, follows it.
     """
     robot = params.robot
-    # the soles sink to the static penetration of the corner contacts, so the start is at rest
-    sole = -robot.m_total * 9.81 * math.cos(slope) / (8 * params.contact.stiffness)
+    sole = sole_height(params, slope)
     ref, start = pose(robot, 0.0, sole_height=sole), pose(robot, lean, sole_height=sole)
     inertias = body_inertias(robot)
     a = _Assembly(mbs, slope, minimal=params.solver.variant == "minimal")

@@ -42,7 +42,7 @@ FLAT_GAIT = GaitCommand(f=0.6, K=9.5, theta0=0.06, b=0.5)
 class GaitInputs:
     """The gait command a plant holds and how it takes a new one: what every engine's plant shares.
 
-    The plant keeps ``_inputs`` (f, K, theta0, b), its ``tail`` reference (:class:`~.tail.TailReference`)
+    The plant keeps ``_command`` (f, K, theta0, b), its ``tail`` reference (:class:`~.tail.TailReference`)
     and ``time``, and passes the ankle springs on to its engine in ``_set_springs``."""
 
     _command: GaitCommand

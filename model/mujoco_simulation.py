@@ -18,9 +18,9 @@ import time
 import numpy as np
 
 from .ankle import ankle_spring
-from .builder import ROLL_STOP_RAMP, body_inertias
+from .builder import ROLL_STOP_RAMP, sole_height, tail_pivot_inertia
 from .command import GaitCommand, GaitInputs
-from .geometry import SIDE_NAMES, SIDES, gravity_vector, static_lean, tail_com_distance
+from .geometry import SIDE_NAMES, SIDES, gravity_vector, static_lean
 from .mujoco_model import ANKLE_JOINT, ROLL_STOP_JOINT, TAIL_JOINT, mjcf
 from .parameters import ModelParameters
 from .readings import PoseReadings
@@ -52,8 +52,7 @@ class MujocoBiped(GaitInputs, PoseReadings):
         robot, actuator = params.robot, params.actuator
         self.tail = TailReference(amplitude=actuator.tail_amplitude, ramp_time=actuator.tail_ramp_time,
                                   direction=tail_direction, frequency=command.f, phase0=tail_phase)
-        sole = -robot.m_total * 9.81 * math.cos(slope) / (8 * params.contact.stiffness)
-        self.model = mj.MjModel.from_xml_string(mjcf(params, sole))
+        self.model = mj.MjModel.from_xml_string(mjcf(params, sole_height(params, slope)))
         self.data = mj.MjData(self.model)
         m = self.model
         self._h = m.opt.timestep
@@ -70,10 +69,7 @@ class MujocoBiped(GaitInputs, PoseReadings):
         self._tail_q, self._tail_v = int(m.jnt_qposadr[tail]), int(m.jnt_dofadr[tail])
         roll = joint(ROLL_STOP_JOINT)
         self._roll_q, self._roll_v = int(m.jnt_qposadr[roll]), int(m.jnt_dofadr[roll])
-        inertia = body_inertias(robot)["tail"]
-        d = tail_com_distance(robot)
-        pivot_inertia = float(inertia.InertiaCOM()[1, 1]) + robot.m_tail * d * d
-        self._kff = pivot_inertia if actuator.tail_feedforward else 0.0
+        self._kff = tail_pivot_inertia(robot) if actuator.tail_feedforward else 0.0
         self._stop = (robot.roll_stop, robot.roll_stop_angle, robot.roll_stop_stiffness, robot.roll_stop_damping,
                       robot.roll_damping)
         self._reading = (actuator.ankle_reference, actuator.ankle_split)
@@ -163,7 +159,7 @@ class MujocoBiped(GaitInputs, PoseReadings):
         return self.time / self.wall_time if self.wall_time > 0 else float("nan")
 
     def solver_statistics(self) -> dict[str, int]:
-        """MuJoCo's fixed steps taken and the largest number of contacts at once so far."""
+        """MuJoCo's fixed steps taken so far."""
         return {"steps": self._steps}
 
     # ---- readings -----------------------------------------------------------------------------
@@ -174,21 +170,22 @@ class MujocoBiped(GaitInputs, PoseReadings):
     def body_position(self, name: str) -> np.ndarray:
         return self.data.xpos[self._bodies[name]].copy()
 
-    def body_velocity(self, name: str) -> np.ndarray:
+    def _velocity(self, name: str) -> np.ndarray:
+        """(angular, linear) velocity of a body's frame origin in the world frame."""
         mj = self._mj
         v = np.zeros(6)
         mj.mj_objectVelocity(self.model, self.data, mj.mjtObj.mjOBJ_XBODY, self._bodies[name], v, 0)
-        return v[3:]
+        return v
+
+    def body_velocity(self, name: str) -> np.ndarray:
+        return self._velocity(name)[3:]
 
     def body_rotation(self, name: str) -> np.ndarray:
         return self.data.xmat[self._bodies[name]].reshape(3, 3).copy()
 
     def body_angular_velocity(self, name: str) -> np.ndarray:
         """Angular velocity of a body [rad/s], in the world frame (read-only: the energy balance)."""
-        mj = self._mj
-        v = np.zeros(6)
-        mj.mj_objectVelocity(self.model, self.data, mj.mjtObj.mjOBJ_XBODY, self._bodies[name], v, 0)
-        return v[:3]
+        return self._velocity(name)[:3]
 
     def constraint_power(self) -> float:
         """Power of all constraint forces on the robot [W]: the contacts and the loop-closing
@@ -200,8 +197,7 @@ class MujocoBiped(GaitInputs, PoseReadings):
     def ankle(self, side: int) -> tuple[float, float, float]:
         """(q, qdot, torque) of one ankle: q the foot hinge's angle, the torque eq. 1's as read."""
         q, qd = float(self.data.qpos[self._ankle_q[side]]), float(self.data.qvel[self._ankle_v[side]])
-        s = self._spring
-        return q, qd, -s.stiffness * (q - s.rest_angle) - s.damping * qd
+        return q, qd, self._spring.torque(q, qd)
 
     def tail_state(self) -> tuple[float, float, float, float]:
         """(q, qdot, q_ref, servo torque on the tail) of the tail joint."""

@@ -76,12 +76,11 @@ class BipedReadings(PoseReadings):
 
     def ankle(self, side: int) -> tuple[float, float, float]:
         """(q, qdot, torque) of one ankle: q the joint angle from the foot, the torque eq. 1's as
-        :mod:`.ankle` reads it, -k (q - offset) - d qdot, with the spring's k, offset and d in force."""
+        :mod:`.ankle` reads it (:meth:`~.ankle.AnkleSpring.torque`) with the spring in force."""
         handle = self.handles.ankle_springs[side]
         q = self.mbs.GetObjectOutput(handle, _OUT.Rotation)
         qd = self.mbs.GetObjectOutput(handle, _OUT.AngularVelocityLocal)
-        spring = self._spring
-        return q, qd, -spring.stiffness * (q - spring.rest_angle) - spring.damping * qd
+        return q, qd, self._spring.torque(q, qd)
 
     def tail_state(self) -> tuple[float, float, float, float]:
         """(q, qdot, q_ref, servo torque on the tail) of the tail joint."""

@@ -26,7 +26,7 @@ from dataclasses import dataclass
 from typing import Any, Iterable
 
 from tailwalker.model.command import GaitCommand
-from tailwalker.model.parameters import ModelParameters
+from tailwalker.model.parameters import ENGINES, ModelParameters
 from tailwalker.model.status import OK
 
 from .calibration import DURATION, WALKS
@@ -176,7 +176,7 @@ def main(argv: list[str] | None = None) -> int:
     markdown table (speed m/s / step m per run)."""
     ap = argparse.ArgumentParser(prog="python -m tailwalker.studies.cycles", description=main.__doc__)
     ap.add_argument("--duration", type=float, default=DURATION, help="seconds per walk (default %(default)g)")
-    ap.add_argument("--engine", choices=("exudyn", "mujoco"), default="exudyn", help="physics engine (default %(default)s)")
+    ap.add_argument("--engine", choices=ENGINES, default="exudyn", help="physics engine (default %(default)s)")
     ap.add_argument("--workers", type=int, default=2, help="processes (default %(default)d)")
     args = ap.parse_args(argv)
     params = default_robot().replace(solver={"engine": args.engine})

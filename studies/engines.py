@@ -157,8 +157,6 @@ def figure(rows: list[dict[str, Any]], summary: list[dict[str, Any]], path: Path
 
 def closed_loop(runs: list[Path], out: Path, workers: int = 1) -> list[dict[str, Any]]:
     """Each run's best genome on its scoring scenarios in both engines (resumable)."""
-    from tailwalker.evolve.evaluate import score
-
     from .controller_source import of_run
 
     jobs = []
@@ -169,7 +167,6 @@ def closed_loop(runs: list[Path], out: Path, workers: int = 1) -> list[dict[str,
             jobs.append(Job(f"closed:{source.origin}:{e}", _closed_trial,
                             {"genes": list(source.genes), "scenarios": source.config.scenarios(), "settings": settings}))
     results = run_jobs(jobs, out, workers, "engines")
-    del score
     return [{"run": j.key.split(":")[1], "engine": j.key.split(":")[2], **{k: v for k, v in r.items() if k != "key"}}
             for j, r in zip(jobs, results)]
 
