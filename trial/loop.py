@@ -1,11 +1,13 @@
-"""The co-simulation loop (the trial engine): the CTRNN controller and the Exudyn biped in lock-step (paper Fig. 9).
+"""The co-simulation loop (the trial engine): the CTRNN controller and the biped, in either engine, in lock-step
+(paper Fig. 9).
 
 Each communication step n (``dt``, default 10 ms) over [t_n, t_n+1]:
 
 1. the outputs the controller returned last (computed from its state at t_n) set the ankle springs
    (K, theta0, b) and the tail frequency f of the plant;
 2. the ground slope at t_n goes to the controller, which advances to t_n+1 (zero-order hold);
-3. Exudyn advances the biped to t_n+1 with the slope and command of step 1, keeping its solver state.
+3. the plant (:mod:`~tailwalker.model.plant`) advances the biped to t_n+1 with the slope and command
+   of step 1, keeping its solver state.
 
 The controller has no direct feed-through, so there is no algebraic loop; the price is the usual
 one-step delay: the plant sees outputs one communication step old. The controller may be the FMU
@@ -40,7 +42,7 @@ class CosimulationResult:
     simulated_time: float
     wall_time: float
     controller_time: float   #: wall seconds inside the controller's step
-    plant_time: float        #: wall seconds inside Exudyn
+    plant_time: float        #: wall seconds inside the engine
     setup_time: float        #: wall seconds to reset the controller and build and initialise the biped
     realtime_factor: float
     solver: dict
@@ -50,7 +52,7 @@ class CosimulationResult:
 
     @property
     def overhead_share(self) -> float:
-        """Share of the stepping loop's wall time spent outside Exudyn: the controller and the master
+        """Share of the stepping loop's wall time spent outside the engine: the controller and the master
         loop (applying outputs and slope, fall checks, recording); the one-off setup is not counted."""
         loop = self.wall_time - self.setup_time
         return 1.0 - self.plant_time / loop if loop > 0 else float("nan")
