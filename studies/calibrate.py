@@ -30,7 +30,7 @@ from typing import Any, Callable
 
 from tailwalker.model.ankle import ANKLE_REFERENCES
 from tailwalker.model.arguments import add_engine_option, float_list
-from tailwalker.model.parameters import ModelParameters
+from tailwalker.model.parameters import ActuatorParameters, ModelParameters
 from tailwalker.model.plotting import plt, save
 from tailwalker.model.status import OK
 
@@ -40,11 +40,12 @@ from .jobs import Job, run_jobs
 from .tables import write_rows
 
 SIGMA0 = 0.15          #: initial step of the search, in the unit box of the open quantities
-#: where the search starts (physical values); the rest start at the centre of their bounds
+#: where the search starts (physical values; the ankle's zero at its default); the rest start at the centre
+#: of their bounds
 START: dict[str, float] = {"robot.foot_length": 0.24, "robot.foot_width": 0.135, "robot.foot_offset": 0.0,
                            "robot.tail_pivot_height": 0.074, "robot.tail_tip_mass_fraction": 0.45,
                            "robot.roll_stop_angle": 0.45, "robot.roll_stop_stiffness": 50.0,
-                           "robot.roll_stop_damping": 0.5, "actuator.ankle_zero": 0.08}
+                           "robot.roll_stop_damping": 0.5, "actuator.ankle_zero": ActuatorParameters().ankle_zero}
 #: the held-out walks of the chosen robot: the paper staircase with Table 2 schedules of theta0
 STAIRCASES: tuple[tuple[float, ...], ...] = ((0.06, 0.06, 0.06, 0.07, 0.10), (0.06, 0.06, 0.06, 0.10, 0.10),
                                              (0.05, 0.05, 0.06, 0.10, 0.12))
