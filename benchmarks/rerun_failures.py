@@ -14,12 +14,12 @@ import collections
 import json
 from pathlib import Path
 
-from tailwalker.evolve.config import from_mapping
+from tailwalker.evolve.records import config_of_record
 from tailwalker.trial.trial import run_trial
 
 
 def rerun(run: Path) -> collections.Counter:
-    cfg = from_mapping(json.loads((run / "config.json").read_text()), recorded=True)
+    cfg = config_of_record(json.loads((run / "config.json").read_text()))
     settings, scenario = cfg.settings, cfg.scenario()
     rows = [json.loads(line) for line in (run / "failures.jsonl").read_text().splitlines() if line.strip()]
     count: collections.Counter = collections.Counter()

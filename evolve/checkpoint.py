@@ -15,6 +15,8 @@ from typing import Any
 
 from tailwalker.model.engine import engine
 
+from .records import checkpoint_record
+
 CHECKPOINT = "checkpoint.json"
 
 
@@ -52,8 +54,8 @@ def code_version() -> dict[str, str]:
 
 def engine_differences(recorded: dict[str, str]) -> list[str]:
     """How the Exudyn that wrote a checkpoint (its ``code_version``) differs from the loaded one:
-    ``["exudyn_module: 'exudynCPP' -> 'exudynCPPfast'"]``, or nothing. A checkpoint that recorded no
-    engine (written before it was recorded) differs in nothing."""
+    ``["exudyn_module: 'exudynCPP' -> 'exudynCPPfast'"]``, or nothing. Only what both name is
+    compared: a ``code_version`` that names no Exudyn differs in nothing."""
     now = engine()
     return [f"{k}: {recorded[k]!r} -> {now[k]!r}" for k in now if k in recorded and recorded[k] != now[k]]
 
@@ -74,14 +76,14 @@ def save(run: Path, cp: Checkpoint) -> None:
 
 
 def load(run: Path) -> Checkpoint:
-    """The run folder's checkpoint; a missing or damaged one is an error naming the file."""
+    """The run folder's checkpoint in today's form (:func:`~.records.checkpoint_record`); a missing
+    or damaged one is an error naming the file."""
     path = run / CHECKPOINT
     if not path.is_file():
         raise FileNotFoundError(f"no checkpoint in {run}: expected {path} (is it a run folder?)")
     try:
-        data = json.loads(path.read_text())
-        return Checkpoint(**data)
-    except (json.JSONDecodeError, TypeError) as exc:
+        return Checkpoint(**checkpoint_record(json.loads(path.read_text())))
+    except (json.JSONDecodeError, TypeError, ValueError) as exc:
         raise ValueError(f"checkpoint {path} is damaged: {exc}") from None
 
 

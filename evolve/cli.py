@@ -86,16 +86,14 @@ def evolve_main(args: argparse.Namespace) -> int:
     """Start or resume an evolution as the options say; returns the exit status."""
     import os
 
-    from .config import load_config, with_overrides
+    from .config import with_overrides
     from .evaluate import make_evaluator
-    from .evolution import config_of_run, evolve
+    from .evolution import evolve
+    from .loading import load_run_config
 
     if (args.out is None) == (args.resume is None):
         raise ValueError("give either --out RUN (a new run) or --resume RUN (continue one)")
-    if args.resume is not None and args.config is None:
-        cfg = config_of_run(args.resume)
-    else:
-        cfg = load_config(args.config)
+    cfg = load_run_config(args.config if args.config is not None or args.resume is None else args.resume)
     cfg = with_overrides(cfg, generations=args.generations, population=args.population, seed=args.seed,
                          duration=args.duration, engine=args.engine)
     workers = args.workers if args.workers is not None else (os.cpu_count() or 1)

@@ -23,8 +23,7 @@ from typing import Any
 from tailwalker.controller.interface import ControllerInputError, ControllerSettings
 from tailwalker.controller.outputs import OutputRanges
 from tailwalker.model.config import read_toml
-from tailwalker.model.parameters import (EVOLUTION_VARIANT, ModelParameters, dataclass_from_table, from_dict, from_record,
-                                         recorded_dict, to_dict)
+from tailwalker.model.parameters import EVOLUTION_VARIANT, ModelParameters, dataclass_from_table, to_dict, with_tables
 
 from .evaluate import Scoring
 from .parameters import GAParameters
@@ -37,8 +36,10 @@ from tailwalker.trial.trial import TrialSettings
 #: the table (scenario, extra_scenarios, duration) is :class:`TrialConfig`
 LOOP_KEYS = ("controller", "fmi_version", "communication_step")
 CONTROLLER_KEYS = ("internal_step", "integrator", "slope_unit", "tau_map")
-#: [trial] keys a config records only when they differ from these (so runs from before them keep their digest)
-UNRECORDED_DEFAULTS = {"slope_unit": "rad", "tau_map": "linear", "aggregate": "mean"}
+#: the form of the record :meth:`EvolutionConfig.to_dict` writes (its ``record_version``); a record
+#: of an earlier form is read through :mod:`.records`, which upgrades it to this one
+RECORD_VERSION = 1
+VERSION_KEY = "record_version"
 
 
 @dataclass(frozen=True)
@@ -115,35 +116,23 @@ class EvolutionConfig:
         return Scoring(self.scenarios(), self.trial.aggregate)
 
     def trial_table(self) -> dict[str, Any]:
-        """The ``[trial]`` table as a config file and a run's record hold it."""
+        """The ``[trial]`` table as a config file and a run's record hold it: every key."""
         cs, loop = self.settings.controller_settings, self.settings
-        table: dict[str, Any] = {"scenario": self.trial.scenario, "extra_scenarios": list(self.trial.extra_scenarios),
-                                 "duration": self.trial.duration, "aggregate": self.trial.aggregate,
-                                 **{k: getattr(loop, k) for k in LOOP_KEYS},
-                                 "internal_step": cs.internal_step, "integrator": cs.integrator.name.lower(),
-                                 "slope_unit": cs.slope_unit, "tau_map": cs.tau_map}
-        if not table["extra_scenarios"]:  # absent when unused, so runs from before it keep their digest
-            del table["extra_scenarios"]
-        for key, default in UNRECORDED_DEFAULTS.items():  # the same for these
-            if table[key] == default:
-                del table[key]
-        return table
+        return {"scenario": self.trial.scenario, "extra_scenarios": list(self.trial.extra_scenarios),
+                "duration": self.trial.duration, "aggregate": self.trial.aggregate,
+                **{k: getattr(loop, k) for k in LOOP_KEYS},
+                "internal_step": cs.internal_step, "integrator": cs.integrator.name.lower(),
+                "slope_unit": cs.slope_unit, "tau_map": cs.tau_map}
 
     def to_dict(self) -> dict[str, Any]:
-        """The config as a run records it (checkpoint, config.json, best.json) and its digest hashes."""
+        """The config as a run records it (checkpoint, config.json, best.json) and its digest hashes:
+        every key of every table, and the form's :data:`RECORD_VERSION`."""
         evolution = dataclasses.asdict(self.ga)
-        if evolution["algorithm"] == "ga":  # absent for the paper's GA, so runs from before it keep their
-            del evolution["algorithm"], evolution["sigma0"]  # digest (sigma0 does not apply to the GA)
-        if self.ga.algorithm == "ga" or self.ga.cma_start == "draw":  # absent when it does not apply or is
-            del evolution["cma_start"]  # the first start CMA-ES had, so runs from before it keep their digest
         for table in ("initial_ranges", "search_ranges"):
-            if not evolution[table]:  # absent when unused, so runs from before it keep their digest
-                del evolution[table]
-            else:
-                evolution[table] = {k: [float(v) for v in span] for k, span in sorted(evolution[table].items())}
-        return {"evolution": evolution, "trial": self.trial_table(),
+            evolution[table] = {k: [float(v) for v in span] for k, span in sorted(evolution[table].items())}
+        return {VERSION_KEY: RECORD_VERSION, "evolution": evolution, "trial": self.trial_table(),
                 "ranges": {k: list(v) for k, v in dataclasses.asdict(self.ranges).items()},
-                "model": recorded_dict(self.model)}
+                "model": to_dict(self.model)}
 
     def digest(self) -> str:
         """Hash of everything that changes results (all of the config)."""
@@ -217,10 +206,9 @@ RUN_TABLES = ("evolution", "trial", "ranges")
 CONFIG_TABLES = (*RUN_TABLES, "model")
 
 
-def from_mapping(data: dict[str, Any], base: Path | None = None, recorded: bool = False) -> EvolutionConfig:
-    """Validated config from a nested dict (a parsed TOML file, or with ``recorded`` a run's record:
-    a checkpoint's or ``best.json``'s copy, whose model lacks the keys added after it was made, which
-    then take the value it was made with, :data:`~tailwalker.model.parameters.LEGACY`).
+def from_mapping(data: dict[str, Any], base: Path | None = None) -> EvolutionConfig:
+    """Validated config from a parsed TOML file: every key is optional and takes its default. (A
+    run's record is read by :func:`.records.config_of_record`, which upgrades it first.)
 
     A scenario given as a profile file is read now and kept as its table (a relative path counts
     from ``base``, the config file's folder, else from the working directory): the config, its
@@ -230,33 +218,12 @@ def from_mapping(data: dict[str, Any], base: Path | None = None, recorded: bool 
     if unknown:
         raise ValueError(f"unknown config table(s) {', '.join(unknown)}; expected {', '.join(CONFIG_TABLES)}")
     scoring, loop, controller = _split_trial(data.get("trial", {}))
-    model = (from_record if recorded else _from_defaults)(data.get("model", {}), evolution_model())
+    model = with_tables(evolution_model(), data.get("model", {}))
     ranges = dataclass_from_table(OutputRanges, data.get("ranges", {}), "ranges")
     cfg = EvolutionConfig(ga=dataclass_from_table(GAParameters, data.get("evolution", {}), "evolution"),
                           trial=_trial_config(scoring, base),
                           settings=_trial_settings(loop, model, _controller_settings(controller, ranges)))
     return cfg.validate()
-
-
-def _from_defaults(model: dict[str, Any], base: ModelParameters) -> ModelParameters:
-    """A config file's ``[model.*]`` tables on top of ``base``."""
-    return from_dict(to_dict(base), overrides=model)
-
-
-def config_of_genome_file(path: Path) -> EvolutionConfig | None:
-    """The run config a genome file records (``best.json`` keeps its run's under ``"config"``), or
-    None when it records none; a malformed one raises naming the file. Call after
-    :func:`~tailwalker.controller.genome.load_genome` has checked that the file is a JSON object."""
-    data = json.loads(Path(path).read_text(encoding="utf-8"))
-    if "config" not in data:
-        return None
-    if not isinstance(data["config"], dict):
-        raise ValueError(f"genome file {str(path)!r}: \"config\" must be an object (a run's config), "
-                         f"not {type(data['config']).__name__}")
-    try:
-        return from_mapping(data["config"], recorded=True)
-    except ValueError as exc:
-        raise ValueError(f"genome file {str(path)!r}: config: {exc}") from None
 
 
 def load_config(path: Path | None) -> EvolutionConfig:

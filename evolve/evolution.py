@@ -30,7 +30,8 @@ from tailwalker.model.status import OK
 
 from . import checkpoint as ckpt
 from .confirm import candidates, confirm
-from .config import EvolutionConfig, from_mapping
+from .config import EvolutionConfig
+from .records import config_of_record
 from .evaluate import Evaluator, Score
 from . import paper_numbers
 
@@ -81,7 +82,7 @@ def _write_tables(run: Path, history: list[dict], cfg: EvolutionConfig) -> None:
         w.writerow(["generation", "best_m", "mean_m", "worst_m", "ok_trials", "evaluated_trials", "elapsed_s"]
                    + [f"best_{g.name}" for g in GENES])
         for h in history:
-            elapsed = h.get("elapsed_s")  # absent or None: the run was resumed from a record without it
+            elapsed = h["elapsed_s"]  # None: not known (records.checkpoint_record)
             w.writerow([h["generation"], f"{h['best']:.6f}", f"{h['mean']:.6f}", f"{h['worst']:.6f}", h["ok"],
                         h["trials"], "" if elapsed is None else f"{elapsed:.1f}"]
                        + [f"{x:.9f}" for x in h["best_genes"]])
@@ -120,8 +121,8 @@ class RunState:
 
     def elapsed(self) -> float | None:
         """The run's wall time so far [s]: that of its last generation (0 before the first; None when
-        a record from before it was kept was resumed)."""
-        return self.history[-1].get("elapsed_s") if self.history else 0.0
+        its checkpoint does not know it, :func:`~.records.checkpoint_record`)."""
+        return self.history[-1]["elapsed_s"] if self.history else 0.0
 
 
 def header(cfg: EvolutionConfig, run: Path, evaluator: Evaluator, generation: int) -> str:
@@ -144,8 +145,8 @@ def _resume(cfg: EvolutionConfig, run: Path, force: bool, progress: Callable[[st
     """The state a run's checkpoint holds, after checking that it continues as it began (the same
     config and Exudyn, unless ``force``)."""
     cp = ckpt.load(run)
-    # the config it was started with, read as now: a profile file an older run names is read again
-    started = from_mapping(cp.config, recorded=True)
+    # the config it was started with, in today's form (ckpt.load upgraded it); a profile file it names is read again
+    started = config_of_record(cp.config)
     if started.digest() != cfg.digest():
         changed = ckpt.differences(started.to_dict(), cfg.to_dict())
         if not force:
@@ -170,7 +171,7 @@ def _resume(cfg: EvolutionConfig, run: Path, force: bool, progress: Callable[[st
                      cp.history)
     if cp.config_digest != cfg.digest():  # forced: from now on the run is the new config's, even
         # if nothing is left to run (e.g. fewer generations: stop a run early and keep its result);
-        # or an older run's profile file, from now on recorded as its table
+        # or a record of an earlier form, or a profile file named by path: from now on today's form
         ckpt.save(run, dataclasses.replace(cp, config=cfg.to_dict(), config_digest=cfg.digest()))
     progress(f"resuming {run}: generation 0 was drawn but not evaluated, it starts again" if cp.generation < 0 else
              f"resuming {run}: generations 0-{cp.generation} are done")
@@ -282,4 +283,4 @@ def evolve(cfg: EvolutionConfig, run: Path, evaluator: Evaluator, resume: bool =
 
 def config_of_run(run: Path) -> EvolutionConfig:
     """The config a run was started with (from its checkpoint)."""
-    return from_mapping(ckpt.load(Path(run)).config, recorded=True)
+    return config_of_record(ckpt.load(Path(run)).config)

@@ -10,12 +10,11 @@ import json
 import sys
 from pathlib import Path
 
-from tailwalker.controller.genome import load_genome
 from tailwalker.controller.interface import ControllerSettings
 from tailwalker.controller.network import Integrator
-from tailwalker.model.config import load_model, read_toml
 
-from .config import RUN_TABLES, EvolutionConfig, config_of_genome_file, load_config
+from .config import EvolutionConfig
+from .loading import Loaded, load
 from tailwalker.model.scenarios import Scenario, get_scenario
 from tailwalker.trial.trial import TrialSettings
 
@@ -28,11 +27,15 @@ def read_genome_file(genome: Path, config: Path | None = None) -> tuple[tuple[fl
     a genome file resolves it here, with one precedence: an evolution config given (``config``, TOML
     with [evolution], [trial], [ranges], [model.*]) over the run config the file records (an
     evolution's ``best.json``) over none (the caller's defaults). The genes are checked here, once."""
-    genes = load_genome(genome)
+    found = load(genome)
     if config is not None:
-        return genes, load_config(config), GIVEN
-    recorded = config_of_genome_file(genome)
-    return genes, recorded, RECORDED if recorded is not None else DEFAULTS
+        return found.genes, load(config).run_config(), GIVEN
+    return (found.genes, *_recorded(found))
+
+
+def _recorded(found: Loaded) -> tuple[EvolutionConfig | None, str]:
+    """The run config a genome file records, and where the settings then come from."""
+    return found.config, RECORDED if found.config is not None else DEFAULTS
 
 
 def genome_settings(genome: Path | None, integrator: str | None = None, internal_step: float | None = None
@@ -47,11 +50,6 @@ def genome_settings(genome: Path | None, integrator: str | None = None, internal
     overrides = {k: v for k, v in (("integrator", Integrator[integrator.upper()] if integrator else None),
                                    ("internal_step", internal_step)) if v is not None}
     return genes, dataclasses.replace(settings, **overrides), run_cfg, source
-
-
-def is_evolution_config(path: Path) -> bool:
-    """True for a TOML that configures a run ([evolution], [trial] or [ranges]), not only a model."""
-    return bool(set(RUN_TABLES) & set(read_toml(path)))
 
 
 def trial_inputs(genome: Path, scenario: str | None = None, duration: float | None = None,
@@ -69,9 +67,8 @@ def trial_inputs(genome: Path, scenario: str | None = None, duration: float | No
     ``config`` is either an evolution config (TOML with an [evolution], [trial] or [ranges] table):
     its settings and first scenario replace the genome file's as a whole, so the genome runs as a run
     of that config would score it; or a model config, which replaces the model alone."""
-    run_config = config if config is not None and is_evolution_config(config) else None
-    model_config = config if run_config is None else None
-    genes, run_cfg, source = read_genome_file(genome, run_config)
+    given, found = load(config) if config is not None else None, load(genome)
+    run_cfg, source = (given.run_config(), GIVEN) if given is not None and given.configures_run else _recorded(found)
     if run_cfg is None and "code_version" in json.loads(genome.read_text(encoding="utf-8")):
         print(f"trial: note: {genome} does not record the settings its run scored it with; using the "
               "defaults and the options given (see the run's checkpoint.json for its config)", file=sys.stderr)
@@ -79,11 +76,11 @@ def trial_inputs(genome: Path, scenario: str | None = None, duration: float | No
     if duration:
         chosen = chosen.with_duration(duration)
     base = run_cfg.settings if run_cfg else TrialSettings()
-    model = load_model(model_config) if model_config else base.model
+    model = given.model if given is not None and not given.configures_run else base.model
     if variant:
         model = model.replace(solver={"variant": variant})
     if engine:
         model = model.replace(solver={"engine": engine})
-    given = {"controller": controller, "fmi_version": fmi_version, "communication_step": communication_step}
-    settings = dataclasses.replace(base, model=model, **{k: v for k, v in given.items() if v is not None})
-    return genes, chosen, settings, source
+    options = {"controller": controller, "fmi_version": fmi_version, "communication_step": communication_step}
+    settings = dataclasses.replace(base, model=model, **{k: v for k, v in options.items() if v is not None})
+    return found.genes, chosen, settings, source

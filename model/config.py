@@ -9,7 +9,7 @@ import tomllib
 from pathlib import Path
 from typing import Any
 
-from .parameters import ModelParameters, from_dict
+from .parameters import ModelParameters, iter_fields, with_tables
 
 
 def read_toml(path: Path | str) -> dict[str, Any]:
@@ -24,14 +24,21 @@ def read_toml(path: Path | str) -> dict[str, Any]:
         raise ValueError(f"config file {path} is not valid TOML: {exc}") from None
 
 
+def model_tables(data: dict[str, Any], section: str | None = "model") -> dict[str, Any]:
+    """The model's tables of a parsed config: its ``[model.*]`` tables when ``section`` is given and
+    present (an evolution config), else its top-level ``[robot]``, ``[contact]``, ... tables (a model
+    config; every other table is then left to the config's own reader)."""
+    if section and section in data:
+        return data[section]
+    if section is None:
+        return data
+    groups = {name for name, _, _ in iter_fields(ModelParameters())}
+    return {k: v for k, v in data.items() if k in groups}
+
+
 def load_model(path: Path | str | None = None, section: str | None = "model",
                overrides: dict[str, dict[str, Any]] | None = None) -> ModelParameters:
-    """Model parameters from ``path`` (its ``[model.*]`` tables when ``section`` is given and present,
-    else its top-level tables), with ``overrides`` on top; the defaults when ``path`` is None."""
-    data: dict[str, Any] = {}
-    if path is not None:
-        raw = read_toml(path)
-        data = raw.get(section, raw) if section else raw
-        if section and section not in raw:
-            data = {k: v for k, v in raw.items() if k in ("robot", "contact", "actuator", "solver", "fall")}
-    return from_dict(data, overrides=overrides)
+    """Model parameters from ``path`` (:func:`model_tables` of it), with ``overrides`` on top; the
+    defaults when ``path`` is None."""
+    params = ModelParameters() if path is None else with_tables(ModelParameters(), model_tables(read_toml(path), section))
+    return with_tables(params, overrides or {})

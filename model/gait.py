@@ -98,10 +98,9 @@ def summarize(series: dict[str, np.ndarray], warmup: float = DEFAULT_WARMUP) -> 
 
 
 def heading_change(series: dict[str, np.ndarray]) -> dict[str, float]:
-    """How far the robot turned: the torso's heading at the end and at most, from its start [rad].
-
-    A series recorded before the heading was (no ``heading`` column) gives NaN."""
-    if "heading" not in series or not series["heading"].size:
+    """How far the robot turned: the torso's heading at the end and at most, from its start [rad]
+    (NaN for an empty series)."""
+    if not series["heading"].size:
         return {"heading_change_rad": float("nan"), "max_heading_change_rad": float("nan")}
     turn = np.unwrap(series["heading"]) - series["heading"][0]
     return {"heading_change_rad": float(turn[-1]), "max_heading_change_rad": float(np.abs(turn).max())}

@@ -169,7 +169,7 @@ class ModelParameters:
 
     def replace(self, **groups: dict[str, Any]) -> "ModelParameters":
         """A copy with some fields of some groups changed, e.g. ``replace(solver={"variant": "minimal"})``."""
-        return from_dict(to_dict(self), overrides=groups)
+        return with_tables(self, groups)
 
 
 def engine_label(params: ModelParameters) -> str:
@@ -202,12 +202,13 @@ def to_dict(params: ModelParameters) -> dict[str, dict[str, Any]]:
     return {name: dataclasses.asdict(value) for name, _, value in iter_fields(params)}
 
 
-def dataclass_from_table(cls: type, data: Any, section: str) -> Any:
-    """A validated dataclass ``cls`` from one TOML table: unknown keys, wrong types and values out of
-    range are errors naming ``section.key``; integers are accepted for floats, lists for tuples."""
+def dataclass_from_table(cls: type, data: Any, section: str, base: Any = None) -> Any:
+    """A validated dataclass ``cls`` from one TOML table on top of ``base`` (default: ``cls()``):
+    unknown keys, wrong types and values out of range are errors naming ``section.key``; integers
+    are accepted for floats, lists for tuples."""
     if not isinstance(data, dict):
         raise ValueError(f"[{section}]: expected a table of parameters, got {data!r}")
-    default = cls()
+    default = cls() if base is None else base
     known = [f.name for f in dataclasses.fields(cls)]
     unknown = sorted(set(data) - set(known))
     if unknown:
@@ -223,53 +224,32 @@ def dataclass_from_table(cls: type, data: Any, section: str) -> Any:
             raise ValueError(f"{section}.{key} = {value!r}: expected a {type(expected).__name__}")
         values[key] = value
     try:
-        obj = cls(**values)
+        obj = dataclasses.replace(default, **values)
     except (TypeError, ValueError) as exc:
         raise ValueError(f"[{section}] {exc}") from None
     validate(obj, section)
     return obj
 
 
-def from_dict(data: dict[str, Any], overrides: dict[str, dict[str, Any]] | None = None) -> ModelParameters:
-    """Build validated :class:`ModelParameters` from a nested dict; unknown keys are errors."""
-    merged: dict[str, dict[str, Any]] = {k: dict(v) if isinstance(v, dict) else v for k, v in data.items()}
-    for group, values in (overrides or {}).items():
-        merged.setdefault(group, {}).update(values)
-    groups = {name: type(default) for name, _, default in iter_fields(ModelParameters())}
-    unknown = sorted(set(merged) - set(groups))
+def with_tables(base: ModelParameters, tables: Any) -> ModelParameters:
+    """``base`` with the values of some groups' tables on top (``{"solver": {"variant": "minimal"}}``,
+    a config file's ``[model.*]`` tables); unknown groups or keys, wrong types and values out of range
+    are errors naming the key. The groups not named stay ``base``'s, as they are."""
+    if not isinstance(tables, dict):
+        raise ValueError(f"model: expected tables of parameters ([robot], [contact], ...), got {tables!r}")
+    groups = [name for name, _, _ in iter_fields(base)]
+    unknown = sorted(set(tables) - set(groups))
     if unknown:
         raise ValueError(f"unknown parameter group(s) {', '.join(unknown)}; expected some of {', '.join(groups)}")
-    return ModelParameters(**{name: dataclass_from_table(cls, merged.get(name, {}), name)
-                              for name, cls in groups.items()})
+    changed = {name: dataclass_from_table(type(getattr(base, name)), table, name, getattr(base, name))
+               for name, table in tables.items()}
+    return dataclasses.replace(base, **changed)
 
 
-#: keys added after runs were first recorded, with the value every record that lacks them was made
-#: with: :func:`recorded_dict` leaves a key out while it holds that value (so an older record's digest
-#: holds) and :func:`from_record` gives it back to a record that lacks it
-LEGACY: dict[str, dict[str, Any]] = {
-    "robot": {"h_t": 0.510, "foot_offset": 0.0, "torso_to_h_t": False},
-    "actuator": {"ankle_reference": "foot", "ankle_split": "each", "ankle_zero": 0.0},
-    "solver": {"engine": "exudyn"},
-}
-
-
-def recorded_dict(params: ModelParameters) -> dict[str, dict[str, Any]]:
-    """:func:`to_dict` as a run records it: the :data:`LEGACY` keys that hold their old value left out."""
-    data = to_dict(params)
-    for group, keys in LEGACY.items():
-        for key, value in keys.items():
-            if data[group][key] == value:
-                del data[group][key]
-    return data
-
-
-def from_record(data: dict[str, Any], base: ModelParameters | None = None) -> ModelParameters:
-    """Parameters from a run's record (``recorded_dict`` of its time): the keys it lacks take their
-    :data:`LEGACY` value, the rest of ``base`` (default: the defaults) stays as it is."""
-    start = to_dict(base or ModelParameters())
-    for group, keys in LEGACY.items():
-        start[group].update(keys)
-    return from_dict(start, overrides=data)
+def from_dict(data: dict[str, Any]) -> ModelParameters:
+    """Validated :class:`ModelParameters` from a nested dict (:func:`to_dict`'s form, or part of it:
+    the keys it lacks take their defaults); unknown keys are errors."""
+    return with_tables(ModelParameters(), data)
 
 
 def parameter_table(params: ModelParameters | None = None) -> str:

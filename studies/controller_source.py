@@ -9,14 +9,12 @@ from __future__ import annotations
 
 import argparse
 import dataclasses
-import json
 from dataclasses import dataclass
 from pathlib import Path
 
-from tailwalker.controller.genome import check_genome, load_genome
 from tailwalker.evolve.config import EvolutionConfig, load_config, with_overrides
+from tailwalker.evolve.loading import best_of_run, load
 from tailwalker.model.arguments import add_engine_option
-from tailwalker.evolve.evolution import config_of_run
 from tailwalker.evolve.replay import read_genome_file
 from tailwalker.trial.trial import TrialSettings
 
@@ -47,26 +45,9 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     add_engine_option(p, "the run's or genome file's, else exudyn")
 
 
-def best_of_run(run: Path) -> tuple[float, ...]:
-    """The best genome of an evolution run: its ``best.json``, or the best so far in its checkpoint when
-    unfinished."""
-    best = run / "best.json"
-    if best.is_file():
-        return load_genome(best)
-    cp = run / "checkpoint.json"
-    if not cp.is_file():
-        raise FileNotFoundError(f"{run} holds neither best.json nor checkpoint.json: is it an evolution run?")
-    data = json.loads(cp.read_text())
-    if data.get("generation", 0) < 0:
-        raise ValueError(f"{run}: generation 0 is not evaluated yet, so the run has no best genome "
-                         f"(continue it with: tailwalker evolve --resume {run})")
-    i = max(range(len(data["fitness"])), key=lambda k: data["fitness"][k])
-    return check_genome(data["population"][i])
-
-
 def of_run(run: Path) -> ControllerSource:
     """An evolution run's best genome, with the trial settings the run was evolved with."""
-    return ControllerSource(best_of_run(run), config_of_run(run), f"run {_name(run)}")
+    return ControllerSource(best_of_run(run), load(run).run_config(), f"run {_name(run)}")
 
 
 def from_args(args: argparse.Namespace) -> ControllerSource:

@@ -8,10 +8,10 @@ from typing import Any, Sequence
 
 from tailwalker.controller.interface import ControllerSettings
 from tailwalker.controller.reference import ReferenceController
-from tailwalker.evolve.replay import genome_settings, read_genome_file, trial_inputs
+from tailwalker.evolve.loading import load
+from tailwalker.evolve.replay import genome_settings, trial_inputs
 from tailwalker.model.scenarios import BUILT_IN, recorded_spec
 from tailwalker.model.arguments import positive
-from tailwalker.model.config import load_model
 from tailwalker.model.parameters import VARIANTS, ModelParameters
 from tailwalker.model.command import GaitCommand
 
@@ -78,7 +78,7 @@ def start_command(genes: Sequence[float] | None, settings: ControllerSettings) -
 def plant_setup(args: argparse.Namespace) -> tuple[PlantSetup, str]:
     """The plant FMU's setup from ``export-plant``'s options, and where the settings came from."""
     genes, settings, run_cfg, source = genome_settings(args.genome)
-    model = load_model(args.config) if args.config else run_cfg.model if run_cfg is not None else ModelParameters()
+    model = load(args.config).model if args.config else run_cfg.model if run_cfg is not None else ModelParameters()
     if args.variant:
         model = model.replace(solver={"variant": args.variant})
     return PlantSetup(model=model, command=start_command(genes, settings),
@@ -103,7 +103,7 @@ def run_export_loop(args: argparse.Namespace) -> int:
 
     genes, scenario, settings, source = trial_inputs(args.genome, args.scenario, args.duration, args.config,
                                                      args.variant)
-    spec = scenario_spec(args.scenario, read_genome_file(args.genome)[1])
+    spec = scenario_spec(args.scenario, load(args.genome).config)
     cs = settings.controller_settings
     setup = PlantSetup(model=settings.model, command=start_command(genes, cs), scenario=scenario_text(spec))
     loop = Loop(genes=genes, controller_settings=cs, plant=setup, duration=scenario.duration,

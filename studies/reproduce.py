@@ -16,9 +16,10 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from tailwalker.evolve.checkpoint import CHECKPOINT
-from tailwalker.evolve.config import load_config, with_overrides
+from tailwalker.evolve.config import with_overrides
 from tailwalker.evolve.evaluate import make_evaluator
-from tailwalker.evolve.evolution import config_of_run, evolve
+from tailwalker.evolve.evolution import evolve
+from tailwalker.evolve.loading import load_run_config
 from tailwalker.evolve.progress import ConsoleProgress
 from tailwalker.evolve.runlog import logged
 from tailwalker.model.scenarios import UNSEEN
@@ -99,11 +100,11 @@ def reproduce(out: Path, preset: Preset, config: Path | None = None, seed: int |
     and the report, whose provenance names ``running`` (the command line and when it started) as
     the command that wrote it; returns the report's paths."""
     out = Path(out)
-    cfg = with_overrides(load_config(config), population=preset.population, generations=preset.generations,
+    cfg = with_overrides(load_run_config(config), population=preset.population, generations=preset.generations,
                          seed=seed, duration=preset.trial_duration, engine=engine)
     resume = (out / CHECKPOINT).is_file()
     if resume:
-        done = config_of_run(out)
+        done = load_run_config(out)
         if done.digest() != cfg.digest():
             raise ValueError(f"{out} holds a run with another config: use another --out")
     console = console or ConsoleProgress()

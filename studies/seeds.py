@@ -16,7 +16,8 @@ from pathlib import Path
 from typing import Any
 
 
-from tailwalker.evolve.evolution import config_of_run, fitness_label, paper_plateau
+from tailwalker.evolve.evolution import fitness_label, paper_plateau
+from tailwalker.evolve.loading import load_run_config
 from tailwalker.model.plotting import plt, save
 
 
@@ -34,7 +35,7 @@ def run_row(run: Path) -> dict[str, Any]:
         gens = list(csv.DictReader(fh))
     if not gens:
         raise ValueError(f"{table}: no generation finished yet")
-    cfg = config_of_run(run)
+    cfg = load_run_config(run)
     best = [float(g["best_m"]) for g in gens]
     top = max(best)
     finished = (run / "best.json").is_file()

@@ -29,7 +29,8 @@ from scipy.special import expit, logit
 from tailwalker.controller.genome import GENE_INDEX, GENES, KIND_RANGES
 from tailwalker.controller.interface import ControllerSettings
 from tailwalker.controller.reference import ReferenceController
-from tailwalker.evolve.config import EvolutionConfig, load_config
+from tailwalker.evolve.config import EvolutionConfig
+from tailwalker.evolve.loading import load_run_config
 from tailwalker.model.plotting import finish, plt
 
 from .tables import write_rows
@@ -147,7 +148,7 @@ def main(args: argparse.Namespace) -> int:
             raise SystemExit(f"{flag} {value}: expected a finite number")
     if not args.lo < args.hi:
         raise SystemExit(f"--from {args.lo:g} --to {args.hi:g}: expected the lowest slope below the highest")
-    cfg = load_config(args.config)
+    cfg = load_run_config(args.config)
     made = design(cfg, args.level, args.per_degree, args.f, args.K, args.b, args.tau, (args.lo, args.hi), args.seed)
     cs = cfg.settings.controller_settings
     rows = [{"slope_deg": float(d), "schedule_theta0": float(t),

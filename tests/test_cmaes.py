@@ -86,13 +86,18 @@ def test_bad_algorithm_and_sigma0_are_named():
         GAParameters(algorithm="cmaes", sigma0=-1.0)
 
 
-def test_the_ga_default_keeps_its_config_record():
-    """algorithm and sigma0 are absent from a GA run's record (so older runs keep their digest),
-    present in a CMA-ES run's; the paper's config on the robot those runs had keeps its digest."""
+def test_a_ga_runs_record_names_its_optimizer_and_its_committed_run_resumes():
+    """A GA run's record names its algorithm; the paper's config on the gravity reading's robot has
+    the digest of the committed run made with it (whose record predates CMA-ES), so it resumes."""
+    from tailwalker.evolve.loading import load_run_config
+
     ga = load_config(None)
-    assert "algorithm" not in ga.to_dict()["evolution"] and "sigma0" not in ga.to_dict()["evolution"]
-    gravity = load_config(Path(__file__).resolve().parent.parent / "studies/configs/robot-gravity-reading.toml")
-    assert gravity.digest() == "e887e43d1dcc325c"  # as every run on that robot before CMA-ES recorded it
+    assert ga.to_dict()["evolution"]["algorithm"] == "ga"
+    root = Path(__file__).resolve().parent.parent
+    gravity = load_config(root / "studies/configs/robot-gravity-reading.toml")
+    run = root / "docs/figures/results/calibrated-gravity/paper-seed1"
+    assert "algorithm" not in json.loads((run / "checkpoint.json").read_text())["config"]["evolution"]
+    assert gravity.digest() == load_run_config(run).digest()
     assert isinstance(fresh(ga.ga), type(fresh(GAParameters())))
 
 
@@ -139,10 +144,17 @@ def test_a_centre_start_sits_at_the_spans_centre_with_their_widths():
     assert abs(drawn.mean(axis=0) - 0.5).max() > 0.1  # the mean of one random genome, not the centre
 
 
-def test_a_bad_cma_start_is_named_and_the_first_one_is_not_recorded():
+def test_a_bad_cma_start_is_named_and_a_run_from_before_it_resumes():
+    """A committed CMA-ES run whose record has no cma_start started as "draw" does: its config file's
+    digest is its record's."""
+    from tailwalker.evolve.loading import load_run_config
+
     with pytest.raises(ValueError, match="evolution.cma_start = 'middle'"):
         GAParameters(algorithm="cmaes", cma_start="middle")
-    cmaes = load_config(Path(__file__).resolve().parent.parent / "studies/configs/every-claim.toml")
-    assert "cma_start" not in cmaes.to_dict()["evolution"] and cmaes.digest() == "58a5a0e247328e7d"
+    root = Path(__file__).resolve().parent.parent
+    cmaes = load_config(root / "studies/configs/every-claim.toml")
+    run = root / "docs/figures/results/calibrated-foot/every-claim-seed1"
+    assert "cma_start" not in json.loads((run / "checkpoint.json").read_text())["config"]["evolution"]
+    assert cmaes.to_dict()["evolution"]["cma_start"] == "draw" and cmaes.digest() == load_run_config(run).digest()
     centre = load_config(Path(__file__).resolve().parent.parent / "studies/configs/every-claim-centre.toml")
     assert centre.to_dict()["evolution"]["cma_start"] == "centre"

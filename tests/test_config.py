@@ -26,8 +26,8 @@ def test_toml_and_overrides(tmp_path):
 
 
 def test_extra_scenarios(tmp_path):
-    """More training scenarios: all of them get the duration override; a config without any has the
-    same dict and digest as before the option existed (old runs can still be resumed)."""
+    """More training scenarios: all of them get the duration override and the record lists them; a
+    config without any records an empty list."""
     path = tmp_path / "two.toml"
     path.write_text('[trial]\nextra_scenarios = ["paper-reversed", "constant:2"]\nduration = 3\n')
     cfg = load_config(path)
@@ -37,7 +37,7 @@ def test_extra_scenarios(tmp_path):
     again = with_overrides(cfg)
     assert again.digest() == cfg.digest()
     plain = load_config(None)
-    assert "extra_scenarios" not in plain.to_dict()["trial"] and len(plain.scenarios()) == 1
+    assert plain.to_dict()["trial"]["extra_scenarios"] == [] and len(plain.scenarios()) == 1
     assert plain.digest() != with_overrides(cfg, duration=25.0).digest()
 
 
@@ -103,7 +103,7 @@ def test_a_profile_file_is_recorded_as_its_table(tmp_path, monkeypatch):
     config's folder): the digest does not depend on the working directory, the config rebuilt from
     its own dict (a checkpoint's copy) needs no file and gives the same slopes to the bit, and an
     edited file is a changed config."""
-    from tailwalker.evolve.config import from_mapping
+    from tailwalker.evolve.records import config_of_record
     from tailwalker.model.scenarios import get_scenario
 
     (tmp_path / "cfg").mkdir()
@@ -118,7 +118,7 @@ def test_a_profile_file_is_recorded_as_its_table(tmp_path, monkeypatch):
     monkeypatch.chdir(tmp_path)  # another working directory: same config
     assert load_config(path).digest() == cfg.digest()
     (tmp_path / "cfg" / "steep.toml").unlink()
-    again = from_mapping(json.loads(json.dumps(cfg.to_dict())))
+    again = config_of_record(json.loads(json.dumps(cfg.to_dict())))
     assert again.digest() == cfg.digest() and again.to_dict() == cfg.to_dict()
     (tmp_path / "steep.toml").write_text(PROFILE)
     from_file = get_scenario(str(tmp_path / "steep.toml"))
@@ -139,14 +139,13 @@ def test_a_missing_profile_file_is_named(tmp_path):
 @pytest.mark.parametrize("key, value", [("slope_unit", "deg"), ("tau_map", "log")])
 def test_controller_setting_keys(tmp_path, key, value):
     """[trial] slope_unit = "deg" and tau_map = "log" reach the controller settings and the recorded
-    config; their defaults ("rad", "linear") are absent from it, so the configs of runs made before
-    the options keep their digest."""
+    config, which records their defaults ("rad", "linear") too."""
     path = tmp_path / "c.toml"
     path.write_text(f'[trial]\n{key} = "{value}"\n')
     cfg = load_config(path)
     assert getattr(cfg.settings.controller_settings, key) == value
     assert cfg.to_dict()["trial"][key] == value and cfg.digest() != load_config(None).digest()
-    assert key not in load_config(None).to_dict()["trial"]
+    assert load_config(None).to_dict()["trial"][key] == {"slope_unit": "rad", "tau_map": "linear"}[key]
 
 
 def test_initial_ranges_follow_the_tau_map(tmp_path):
@@ -162,12 +161,14 @@ def test_initial_ranges_follow_the_tau_map(tmp_path):
 def test_one_settings_type_per_concern_and_the_record_unchanged():
     """[trial] is read into what is scored (TrialConfig), how a trial runs (TrialSettings) and the
     controller's numerics (ControllerSettings) with no copy in between, and written back as the same
-    table, so a committed run's config reads back key for key and keeps its digest."""
+    table, so a record of it reads back to the same config, and a committed run's record to its own
+    [trial] table with the keys it left out at their values."""
     import json
     from pathlib import Path
 
     from tailwalker.controller.network import Integrator
     from tailwalker.evolve.config import from_mapping
+    from tailwalker.evolve.records import V0_LEFT_OUT, config_of_record
 
     cfg = from_mapping({"trial": {"scenario": "paper", "duration": 10, "controller": "reference", "fmi_version": 3,
                                   "communication_step": 0.005, "internal_step": 0.0005, "integrator": "euler",
@@ -177,10 +178,10 @@ def test_one_settings_type_per_concern_and_the_record_unchanged():
     cs = cfg.settings.controller_settings
     assert (cs.internal_step, cs.integrator, cs.slope_unit, cs.tau_map, cs.ranges.f) == (0.0005, Integrator.EULER, "deg", "log", (0.4, 0.6))
     assert cfg.model is cfg.settings.model and cfg.model.solver.variant == "minimal"
-    assert from_mapping(cfg.to_dict(), recorded=True) == cfg
+    assert config_of_record(cfg.to_dict()) == cfg
     root = Path(__file__).resolve().parents[1]
     best = json.loads((root / "docs" / "figures" / "results" / "three-profiles-deg-fast" / "best.json").read_text())
-    assert from_mapping(best["config"], recorded=True).to_dict()["trial"] == best["config"]["trial"]
+    assert config_of_record(best["config"]).to_dict()["trial"] == {**V0_LEFT_OUT["trial"], **best["config"]["trial"]}
     with pytest.raises(ValueError, match="trial.integrator = 'rk5'"):
         from_mapping({"trial": {"integrator": "rk5"}})
     with pytest.raises(ValueError, match=r"\[trial\] has unknown key\(s\) step"):

@@ -93,7 +93,7 @@ def test_export_plant_of_a_run_genome_starts_at_its_controller_outputs(tmp_path,
     from pathlib import Path
 
     from tailwalker.controller import ReferenceController
-    from tailwalker.evolve.config import config_of_genome_file
+    from tailwalker.evolve.records import config_of_genome_file
 
     genome = Path(__file__).resolve().parents[1] / "studies" / "configs" / "slope-reader.json"
     out = tmp_path / "biped.fmu"

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 from fmpy.ssp.ssd import read_ssd
 
-from tailwalker.evolve.config import config_of_genome_file
+from tailwalker.evolve.records import config_of_genome_file
 from tailwalker.model.scenarios import get_scenario
 from tailwalker.fmu.libcosim_run import run_ssp
 from tailwalker.trial.loop import cosimulate

@@ -13,7 +13,7 @@ def synthetic(duration=12.0, dt=0.01, speed=0.1, period=1.0, lift=0.02, slip=0.0
     phase = (t % (2 * period)) / period          # 0..2: left swings in [0.25, 0.75), right in [1.25, 1.75)
     left_up = (phase >= 0.25) & (phase < 0.75) & (t > 1)
     right_up = (phase >= 1.25) & (phase < 1.75) & (t > 1)
-    s = {"t": t, "torso_x": speed * t, "torso_z": 0.01 * np.sin(t), "tail_energy": 0.1 * t}
+    s = {"t": t, "torso_x": speed * t, "torso_z": 0.01 * np.sin(t), "tail_energy": 0.1 * t, "heading": 0.0 * t}
     for name, up, offset in (("left", left_up, 0.0), ("right", right_up, 0.05)):
         s[f"foot_{name}_height"] = np.where(up, lift * np.sin(np.pi * ((phase % 1) - 0.25) / 0.5), -1e-4)
         s[f"foot_{name}_contact"] = (~up).astype(float)

@@ -1,49 +1,124 @@
-"""Runs recorded before a default changed keep their robot: records, digests and the committed runs."""
+"""Run records of every form read in today's: the upgrade of each recorded shape, every committed
+record, resuming a committed run, and the committed runs' replays."""
 import json
+import shutil
 from pathlib import Path
 
 import pytest
 
-from tailwalker.evolve.config import from_mapping
-from tailwalker.model.parameters import LEGACY, ModelParameters, from_record, recorded_dict, to_dict
+from tailwalker.evolve.config import RECORD_VERSION, VERSION_KEY, load_config
+from tailwalker.evolve.records import V0_LEFT_OUT, config_of_record, upgrade
 
 RESULTS = Path(__file__).resolve().parents[1] / "docs" / "figures" / "results"
 #: the committed best.json files that record their run's config (the oldest ones record none)
 RECORDED = [p for p in sorted(RESULTS.glob("**/best.json")) if "config" in json.loads(p.read_text())]
 
 
-def test_a_record_without_the_new_keys_gets_their_old_values():
-    old = recorded_dict(ModelParameters())
-    for group, keys in LEGACY.items():
-        for key in keys:
-            old[group].pop(key, None)
-    params = from_record(old)
-    for group, keys in LEGACY.items():
+def recorded_config(path: Path) -> dict | None:
+    """The run config a committed JSON file holds: a config.json itself, else its ``config``."""
+    data = json.loads(path.read_text())
+    config = data if path.name == "config.json" else data.get("config") if isinstance(data, dict) else None
+    return config if isinstance(config, dict) else None
+
+
+#: every committed file that holds a run's config: checkpoint.json, config.json, best.json, a
+#: study's genome.json and fast-neurons.json
+RECORDS = [p for p in sorted(RESULTS.glob("**/*.json")) if recorded_config(p) is not None]
+
+
+def shape(config: dict) -> tuple[str, ...]:
+    """Which of the keys version 0 left out a record lacks."""
+    return tuple(sorted(f"{t}.{k}" for t, keys in V0_LEFT_OUT.items() for k in keys
+                        if (k not in config.get(t, {}) if t != "model" else
+                            any(n not in config["model"].get(k, {}) for n in keys[k]))))
+
+
+#: one committed record of each version-0 shape (which left-out keys it lacks)
+SHAPES = {shape(c): p for p, c in ((p, recorded_config(p)) for p in reversed(RECORDS))}
+
+
+def test_every_version_has_its_documented_step():
+    from tailwalker.evolve.records import UPGRADES
+
+    assert len(UPGRADES) == RECORD_VERSION and all(len(step.__doc__ or "") > 200 for step in UPGRADES)
+
+
+def test_every_kind_of_record_and_several_shapes_are_committed():
+    kinds = {p.name for p in RECORDS}
+    assert {"checkpoint.json", "config.json", "best.json", "genome.json", "fast-neurons.json"} <= kinds
+    assert len(SHAPES) >= 8 and len(RECORDS) >= 70
+
+
+@pytest.mark.parametrize("path", sorted(SHAPES.values()), ids=lambda p: f"{p.parent.name}/{p.name}")
+def test_a_version_0_record_of_each_shape_is_upgraded(path):
+    """A record without record_version gets back every key it left out, at the value it was made
+    with, keeps every key it holds, and is then in today's form: what a new config records."""
+    old = recorded_config(path)
+    assert VERSION_KEY not in old
+    new = upgrade(old)
+    assert new[VERSION_KEY] == RECORD_VERSION and old == recorded_config(path)  # the record is not changed
+    for table, keys in V0_LEFT_OUT.items():
         for key, value in keys.items():
-            assert getattr(getattr(params, group), key) == value
+            if table == "model":
+                for name, v in value.items():
+                    assert new["model"][key][name] == old["model"][key].get(name, v)
+            else:
+                assert new[table][key] == old[table].get(key, value)
+    for table in ("evolution", "trial", "ranges"):
+        assert {k: new[table][k] for k in old[table]} == json.loads(json.dumps(old[table]))
+    full = load_config(None).to_dict()
+    assert set(new) == set(full) and all(set(new[t]) == set(full[t]) for t in ("evolution", "trial", "ranges", "model"))
+    assert all(set(new["model"][g]) == set(full["model"][g]) for g in full["model"])
+    assert upgrade(new) == new  # today's form is upgraded to itself
 
 
-def test_a_new_value_is_recorded_and_read_back():
-    params = ModelParameters().replace(actuator={"ankle_reference": "gravity"}, robot={"torso_to_h_t": True})
-    data = recorded_dict(params)
-    assert data["actuator"]["ankle_reference"] == "gravity" and data["robot"]["torso_to_h_t"] is True
-    assert from_record(json.loads(json.dumps(data))) == params
-    legacy = ModelParameters().replace(**LEGACY)
-    assert not any(k in recorded_dict(legacy)[g] for g, keys in LEGACY.items() for k in keys)
-    assert to_dict(from_record(recorded_dict(legacy))) == to_dict(legacy)
-
-
-@pytest.mark.parametrize("path", RECORDED, ids=lambda p: p.parent.name)
-def test_committed_runs_read_back_as_recorded(path):
-    """Every committed best.json reads back to the config it records, key for key, so its digest
-    and its robot are the ones it was evolved with (the keys added since take their old values)."""
-    recorded = json.loads(path.read_text())["config"]
-    cfg = from_mapping(recorded, recorded=True)
-    assert cfg.to_dict() == json.loads(json.dumps(recorded))
+@pytest.mark.parametrize("path", RECORDS, ids=lambda p: str(p.relative_to(RESULTS)))
+def test_every_committed_record_upgrades_and_loads(path):
+    """Every committed record loads, and records back as its upgrade: so its digest is that of the
+    config it was made with, read in today's form. Its robot is the one it was evolved with."""
+    cfg = config_of_record(recorded_config(path))
+    assert cfg.to_dict() == json.loads(json.dumps(upgrade(recorded_config(path))))
     a, robot = cfg.model.actuator, cfg.model.robot
     expected = {"calibrated-foot": ("foot", 0.08, True), "calibrated-gravity": ("gravity", 0.0, True)}
     robot_of = next((v for k, v in expected.items() if k in path.parts), ("foot", 0.0, False))  # else: before it
     assert (a.ankle_reference, a.ankle_zero, robot.torso_to_h_t) == robot_of
+
+
+@pytest.mark.parametrize("run", ["calibrated-foot/paper-seed1", "calibrated-foot/every-claim-seed1",
+                                 "calibrated-gravity/paper-seed1"])
+def test_a_committed_run_resumes_with_its_own_config(run, tmp_path):
+    """Resuming a committed run (a GA and a CMA-ES checkpoint of version 0) with the config it records
+    is accepted, and its checkpoint is then written in today's form with the same config."""
+    from tailwalker.evolve.evolution import _resume, config_of_run
+
+    folder = tmp_path / "run"
+    folder.mkdir()
+    shutil.copy(RESULTS / run / "checkpoint.json", folder / "checkpoint.json")
+    cfg = config_of_run(folder)
+    lines = []
+    state = _resume(cfg, folder, False, lines.append)
+    assert lines == [f"resuming {folder}: generations 0-{state.generation} are done"]
+    written = json.loads((folder / "checkpoint.json").read_text())
+    assert written["config"][VERSION_KEY] == RECORD_VERSION and written["config_digest"] == cfg.digest()
+    assert config_of_run(folder) == cfg
+
+
+@pytest.mark.parametrize("change, word", [
+    (lambda c: c.update(record_version=RECORD_VERSION + 1), f"record_version = {RECORD_VERSION + 1}"),
+    (lambda c: c.update(record_version="1"), "record_version = '1'"),
+    (lambda c: c.update(record_version=True), "record_version = True"),
+    (lambda c: c["evolution"].pop("sigma0"), "lacks evolution.sigma0"),
+    (lambda c: c["model"]["robot"].pop("h_t"), "lacks model.robot.h_t"),
+    (lambda c: c.update(trial=[1]), r"\[trial\] = \[1\]: expected a table"),
+    (lambda c: c.update(extra={}), "unknown config table"),
+])
+def test_a_malformed_record_is_named(change, word):
+    config = load_config(None).to_dict()
+    change(config)
+    with pytest.raises(ValueError, match=word):
+        config_of_record(config)
+    with pytest.raises(ValueError, match="expected an object of tables"):
+        config_of_record([config])
 
 
 def test_several_committed_runs_record_a_config():

@@ -79,14 +79,14 @@ def test_a_networks_settled_theta0_does_not_depend_on_its_time_constants(run):
     fixed point."""
     import json
 
-    from tailwalker.evolve.config import from_mapping
+    from tailwalker.evolve.records import config_of_record
 
     run = Path(__file__).resolve().parents[1] / "docs/figures/results/calibrated-foot" / run
     best = json.loads((run / "best.json").read_text())
     fast = json.loads((run / "fast-neurons" / "fast-neurons.json").read_text())
     assert fast["genes"][:14] == best["genes"][:14] and fast["genes"][16:] == best["genes"][16:]
     assert fast["genes"][14:16] == [0.0, 0.0]
-    cs = from_mapping(best["config"], recorded=True).settings.controller_settings
+    cs = config_of_record(best["config"]).settings.controller_settings
     for slope in (-4, 0, 4, 8, 12):
         assert settled_theta0(fast["genes"], cs, slope) == pytest.approx(settled_theta0(best["genes"], cs, slope),
                                                                           abs=1e-3)

@@ -58,7 +58,7 @@ def test_the_slope_reader_answers_the_slope_through_the_whole_loop():
     import dataclasses
     from pathlib import Path
 
-    from tailwalker.evolve.config import config_of_genome_file
+    from tailwalker.evolve.records import config_of_genome_file
     from tailwalker.studies.paper_figures import segments
 
     path = Path(__file__).resolve().parents[1] / "studies" / "configs" / "slope-reader.json"
