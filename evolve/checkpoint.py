@@ -33,6 +33,9 @@ class Checkpoint:
     code_version: dict[str, str] = field(default_factory=dict)
     #: the optimizer's own state beyond ``rng_state`` (CMA-ES: its pickled strategy); empty for the GA
     optimizer: dict[str, Any] = field(default_factory=dict)
+    #: genomes already scored in the reference during the run (``evolution.confirm =
+    #: "each-generation"``, evolve/confirm.py): one row each, with both engines' scores
+    confirmed: list[dict[str, Any]] = field(default_factory=list)
 
 
 def code_version() -> dict[str, str]:

@@ -136,6 +136,8 @@ class EvolutionConfig:
             del evolution["algorithm"], evolution["sigma0"]  # digest (sigma0 does not apply to the GA)
         if self.ga.algorithm == "ga" or self.ga.cma_start == "draw":  # absent when it does not apply or is
             del evolution["cma_start"]  # the first start CMA-ES had, so runs from before it keep their digest
+        if evolution["confirm"] == "end":  # absent at the first mode there was, so older runs keep their digest
+            del evolution["confirm"]
         for table in ("initial_ranges", "search_ranges"):
             if not evolution[table]:  # absent when unused, so runs from before it keep their digest
                 del evolution[table]

@@ -1,10 +1,20 @@
-"""Screen fast, confirm in the reference: a run evolved in MuJoCo replays its best genomes in Exudyn.
+"""Screen fast, confirm in the reference: a run evolved in MuJoCo scores its best genomes in Exudyn.
 
 A genome that walks in one engine may fall in the other near the gait's limits, so a fitness found
 in the fast engine is a screening result until Exudyn, the reference, has scored the same genome on
-the same scenarios with the same settings. :func:`confirm` scores the run's best genome and the
-best few of its last generation in Exudyn and writes both numbers side by side (``confirm.csv``,
-and ``confirm.json`` with each genome's genes exactly, so any row replays to the bit).
+the same scenarios with the same settings. Two modes (``evolution.confirm``,
+:data:`~.parameters.CONFIRM_MODES`):
+
+- ``"end"``: :func:`confirm` scores the run's best genome and the best few of its last generation
+  once the run ends; best.json stays the fast engine's best.
+- ``"each-generation"``: after every generation, :func:`generation_candidates` (the genomes that
+  walked every scenario in the fast engine, and the generation's best) are scored in Exudyn and kept
+  in the checkpoint; at the end best.json is :func:`select`'s choice, the genome Exudyn scores
+  highest among those that walk every scenario in it. The search itself is the fast engine's alone,
+  so a seed's generations are the same in both modes; only which genome the run reports differs.
+
+Either way ``confirm.csv`` and ``confirm.json`` (each genome's genes exactly, so any row replays to
+the bit) hold both engines' numbers side by side.
 """
 from __future__ import annotations
 
@@ -16,12 +26,16 @@ from typing import Callable, Sequence
 
 import numpy as np
 
+from tailwalker.model.status import OK
+
 from .config import EvolutionConfig
 from .evaluate import Evaluator
 
 #: how many of the last generation's best genomes are confirmed beside the run's best
 CONFIRM_COUNT = 5
 CONFIRM_JSON, CONFIRM_CSV = "confirm.json", "confirm.csv"
+#: the engine every confirmation scores in
+REFERENCE = "exudyn"
 
 
 def candidates(best: Sequence[float], best_fitness: float, best_status: str, population: np.ndarray,
@@ -42,6 +56,61 @@ def candidates(best: Sequence[float], best_fitness: float, best_status: str, pop
     return rows
 
 
+def generation_candidates(generation: int, population: np.ndarray, fitness: np.ndarray, status: Sequence[str],
+                          scored: Sequence[int], seen: set[tuple[float, ...]]) -> list[dict]:
+    """A generation's genomes to score in the reference: the newly ``scored`` ones that walked every
+    scenario in the fast engine (status ok), in population order, and the generation's best by the
+    fast engine's fitness, each only once in the run (``seen``: the genes already confirmed; updated)."""
+    best = int(np.argsort(-np.asarray(fitness), kind="stable")[0])
+    rows = []
+    for i in [*(int(i) for i in scored if status[i] == OK), best]:
+        genes = [float(g) for g in population[i]]
+        if tuple(genes) in seen:
+            continue
+        seen.add(tuple(genes))
+        source = f"generation {generation} best" if i == best else f"generation {generation} #{i}"
+        rows.append({"source": source, "generation": generation, "genes": genes, "fitness_m": float(fitness[i]),
+                     "status": str(status[i])})
+    return rows
+
+
+def score_in_reference(cfg: EvolutionConfig, rows: list[dict], evaluator: Evaluator) -> list[dict]:
+    """``rows`` with each genome's score in Exudyn on the run's scenarios and settings added
+    (``exudyn_fitness_m``, ``exudyn_status``, ``exudyn_message``) and the engine it was screened in."""
+    if not rows:
+        return []
+    reference = dataclasses.replace(cfg.settings, model=cfg.model.replace(solver={"engine": REFERENCE}))
+    scores = evaluator.evaluate([r["genes"] for r in rows], cfg.scoring(), reference)
+    return [{**r, "engine": cfg.model.solver.engine, "exudyn_fitness_m": s.fitness, "exudyn_status": s.status,
+             "exudyn_message": s.message} for r, s in zip(rows, scores)]
+
+
+def select(rows: Sequence[dict]) -> dict:
+    """The confirmed genome a run reports: the highest Exudyn fitness among the rows that walk every
+    scenario in Exudyn, else (none does) the highest Exudyn fitness; ties go to the earlier row."""
+    if not rows:
+        raise ValueError("no genome was scored in the reference: nothing to select from")
+    walkers = [r for r in rows if r["exudyn_status"] == OK]
+    pool = walkers or list(rows)
+    return max(pool, key=lambda r: r["exudyn_fitness_m"])  # max keeps the first of equal ones
+
+
+def write_confirmed(run: Path, cfg: EvolutionConfig, rows: list[dict], selected: dict | None = None) -> None:
+    """``confirm.json`` and ``confirm.csv``: every confirmed row, the selected one marked."""
+    screened = cfg.model.solver.engine
+    marked = [{**r, "selected": r is selected} if selected is not None else r for r in rows]
+    (Path(run) / CONFIRM_JSON).write_text(json.dumps(
+        {"screened_in": screened, "confirmed_in": REFERENCE, "mode": cfg.ga.confirm,
+         "scenarios": [s.describe() for s in cfg.scenarios()], "rows": marked}, indent=1) + "\n")
+    with open(Path(run) / CONFIRM_CSV, "w", newline="") as fh:
+        w = csv.writer(fh)
+        w.writerow(["source", f"{screened}_fitness_m", f"{screened}_status", "exudyn_fitness_m", "exudyn_status",
+                    *(["selected"] if selected is not None else [])])
+        for r in marked:
+            w.writerow([r["source"], f"{r['fitness_m']:.6f}", r["status"], f"{r['exudyn_fitness_m']:.6f}",
+                        r["exudyn_status"], *([str(r["selected"]).lower()] if selected is not None else [])])
+
+
 def confirm(run: Path, cfg: EvolutionConfig, rows: list[dict], evaluator: Evaluator,
             progress: Callable[[str], None] = print) -> list[dict]:
     """Score each candidate (:func:`candidates`) in Exudyn on the run's scenarios and settings; write
@@ -54,20 +123,10 @@ def confirm(run: Path, cfg: EvolutionConfig, rows: list[dict], evaluator: Evalua
         if [r["genes"] for r in done["rows"]] == [r["genes"] for r in rows]:
             return done["rows"]
     screened = cfg.model.solver.engine
-    reference = dataclasses.replace(cfg.settings, model=cfg.model.replace(solver={"engine": "exudyn"}))
     progress(f"confirm: the best genome and the last generation's best {len(rows) - 1} in Exudyn "
              f"({len(rows) * len(cfg.scenarios())} trials)")
-    scores = evaluator.evaluate([r["genes"] for r in rows], cfg.scoring(), reference)
-    out = [{**r, "engine": screened, "exudyn_fitness_m": s.fitness, "exudyn_status": s.status,
-            "exudyn_message": s.message} for r, s in zip(rows, scores)]
-    path.write_text(json.dumps({"screened_in": screened, "confirmed_in": "exudyn",
-                                "scenarios": [s.describe() for s in cfg.scenarios()], "rows": out}, indent=1) + "\n")
-    with open(run / CONFIRM_CSV, "w", newline="") as fh:
-        w = csv.writer(fh)
-        w.writerow(["source", f"{screened}_fitness_m", f"{screened}_status", "exudyn_fitness_m", "exudyn_status"])
-        for r in out:
-            w.writerow([r["source"], f"{r['fitness_m']:.6f}", r["status"], f"{r['exudyn_fitness_m']:.6f}",
-                        r["exudyn_status"]])
+    out = score_in_reference(cfg, rows, evaluator)
+    write_confirmed(run, cfg, out)
     best = out[0]
     progress(f"confirm: best {best['fitness_m']:.3f} m in {screened} ({best['status']}), "
              f"{best['exudyn_fitness_m']:.3f} m in Exudyn ({best['exudyn_status']}); wrote {run / CONFIRM_CSV}")

@@ -29,7 +29,7 @@ from tailwalker.controller.genome import GENES, decode
 from tailwalker.model.status import OK
 
 from . import checkpoint as ckpt
-from .confirm import candidates, confirm
+from .confirm import candidates, confirm, generation_candidates, score_in_reference, select, write_confirmed
 from .config import EvolutionConfig, from_mapping
 from .evaluate import Evaluator, Score
 from . import paper_numbers
@@ -103,7 +103,7 @@ def _checkpoint(run: Path, state: "RunState", cfg: EvolutionConfig, version: dic
     ckpt.save(run, ckpt.Checkpoint(generation=state.generation, population=state.population.tolist(),
                                    fitness=state.fitness.tolist(), status=state.status, config=cfg.to_dict(),
                                    config_digest=cfg.digest(), history=state.history, code_version=version,
-                                   **state.optimizer.state()))
+                                   confirmed=state.confirmed, **state.optimizer.state()))
 
 
 @dataclasses.dataclass
@@ -117,6 +117,8 @@ class RunState:
     fitness: np.ndarray
     status: list[str]
     history: list[dict]
+    #: the genomes scored in the reference so far (``evolution.confirm = "each-generation"``)
+    confirmed: list[dict] = dataclasses.field(default_factory=list)
 
     def elapsed(self) -> float | None:
         """The run's wall time so far [s]: that of its last generation (0 before the first; None when
@@ -167,7 +169,7 @@ def _resume(cfg: EvolutionConfig, run: Path, force: bool, progress: Callable[[st
     except ValueError as exc:
         raise ValueError(f"checkpoint {run / ckpt.CHECKPOINT}: {exc}") from None
     state = RunState(optimizer, cp.generation, np.array(cp.population), np.array(cp.fitness), list(cp.status),
-                     cp.history)
+                     cp.history, list(cp.confirmed))
     if cp.config_digest != cfg.digest():  # forced: from now on the run is the new config's, even
         # if nothing is left to run (e.g. fewer generations: stop a run early and keep its result);
         # or an older run's profile file, from now on recorded as its table
@@ -219,25 +221,69 @@ def _score(state: RunState, new: np.ndarray, cfg: EvolutionConfig, evaluator: Ev
     return scores
 
 
-def _write_best(run: Path, state: RunState, cfg: EvolutionConfig, version: dict,
-                export_best: bool) -> tuple[list[float], float, str]:
-    """``best.json`` (genome, network, fitness, scenarios, config) and ``best.fmu``."""
+def _write_best(run: Path, genes: list[float], fitness: float, status: str, generation: int, cfg: EvolutionConfig,
+                version: dict, export_best: bool, selected: dict | None = None) -> None:
+    """``best.json`` (genome, network, fitness, scenarios, config; with ``selected``, the reference's
+    scores of the genome the run reports, :func:`~.confirm.select`) and ``best.fmu``."""
     scenarios = cfg.scenarios()
-    genes, fitness, status = state.optimizer.best_of(state.population, state.fitness, state.status)
     net = decode(genes, cfg.tau_map)
     network = {f.name: np.asarray(getattr(net, f.name)).tolist() for f in dataclasses.fields(net)}
+    chosen = {} if selected is None else {"selected": {
+        "by": "exudyn_fitness_m", "source": selected["source"], "exudyn_fitness_m": selected["exudyn_fitness_m"],
+        "exudyn_status": selected["exudyn_status"]}}
     (run / "best.json").write_text(json.dumps({"genes": genes, "fitness_m": fitness,
-                                               "status": status, "generation": state.generation,
+                                               "status": status, "generation": generation,
                                                "network": network, "scenario": scenarios[0].describe(),
                                                **({"extra_scenarios": [s.describe() for s in scenarios[1:]]}
                                                   if len(scenarios) > 1 else {}),
-                                               "seed": cfg.ga.seed, "code_version": version,
+                                               **chosen, "seed": cfg.ga.seed, "code_version": version,
                                                "config": cfg.to_dict()}, indent=1) + "\n")
     if export_best:
         from tailwalker.fmu.export import export_fmu
 
         export_fmu(run / "best.fmu", cfg.settings.fmi_version, genes, cfg.settings.controller_settings)
-    return genes, fitness, status
+
+
+def confirms_each_generation(cfg: EvolutionConfig) -> bool:
+    """Whether the run scores its candidates in the reference after every generation: screened in a
+    fast engine with ``evolution.confirm = "each-generation"``."""
+    return cfg.model.solver.engine != "exudyn" and cfg.ga.confirm == "each-generation"
+
+
+def _confirm_generation(state: RunState, new: np.ndarray, cfg: EvolutionConfig, evaluator: Evaluator,
+                        progress: Callable[[str], None]) -> None:
+    """Score the generation's candidates (:func:`~.confirm.generation_candidates`) in the reference
+    and add them to the state's confirmed rows."""
+    seen = {tuple(r["genes"]) for r in state.confirmed}
+    rows = generation_candidates(state.generation, state.population, state.fitness, state.status, new, seen)
+    scored = score_in_reference(cfg, rows, evaluator)
+    state.confirmed += scored
+    walkers = [r for r in state.confirmed if r["exudyn_status"] == OK]
+    top = max((r["exudyn_fitness_m"] for r in walkers), default=float("nan"))
+    progress(f"confirm: {len(scored)} genome(s) of generation {state.generation} in Exudyn, "
+             f"{sum(r['exudyn_status'] == OK for r in scored)} walk every scenario; {len(walkers)} of "
+             f"{len(state.confirmed)} so far, the best {top:.3f} m")
+
+
+def _finish(run: Path, state: RunState, cfg: EvolutionConfig, evaluator: Evaluator, version: dict,
+            export_best: bool, progress: Callable[[str], None]) -> tuple[list[float], float]:
+    """best.json and best.fmu, and a fast engine's confirmation: the reference's choice among the
+    confirmed rows, or (``confirm = "end"``) the best genomes scored once now."""
+    genes, fitness, status = state.optimizer.best_of(state.population, state.fitness, state.status)
+    if confirms_each_generation(cfg) and state.confirmed:
+        chosen = select(state.confirmed)
+        _write_best(run, chosen["genes"], chosen["fitness_m"], chosen["status"], chosen["generation"], cfg,
+                    version, export_best, selected=chosen)
+        write_confirmed(run, cfg, state.confirmed, chosen)
+        progress(f"confirm: best.json is {chosen['source']}, {chosen['exudyn_fitness_m']:.3f} m in Exudyn "
+                 f"({chosen['exudyn_status']}), {chosen['fitness_m']:.3f} m in {cfg.model.solver.engine}; "
+                 f"the fast engine's best {fitness:.3f} m; wrote {run / 'confirm.csv'}")
+        return chosen["genes"], chosen["fitness_m"]
+    _write_best(run, genes, fitness, status, state.generation, cfg, version, export_best)
+    if cfg.model.solver.engine != "exudyn":  # screened in a fast engine: confirm in the reference
+        confirm(run, cfg, candidates(genes, fitness, status, state.population, state.fitness, state.status),
+                evaluator, progress)
+    return genes, fitness
 
 
 def evolve(cfg: EvolutionConfig, run: Path, evaluator: Evaluator, resume: bool = False, force: bool = False,
@@ -260,6 +306,8 @@ def evolve(cfg: EvolutionConfig, run: Path, evaluator: Evaluator, resume: bool =
         new = _next_generation(state)
         scores = _score(state, new, cfg, evaluator, trials)
         _log_failures(run, state.generation, state.population[new], scores)
+        if confirms_each_generation(cfg):
+            _confirm_generation(state, new, cfg, evaluator, progress)
         session_genomes += len(new)
         elapsed = time.perf_counter() - t_start
         state.history.append(_stats(state.generation, state.population, state.fitness, state.status, len(new),
@@ -273,10 +321,7 @@ def evolve(cfg: EvolutionConfig, run: Path, evaluator: Evaluator, resume: bool =
                  f"{h['ok']}/{len(state.population)} ok, {rate * per_genome:.1f} trials/min "
                  f"({per_genome} per genome), {minutes(left * 60)} in the run")
 
-    genes, fitness, status = _write_best(run, state, cfg, version, export_best)
-    if cfg.model.solver.engine != "exudyn":  # screened in a fast engine: confirm in the reference
-        confirm(run, cfg, candidates(genes, fitness, status, state.population, state.fitness, state.status),
-                evaluator, progress)
+    genes, fitness = _finish(run, state, cfg, evaluator, version, export_best, progress)
     return EvolutionResult(genes, fitness, state.history, run)
 
 

@@ -22,6 +22,12 @@ ALGORITHMS = ("ga", "cmaes")
 #: and every gene's step ``sigma0``; "centre", its mean at the centre of each gene's generation-0 span
 #: (``initial_ranges``, else [0, 1]) and each gene's step ``sigma0`` times that span's width
 CMA_STARTS = ("draw", "centre")
+#: when a run screened in a fast engine scores genomes in the reference, Exudyn (``confirm``): "end",
+#: its best genome and the last generation's best few, once, when it ends; "each-generation", after
+#: every generation the genomes that walked every scenario in the fast engine and the generation's
+#: best, and the run's best.json is the genome the reference scores highest among those that walk
+#: every scenario in it (evolve/confirm.py)
+CONFIRM_MODES = ("end", "each-generation")
 
 
 @dataclass(frozen=True)
@@ -49,12 +55,16 @@ class GAParameters:
     #: whole run, e.g. ``{tau_1 = [0.1, 1], tau_2 = [0.1, 1]}`` (``initial_ranges`` only sets where
     #: generation 0 draws); the genome and its map are unchanged, so every controller replays as usual
     search_ranges: dict = field(default_factory=dict)
+    #: a run in a fast engine: when its genomes are scored in Exudyn, one of :data:`CONFIRM_MODES`
+    confirm: str = "end"
 
     def __post_init__(self) -> None:
         if self.algorithm not in ALGORITHMS:
             raise ValueError(f"evolution.algorithm = {self.algorithm!r}: expected one of {', '.join(ALGORITHMS)}")
         if self.cma_start not in CMA_STARTS:
             raise ValueError(f"evolution.cma_start = {self.cma_start!r}: expected one of {', '.join(CMA_STARTS)}")
+        if self.confirm not in CONFIRM_MODES:
+            raise ValueError(f"evolution.confirm = {self.confirm!r}: expected one of {', '.join(CONFIRM_MODES)}")
         ints = {"population": (2, 10_000), "elites": (0, self.population - 1), "generations": (1, 100_000),
                 "mutation_genes": (1, 24), "seed": (0, 2**63 - 1)}
         for name, (lo, hi) in ints.items():
