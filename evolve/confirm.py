@@ -8,8 +8,8 @@ the same scenarios with the same settings. Two modes (``evolution.confirm``,
 - ``"end"``: :func:`confirm` scores the run's best genome and the best few of its last generation
   once the run ends; best.json stays the fast engine's best.
 - ``"each-generation"``: after every generation, :func:`generation_candidates` (the genomes that
-  walked every scenario in the fast engine, and the generation's best) are scored in Exudyn and kept
-  in the checkpoint; at the end best.json is :func:`select`'s choice, the genome Exudyn scores
+  walked every scenario in the fast engine, and the generation's best) are scored in Exudyn, each
+  until its first fall, and kept in the checkpoint; at the end best.json is :func:`select`'s choice, the genome Exudyn scores
   highest among those that walk every scenario in it. The search itself is the fast engine's alone,
   so a seed's generations are the same in both modes; only which genome the run reports differs.
 
@@ -29,13 +29,15 @@ import numpy as np
 from tailwalker.model.status import OK
 
 from .config import EvolutionConfig
-from .evaluate import Evaluator
+from .evaluate import Evaluator, Score, Scoring
 
 #: how many of the last generation's best genomes are confirmed beside the run's best
 CONFIRM_COUNT = 5
 CONFIRM_JSON, CONFIRM_CSV = "confirm.json", "confirm.csv"
 #: the engine every confirmation scores in
 REFERENCE = "exudyn"
+#: the status of a scenario a genome was not run on, after it fell on an earlier one
+NOT_RUN = "not-run"
 
 
 def candidates(best: Sequence[float], best_fitness: float, best_status: str, population: np.ndarray,
@@ -74,15 +76,46 @@ def generation_candidates(generation: int, population: np.ndarray, fitness: np.n
     return rows
 
 
-def score_in_reference(cfg: EvolutionConfig, rows: list[dict], evaluator: Evaluator) -> list[dict]:
+def score_in_reference(cfg: EvolutionConfig, rows: list[dict], evaluator: Evaluator,
+                       until_a_fall: bool = False) -> list[dict]:
     """``rows`` with each genome's score in Exudyn on the run's scenarios and settings added
-    (``exudyn_fitness_m``, ``exudyn_status``, ``exudyn_message``) and the engine it was screened in."""
+    (``exudyn_fitness_m``, ``exudyn_status``, ``exudyn_message``, ``exudyn_scenarios_run``) and the
+    engine it was screened in.
+
+    With ``until_a_fall`` the scenarios run one at a time, each only for the genomes that walked every
+    one before it: a genome that falls is not run on the rest, which count 0 in its aggregate (a
+    lower bound, enough to tell it from the walkers :func:`select` chooses among), so a faller costs
+    a few seconds of Exudyn instead of a walk through every scenario."""
     if not rows:
         return []
     reference = dataclasses.replace(cfg.settings, model=cfg.model.replace(solver={"engine": REFERENCE}))
-    scores = evaluator.evaluate([r["genes"] for r in rows], cfg.scoring(), reference)
+    scoring = cfg.scoring()
+    if not until_a_fall:
+        scores = evaluator.evaluate([r["genes"] for r in rows], scoring, reference)
+        runs = [len(scoring.scenarios)] * len(rows)
+    else:
+        per: list[list[Score]] = [[] for _ in rows]
+        alive = list(range(len(rows)))
+        for scenario in scoring.scenarios:
+            if not alive:
+                break
+            got = evaluator.evaluate([rows[i]["genes"] for i in alive], Scoring((scenario,)), reference)
+            for i, s in zip(alive, got):
+                per[i].append(dataclasses.replace(s, message=f"{scenario.name}: {s.message}" if s.message else ""))
+            alive = [i for i, s in zip(alive, got) if s.status == OK]
+        scores = [_aggregate(scoring, ss) for ss in per]
+        runs = [len(ss) for ss in per]
     return [{**r, "engine": cfg.model.solver.engine, "exudyn_fitness_m": s.fitness, "exudyn_status": s.status,
-             "exudyn_message": s.message} for r, s in zip(rows, scores)]
+             "exudyn_message": s.message, "exudyn_scenarios_run": n} for r, s, n in zip(rows, scores, runs)]
+
+
+def _aggregate(scoring: Scoring, scores: list[Score]) -> Score:
+    """One genome's scenario scores, the scenarios it was not run on counted 0; the status of its
+    first that did not end ok, else ok."""
+    missing = len(scoring.scenarios) - len(scores)
+    fitness = scoring.fitness([*scores, *[Score(0.0, NOT_RUN)] * missing])
+    bad = next((s for s in scores if s.status != OK), None)
+    return Score(fitness, OK if bad is None else bad.status, "" if bad is None else bad.message)
 
 
 def select(rows: Sequence[dict]) -> dict:

@@ -256,7 +256,7 @@ def _confirm_generation(state: RunState, new: np.ndarray, cfg: EvolutionConfig, 
     and add them to the state's confirmed rows."""
     seen = {tuple(r["genes"]) for r in state.confirmed}
     rows = generation_candidates(state.generation, state.population, state.fitness, state.status, new, seen)
-    scored = score_in_reference(cfg, rows, evaluator)
+    scored = score_in_reference(cfg, rows, evaluator, until_a_fall=True)
     state.confirmed += scored
     walkers = [r for r in state.confirmed if r["exudyn_status"] == OK]
     top = max((r["exudyn_fitness_m"] for r in walkers), default=float("nan"))

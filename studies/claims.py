@@ -179,10 +179,13 @@ def fitness_claims(run: Path) -> list[Claim]:
             verdict = not_measured(f"{len(gens)} generations, not the paper's {paper.GENERATIONS.value:g}")
         else:
             verdict = holds_if(paper.within(best["fitness_m"], paper.PLATEAU))
+    chosen = best.get("selected")
+    ours = (f"{best['fitness_m']:.3f} m, first reached in generation {reached} (generations 0-{last})" if not chosen else
+            f"{best['fitness_m']:.3f} m screened, {chosen['exudyn_fitness_m']:.3f} m in Exudyn: of the genomes "
+            f"confirmed, the one Exudyn scores highest ({chosen['source']}; generations 0-{last})")
     return [Claim(what, cited_floor(paper.PLATEAU, f"about {paper.PLATEAU.text(1)} in {paper.TRIAL_DURATION.text()}, "
                                               f"plateau after generation {paper.PLATEAU_GENERATION.value:g} "
-                                              f"of {paper.GENERATIONS.value:g}"),
-                  f"{best['fitness_m']:.3f} m, first reached in generation {reached} (generations 0-{last})", verdict)]
+                                              f"of {paper.GENERATIONS.value:g}"), ours, verdict)]
 
 
 def _segment(summary: dict[str, Any], slope_deg: float, which: int = 0) -> dict[str, Any] | None:

@@ -114,3 +114,41 @@ def test_a_resumed_run_keeps_its_confirmations_and_scores_only_the_new_generatio
     after = json.loads((tmp_path / "checkpoint.json").read_text())["confirmed"]
     assert after == whole and after[:len(before)] == before
     assert counting.in_exudyn == len(whole) - len(before)
+
+
+class Scripted:
+    """A stand-in evaluator: genome ``g`` walks scenario ``s`` ``distance[g][s]`` metres, or falls
+    there when that is negative (then it scores the absolute value); it records what it was asked."""
+
+    description = "scripted"
+
+    def __init__(self, distance):
+        self.distance, self.asked = distance, []
+
+    def evaluate(self, genomes, scoring, settings, done=None):
+        from tailwalker.evolve.evaluate import Score
+
+        (scenario,) = scoring.scenarios
+        self.asked.append((scenario.name, [g[0] for g in genomes], settings.model.solver.engine))
+        return [Score(abs(d), "ok" if d >= 0 else "fell", "" if d >= 0 else f"fell at {abs(d)} s")
+                for d in (self.distance[g[0]][scenario.name] for g in genomes)]
+
+
+def test_a_genome_is_confirmed_until_its_first_fall():
+    """Each scenario runs only for the genomes that walked all before it; a faller's rest count 0."""
+    from tailwalker.evolve.confirm import score_in_reference
+
+    cfg = with_overrides(from_mapping({"trial": {"extra_scenarios": ["paper-reversed", "scenario-a"]}}),
+                         engine="mujoco")
+    distance = {0.25: {"paper": 3.0, "paper-reversed": 3.3, "scenario-a": 4.5},
+                0.75: {"paper": 2.0, "paper-reversed": -1.5, "scenario-a": 4.0}}
+    ev = Scripted(distance)
+    rows = [{"source": "a", "genes": [0.25] * 24}, {"source": "b", "genes": [0.75] * 24}]
+    a, b = score_in_reference(cfg, rows, ev, until_a_fall=True)
+    assert ev.asked == [("paper", [0.25, 0.75], "exudyn"), ("paper-reversed", [0.25, 0.75], "exudyn"),
+                        ("scenario-a", [0.25], "exudyn")]
+    assert a["exudyn_fitness_m"] == pytest.approx((3.0 + 3.3 + 4.5) / 3) and a["exudyn_status"] == "ok"
+    assert a["exudyn_scenarios_run"] == 3 and a["exudyn_message"] == ""
+    assert b["exudyn_fitness_m"] == pytest.approx((2.0 + 1.5 + 0.0) / 3) and b["exudyn_status"] == "fell"
+    assert b["exudyn_scenarios_run"] == 2 and b["exudyn_message"] == "paper-reversed: fell at 1.5 s"
+    assert a["engine"] == "mujoco" and select([a, b]) is a

@@ -335,3 +335,15 @@ def test_the_report_states_the_one_sided_rule_and_its_threshold(tmp_path):
         assert "one-sided" in text and "0.8 times the paper's value" in text and "a floor and not a band" in text
         assert "any fitness from 2.4 m holds the paper's 3.0 m" in text
         assert "0.08 m/s (section 6, Fig. 14a); holds from 0.064" in text
+
+
+def test_a_genome_chosen_in_exudyn_is_named_so_in_the_fitness_claim(tmp_path):
+    """A run that confirms each generation reports the genome Exudyn scores highest: its fitness row
+    gives both engines' numbers and where it came from, not a generation it was "first reached" in."""
+    (tmp_path / "best.json").write_text(json.dumps({"fitness_m": 3.1, "generation": 12, "selected": {
+        "by": "exudyn_fitness_m", "source": "generation 12 #3", "exudyn_fitness_m": 3.25, "exudyn_status": "ok"}}))
+    (tmp_path / "generations.csv").write_text("generation,best_m\n" + "".join(f"{g},3.3\n" for g in range(40)))
+    (tmp_path / "config.json").write_text(json.dumps({"trial": {"scenario": "paper"}}))
+    (fitness,) = claims(tmp_path)
+    assert fitness.ours == ("3.100 m screened, 3.250 m in Exudyn: of the genomes confirmed, the one Exudyn "
+                            "scores highest (generation 12 #3; generations 0-39)")
