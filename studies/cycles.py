@@ -12,17 +12,19 @@ The gait is chaotic and, for some settings, multistable: level ground at f 0.6 H
 and returns each run's steady speed and step length (with the step size the run used, read back
 from its summary) and their spread (max - min over the runs that walked). :data:`KEY_WALKS` are the
 calibration's walks (studies/calibration.py ``WALKS``) and the level f 0.6 walk of the tests;
-``python -m tailwalker.studies.cycles`` runs them on the default robot in Exudyn's minimal variant
-and prints a markdown table (docs/model.md, "Gaits with more than one cycle").
+``tailwalker study cycles`` runs them on the default robot in Exudyn's minimal variant (or
+``--engine mujoco``) and writes their runs, spreads and cycles as CSV, JSON, a markdown table and a
+figure (docs/model.md, "Gaits with more than one cycle").
 """
 from __future__ import annotations
 
 import argparse
+import json
 import math
-import sys
 import time
-from concurrent.futures import Executor, ProcessPoolExecutor
+from concurrent.futures import Executor
 from dataclasses import dataclass
+from pathlib import Path
 from typing import Any, Iterable
 
 from tailwalker.model.command import GaitCommand
@@ -30,6 +32,8 @@ from tailwalker.model.parameters import ENGINES, ModelParameters
 from tailwalker.model.status import OK
 
 from .calibration import DURATION, WALKS
+from .jobs import Job, run_jobs
+from .tables import write_rows
 
 #: the statistics a run reports, beside its settings
 STATS = ("status", "simulated_time_s", "steady_speed_mps", "step_length_m", "lateral_drift_m", "distance_m")
@@ -171,25 +175,68 @@ def table(found: list[tuple[KeyWalk, dict[str, Any]]], step_ms: float) -> str:
     return "\n".join(lines)
 
 
-def main(argv: list[str] | None = None) -> int:
-    """``python -m tailwalker.studies.cycles``: the key walks' cycles on the default robot, as a
-    markdown table (speed m/s / step m per run)."""
-    ap = argparse.ArgumentParser(prog="python -m tailwalker.studies.cycles", description=main.__doc__)
-    ap.add_argument("--duration", type=float, default=DURATION, help="seconds per walk (default %(default)g)")
-    ap.add_argument("--engine", choices=ENGINES, default="exudyn", help="physics engine (default %(default)s)")
-    ap.add_argument("--workers", type=int, default=2, help="processes (default %(default)d)")
-    args = ap.parse_args(argv)
-    params = default_robot().replace(solver={"engine": args.engine})
+def study(out: Path, duration: float = DURATION, engine: str = "exudyn",
+          workers: int = 1) -> list[tuple[KeyWalk, dict[str, Any]]]:
+    """Every key walk's three runs (resumable on ``out``, one job per run), and per walk
+    :func:`summarize`'s spreads and cycles; writes cycles.csv (one row per run), cycles.json (per
+    walk: the runs, spreads and cycles), cycles.md (:func:`table`) and cycles.png (:func:`figure`)."""
+    out = Path(out)
+    params = default_robot().replace(solver={"engine": engine})
+    jobs = [Job(f"{engine}:{w.name}:{p.name}:{duration:g}", one_run,
+                {"params": params, "command": w.command, "slope_deg": w.slope_deg, "duration": duration,
+                 "perturbation": p}) for w in KEY_WALKS for p in PERTURBATIONS]
+    results = run_jobs(jobs, out, workers, "cycles")
+    n = len(PERTURBATIONS)
+    found = [(w, summarize([{k: v for k, v in r.items() if k != "key"} for r in results[i * n:(i + 1) * n]]))
+             for i, w in enumerate(KEY_WALKS)]
+    write_rows([{"walk": w.name, "slope_deg": w.slope_deg, **w.command._asdict(), **r}
+                for w, res in found for r in res["runs"]], out / "cycles.csv")
+    (out / "cycles.json").write_text(json.dumps(
+        {"engine": engine, "variant": params.solver.variant, "duration_s": duration,
+         "walks": [{"walk": w.name, "slope_deg": w.slope_deg, "command": w.command._asdict(), **res}
+                   for w, res in found]}, indent=1, default=float) + "\n")
+    (out / "cycles.md").write_text(table(found, params.solver.step_size * 1e3) + "\n")
+    figure(found, out / "cycles.png", f"{engine}, {params.solver.variant} variant, {duration:g} s from rest")
+    return found
+
+
+def figure(found: list[tuple[KeyWalk, dict[str, Any]]], path: Path, what: str) -> None:
+    """Steady speed and step length of each walk's three runs (one marker per run; open: it fell)."""
+    from tailwalker.model.plotting import plt, save
+
+    fig, axes = plt.subplots(1, 2, figsize=(11, 0.5 * len(found) + 1.8), sharey=True, layout="constrained")
+    markers = dict(zip((p.name for p in PERTURBATIONS), ("o", "s", "^")))
+    for ax, key, name in ((axes[0], "steady_speed_mps", "steady speed [m/s]"),
+                          (axes[1], "step_length_m", "step length [m]")):
+        for y, (_, res) in enumerate(found):
+            for k, r in enumerate(res["runs"]):
+                value = r.get(key)
+                ax.plot(value if _finite(value) else math.nan, y + 0.15 * (k - 1), markers[r["run"]], color=f"C{k}",
+                        mfc=f"C{k}" if r.get("status") == OK else "none")
+        ax.set_xlabel(name)
+        ax.grid(alpha=0.3)
+    axes[0].set_yticks(range(len(found)), [w.name for w, _ in found])
+    axes[0].invert_yaxis()
+    for k, p in enumerate(PERTURBATIONS):
+        axes[1].plot([], [], markers[p.name], color=f"C{k}", label=p.name)
+    axes[1].plot([], [], "o", color="grey", mfc="none", label="fell")
+    axes[1].legend(loc="lower left", fontsize=8)
+    fig.suptitle(f"which cycles a walk reaches: the default start, the mirrored start and half the step ({what})",
+                 fontsize=10)
+    save(fig, path)
+
+
+def add_arguments(p: argparse.ArgumentParser) -> None:
+    """``tailwalker study cycles``' options beyond ``--out`` and ``--workers``."""
+    p.add_argument("--duration", type=float, default=DURATION, help="seconds per walk (default %(default)g)")
+    p.add_argument("--engine", choices=ENGINES, default="exudyn", help="physics engine (default %(default)s)")
+
+
+def main(args: argparse.Namespace) -> int:
+    """``tailwalker study cycles``: the key walks' cycles on the default robot."""
     started = time.perf_counter()
-    with ProcessPoolExecutor(max_workers=max(1, args.workers)) as pool:  # all 12 runs at once
-        futures = [[pool.submit(one_run, params, w.command, w.slope_deg, args.duration, p) for p in PERTURBATIONS]
-                   for w in KEY_WALKS]
-        found = [(w, summarize([f.result() for f in fs])) for w, fs in zip(KEY_WALKS, futures)]
-    print(table(found, params.solver.step_size * 1e3))
-    print(f"\n{args.engine}, {params.solver.variant} variant, {args.duration:g} s walks; "
-          f"{time.perf_counter() - started:.0f} s wall time", file=sys.stderr)
+    found = study(args.out, args.duration, args.engine, max(1, args.workers))
+    several = [w.name for w, res in found if len(res["cycles"]) > 1 or not res["all_walk"]]
+    print(f"cycles: {len(several)} of {len(found)} walks reach more than one cycle or fall in a run"
+          f"{': ' + ', '.join(several) if several else ''}; {time.perf_counter() - started:.0f} s; wrote {args.out}")
     return 0
-
-
-if __name__ == "__main__":
-    sys.exit(main())

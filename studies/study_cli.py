@@ -38,6 +38,7 @@ STUDIES: dict[str, Study] = {
     "slope-reader": Study("tailwalker.studies.slope_reader", "main", parallel=False),
     "engines": Study("tailwalker.studies.engines", "main"),
     "sensitivity": Study("tailwalker.studies.sensitivity", "main"),
+    "cycles": Study("tailwalker.studies.cycles", "main"),
 }
 
 

@@ -74,3 +74,24 @@ def test_the_table_shows_every_run_and_a_fall(level):
     lines = text.splitlines()
     assert lines[0].startswith("| walk") and "mirrored start, 1 ms" in lines[0] and "default start, 0.5 ms" in lines[0]
     assert len(lines) == 4 and "fell at 2.5 s" in lines[3] and "(and a fall)" in lines[3]
+
+
+def test_the_study_writes_its_runs_and_figure_and_reruns_nothing(tmp_path, capsys):
+    """``tailwalker study cycles`` (2 s walks in MuJoCo): one CSV row per run, the JSON per walk, the
+    markdown table and the figure; run again on its folder, it takes every run from results.jsonl."""
+    import json
+
+    from tailwalker.studies.cli import main
+
+    out = tmp_path / "cycles"
+    argv = ["study", "cycles", "--engine", "mujoco", "--duration", "2", "--workers", "1", "--out", str(out)]
+    assert main(argv) == 0
+    rows = (out / "cycles.csv").read_text().splitlines()
+    assert rows[0].startswith("walk,slope_deg,f,K,theta0,b,run,") and len(rows) == 1 + 3 * len(cyc.KEY_WALKS)
+    walks = json.loads((out / "cycles.json").read_text())
+    assert walks["engine"] == "mujoco" and [w["walk"] for w in walks["walks"]] == [w.name for w in cyc.KEY_WALKS]
+    assert (out / "cycles.md").read_text().startswith("| walk") and (out / "cycles.png").stat().st_size > 10_000
+    first = (out / "cycles.csv").read_text()
+    capsys.readouterr()
+    assert main(argv) == 0
+    assert "12 of 12 results already" in capsys.readouterr().err and (out / "cycles.csv").read_text() == first
