@@ -17,6 +17,7 @@ from .figures import ankle_figure, hidden_figure, outputs_figure
 from .progress import ConsoleProgress
 from .runlog import logged
 from .replay import trial_inputs
+from .reuse import add_reuse_option, reusing
 from tailwalker.model.scenarios import BUILT_IN
 from tailwalker.trial.trial import run_trial
 
@@ -69,6 +70,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     e.add_argument("--dask", metavar="ADDRESS", help="run trials on this Dask scheduler")
     e.add_argument("--dask-local", type=int, metavar="N", help="run trials on a local Dask cluster of N workers")
     e.add_argument("--no-fmu-export", action="store_true", help="do not export best.fmu at the end")
+    add_reuse_option(e)
     e.set_defaults(func=evolve_main, resume_hint=resume_hint)
 
 
@@ -103,7 +105,7 @@ def evolve_main(args: argparse.Namespace) -> int:
         raise ValueError(f"--workers {workers}: expected at least 1")
     run = args.resume or args.out
     console = ConsoleProgress()
-    evaluator = make_evaluator(workers, args.dask, args.dask_local)
+    evaluator = reusing(make_evaluator(workers, args.dask, args.dask_local), args.reuse_scores, cfg)
     try:
         with logged(run, getattr(args, "command_line", "tailwalker evolve")):
             result = evolve(cfg, run, evaluator, resume=args.resume is not None, force=args.force,

@@ -259,10 +259,10 @@ def _confirm_generation(state: RunState, new: np.ndarray, cfg: EvolutionConfig, 
     scored = score_in_reference(cfg, rows, evaluator, until_a_fall=True)
     state.confirmed += scored
     walkers = [r for r in state.confirmed if r["exudyn_status"] == OK]
-    top = max((r["exudyn_fitness_m"] for r in walkers), default=float("nan"))
+    top = f", the best {max(r['exudyn_fitness_m'] for r in walkers):.3f} m" if walkers else ""
     progress(f"confirm: {len(scored)} genome(s) of generation {state.generation} in Exudyn, "
              f"{sum(r['exudyn_status'] == OK for r in scored)} walk every scenario; {len(walkers)} of "
-             f"{len(state.confirmed)} so far, the best {top:.3f} m")
+             f"{len(state.confirmed)} so far{top}")
 
 
 def _finish(run: Path, state: RunState, cfg: EvolutionConfig, evaluator: Evaluator, version: dict,

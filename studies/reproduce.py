@@ -20,6 +20,7 @@ from tailwalker.evolve.config import load_config, with_overrides
 from tailwalker.evolve.evaluate import make_evaluator
 from tailwalker.evolve.evolution import config_of_run, evolve
 from tailwalker.evolve.progress import ConsoleProgress
+from tailwalker.evolve.reuse import add_reuse_option, reusing
 from tailwalker.evolve.runlog import logged
 from tailwalker.model.scenarios import UNSEEN
 from tailwalker.trial.walking import trial_title
@@ -87,17 +88,19 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--workers", type=int, default=os.cpu_count() or 1, help="worker processes")
     p.add_argument("--dask", metavar="ADDRESS",
                    help="run the evolution's trials on this Dask scheduler (the studies run on --workers)")
+    add_reuse_option(p)
 
 
 def reproduce(out: Path, preset: Preset, config: Path | None = None, seed: int | None = None, workers: int = 1,
               console: ConsoleProgress | None = None, dask: str | None = None,
               engine: str | None = None, studies_engine: str | None = None,
-              running: dict[str, str] | None = None) -> tuple[Path, Path]:
+              running: dict[str, str] | None = None, reuse_scores: Path | None = None) -> tuple[Path, Path]:
     """The evolution (resumed if the folder holds one; its trials on the Dask scheduler at ``dask``
     if given, else on ``workers`` local processes; in ``engine`` if given, else the config's), every
     study on its best genome (on ``workers``; in ``studies_engine`` if given, else the evolution's)
     and the report, whose provenance names ``running`` (the command line and when it started) as
-    the command that wrote it; returns the report's paths."""
+    the command that wrote it; with ``reuse_scores``, the scores that run recorded are taken, not
+    simulated again (evolve/reuse.py); returns the report's paths."""
     out = Path(out)
     cfg = with_overrides(load_config(config), population=preset.population, generations=preset.generations,
                          seed=seed, duration=preset.trial_duration, engine=engine)
@@ -108,7 +111,7 @@ def reproduce(out: Path, preset: Preset, config: Path | None = None, seed: int |
             raise ValueError(f"{out} holds a run with another config: use another --out")
     console = console or ConsoleProgress()
     say = console.line
-    evaluator = make_evaluator(workers, dask)
+    evaluator = reusing(make_evaluator(workers, dask), reuse_scores, cfg)
     try:
         say(f"reproduce: evolution ({cfg.ga.generations} generations of {cfg.ga.population}), then the studies "
             "paper-trial, slope-range, initial-conditions, scenarios, parameter-ranges, animation and the report")
@@ -149,7 +152,8 @@ def main(args: argparse.Namespace) -> int:
         preset = dataclasses.replace(preset, generations=args.generations)
     with logged(args.out, getattr(args, "command_line", "tailwalker reproduce")) as entry:
         md, page = reproduce(args.out, preset, args.config, args.seed, args.workers, dask=args.dask,
-                             engine=args.engine, studies_engine=args.studies_engine, running=entry)
+                             engine=args.engine, studies_engine=args.studies_engine, running=entry,
+                             reuse_scores=args.reuse_scores)
     print(f"reproduce: wrote {page} and {md}")
     return 0
 

@@ -1,0 +1,118 @@
+"""Scores another run already holds: a run takes them instead of simulating those trials again.
+
+A genome's score is a pure function of the genome and of the run's ``[trial]``, ``[ranges]`` and
+``[model]`` tables (one seed, one result: serial, parallel or resumed, tests/test_evolution.py), so
+the score a run recorded for a genome is, to the bit, what a new trial of it would give. A run
+records every genome that did not walk all of its scenarios, with its score, in ``failures.jsonl``.
+A run with the same trials (``--reuse-scores RUN``; its ``[evolution]`` table may differ) takes
+those scores from it and simulates only the genomes the record lacks. Repeating a finished run's
+search with another ``evolution.confirm``, which changes which genome is reported and never the
+search, then gives its generations to the bit (tests/test_reuse.py) at the cost of its walkers
+alone. Scoring in another engine or on other scenarios (the confirmation in Exudyn) is never taken
+from the record.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+from pathlib import Path
+from typing import Any, Sequence
+
+from tailwalker.model.scenarios import Scenario
+
+from .checkpoint import differences
+from .config import EvolutionConfig, from_mapping
+from .evaluate import Done, Evaluator, Score, Scoring
+
+FAILURES = "failures.jsonl"
+#: the config tables a genome's score depends on (the ``[evolution]`` table only chooses the genomes)
+SCORE_TABLES = ("trial", "ranges", "model")
+
+
+def scoring_config(cfg: EvolutionConfig) -> dict[str, Any]:
+    """The tables of the run's recorded config that a genome's score depends on."""
+    data = cfg.to_dict()
+    return {table: data[table] for table in SCORE_TABLES}
+
+
+def recorded_scores(run: Path, cfg: EvolutionConfig) -> dict[tuple[float, ...], Score]:
+    """Genes -> score of every genome ``run`` recorded (its failures.jsonl), after checking that its
+    trials are ``cfg``'s; a run folder without a record, or with other trials, is an error naming
+    what differs."""
+    run = Path(run)
+    config, record = run / "config.json", run / FAILURES
+    for path in (config, record):
+        if not path.is_file():
+            raise FileNotFoundError(f"--reuse-scores {run}: no {path.name} there (is it an evolution run folder?)")
+    theirs = from_mapping(json.loads(config.read_text()), recorded=True)
+    changed = differences(scoring_config(theirs), scoring_config(cfg))
+    if changed:
+        raise ValueError(f"--reuse-scores {run}: that run's trials differ from this one's "
+                         f"({'; '.join(changed[:6])}), so its scores are not this run's")
+    known: dict[tuple[float, ...], Score] = {}
+    for n, line in enumerate(record.read_text().splitlines(), 1):
+        if not line.strip():
+            continue
+        try:
+            row = json.loads(line)
+            known[tuple(float(g) for g in row["genes"])] = Score(float(row["fitness"]), str(row["status"]),
+                                                                 str(row.get("message", "")))
+        except (json.JSONDecodeError, KeyError, TypeError, ValueError) as exc:
+            raise ValueError(f"{record} line {n}: not a recorded score ({exc})") from None
+    return known
+
+
+class ReusingEvaluator:
+    """Scores ``cfg``'s genomes from a record where it has them and by ``inner`` otherwise; any
+    other scoring (another engine, other scenarios) goes to ``inner`` whole."""
+
+    def __init__(self, inner: Evaluator, known: dict[tuple[float, ...], Score], cfg: EvolutionConfig) -> None:
+        self.inner, self.known = inner, known
+        self.settings, self.scenarios = cfg.settings, _names(cfg.scoring())
+        self.aggregate = cfg.scoring().aggregate
+        self.reused = 0
+        self.description = f"{inner.description}, with {len(known)} recorded scores to reuse"
+
+    def _mine(self, scenario: Scenario | Sequence[Scenario] | Scoring, settings: Any) -> bool:
+        return (isinstance(scenario, Scoring) and scenario.aggregate == self.aggregate
+                and _names(scenario) == self.scenarios and settings == self.settings)
+
+    def evaluate(self, genomes: Sequence[Sequence[float]], scenario: Scenario | Sequence[Scenario] | Scoring,
+                 settings: Any, done: Done | None = None) -> list[Score]:
+        """The recorded score of each genome the record holds; the rest scored by ``inner``."""
+        if not self._mine(scenario, settings):
+            return self.inner.evaluate(genomes, scenario, settings, done)
+        keys = [tuple(float(g) for g in genes) for genes in genomes]
+        todo = [i for i, k in enumerate(keys) if k not in self.known]
+        found = {i: self.known[k] for i, k in enumerate(keys) if k in self.known}
+        self.reused += len(found)
+        step = (lambda n: done(len(found) + n)) if done is not None else None
+        fresh = self.inner.evaluate([genomes[i] for i in todo], scenario, settings, step) if todo else []
+        found.update(zip(todo, fresh))
+        if done is not None and not todo:
+            done(len(found))
+        return [found[i] for i in range(len(genomes))]
+
+    def close(self) -> None:
+        """Release ``inner``'s workers."""
+        self.inner.close()
+
+
+def _names(scoring: Scoring) -> tuple[str, ...]:
+    return tuple(json.dumps(s.describe(), sort_keys=True, default=str) for s in scoring.scenarios)
+
+
+def add_reuse_option(p: argparse.ArgumentParser) -> None:
+    """``--reuse-scores RUN``, for the commands that evolve."""
+    p.add_argument("--reuse-scores", type=Path, metavar="RUN",
+                   help="a run with the same trials (the same [trial], [ranges] and [model] tables): the "
+                        "scores it recorded (failures.jsonl) are taken instead of simulating those genomes "
+                        "again; repeating its search, only its walkers are simulated, with the same "
+                        "generations to the bit")
+
+
+def reusing(evaluator: Evaluator, run: Path | None, cfg: EvolutionConfig) -> Evaluator:
+    """``evaluator``, or with ``run`` given, one that first takes the scores ``run`` recorded."""
+    if run is None:
+        return evaluator
+    return ReusingEvaluator(evaluator, recorded_scores(run, cfg), cfg)
