@@ -25,7 +25,8 @@ from .config import CONFIG_TABLES, RECORD_VERSION, VERSION_KEY, EvolutionConfig,
 #: what a version-0 record left out while it held it: the value every record that lacks the key
 #: was made with (the robot before its calibration, the paper's GA, one scenario, the first readings)
 V0_LEFT_OUT: dict[str, Any] = {
-    "evolution": {"algorithm": "ga", "sigma0": 0.3, "cma_start": "draw", "initial_ranges": {}, "search_ranges": {}},
+    "evolution": {"algorithm": "ga", "sigma0": 0.3, "cma_start": "draw", "confirm": "end", "initial_ranges": {},
+                  "search_ranges": {}},
     "trial": {"extra_scenarios": [], "slope_unit": "rad", "tau_map": "linear", "aggregate": "mean"},
     "model": {"robot": {"h_t": 0.510, "foot_offset": 0.0, "torso_to_h_t": False},
               "actuator": {"ankle_reference": "foot", "ankle_split": "each", "ankle_zero": 0.0},
@@ -49,7 +50,8 @@ def _fill(record: dict[str, Any], values: Mapping[str, Any]) -> None:
 def _v0_to_v1(record: dict[str, Any]) -> dict[str, Any]:
     """Version 1 writes every key, and ``record_version``. Version 0 left a key out while it held
     the value it had before the key existed (:data:`V0_LEFT_OUT`): [evolution] ``algorithm`` and
-    ``sigma0`` for the paper's GA (sigma0 does not apply to it), ``cma_start`` "draw", empty
+    ``sigma0`` for the paper's GA (sigma0 does not apply to it), ``cma_start`` "draw", ``confirm``
+    "end", empty
     ``initial_ranges`` and ``search_ranges``; [trial] no ``extra_scenarios``, ``slope_unit`` "rad",
     ``tau_map`` "linear", ``aggregate`` "mean"; the robot's ``h_t`` 0.510 m, ``foot_offset`` 0 and
     ``torso_to_h_t`` false, the ankle read from the foot (``ankle_reference`` "foot",
