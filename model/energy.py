@@ -36,9 +36,9 @@ import numpy as np
 
 from .ankle import ankle_spring
 from .builder import ROLL_STOP_RAMP, body_inertias
-from .command import GaitCommand
+from .command import FLAT_GAIT, GaitCommand
 from .geometry import SIDES, gravity_vector
-from .parameters import ModelParameters
+from .parameters import EVOLUTION_VARIANT, ModelParameters
 from .plant import Plant, open_plant
 
 #: body name prefix -> its kind in :func:`~.builder.body_inertias`
@@ -271,16 +271,16 @@ def passive_balance(states: list[EnergyState], rotational: bool = True) -> dict[
 
 #: the walk of the balance: Table 2's level-ground settings (f 0.6 Hz, K 9.5 N m/rad, theta0 0.06 rad,
 #: b 0.5 N m s/rad), the tests' walk
-WALK = GaitCommand(0.6, 9.5, 0.06, 0.5)
+WALK = FLAT_GAIT
 #: the passive case: tail held on the centre line (f 0), no ankle damping
-PASSIVE = GaitCommand(0.0, 9.5, 0.06, 0.0)
+PASSIVE = GaitCommand(0.0, FLAT_GAIT.K, FLAT_GAIT.theta0, 0.0)
 #: the passive case starts at rest on this slope [rad] and swings on level ground after
 PASSIVE_START_SLOPE = 0.1
 #: ... once the contacts have settled for this long [s] (MuJoCo's soft contacts find their own
 #: penetration in the first ~20 ms, which moves the robot up by 0.07 mm)
 PASSIVE_SETTLE = 0.2
 #: the two engines as the balance runs them (Exudyn: the minimal variant the GA uses)
-ENGINES = {"exudyn": ModelParameters().replace(solver={"variant": "minimal"}),
+ENGINES = {"exudyn": ModelParameters().replace(solver={"variant": EVOLUTION_VARIANT}),
            "mujoco": ModelParameters().replace(solver={"engine": "mujoco"})}
 
 

@@ -23,7 +23,8 @@ import math
 from dataclasses import dataclass
 from typing import Any, Mapping
 
-from tailwalker.model.parameters import ModelParameters
+from tailwalker.model.command import FLAT_GAIT
+from tailwalker.model.parameters import EVOLUTION_VARIANT, ModelParameters
 from tailwalker.model.status import OK
 
 DURATION = 20.0  #: s per walk; the statistics skip the first 5 s
@@ -98,7 +99,7 @@ def searched(search_zero: bool = False) -> tuple[OpenQuantity, ...]:
 #: search gives its own), q's zero square to the foot, the torso up to H_T, the fast joint variant
 FIXED: dict[str, dict[str, Any]] = {"actuator": {"ankle_reference": "gravity", "ankle_zero": 0.0},
                                     "robot": {"torso_to_h_t": True},
-                                    "solver": {"variant": "minimal"}}
+                                    "solver": {"variant": EVOLUTION_VARIANT}}
 
 
 @dataclass(frozen=True)
@@ -108,9 +109,9 @@ class Walk:
     name: str
     slope_deg: float
     theta0: float
-    frequency: float = 0.6
-    stiffness: float = 9.5
-    damping: float = 0.5
+    frequency: float = FLAT_GAIT.f
+    stiffness: float = FLAT_GAIT.K
+    damping: float = FLAT_GAIT.b
     duration: float = DURATION
 
 

@@ -27,7 +27,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Iterable
 
-from tailwalker.model.command import GaitCommand
+from tailwalker.model.command import FLAT_GAIT, GaitCommand
 from tailwalker.model.parameters import ENGINES, ModelParameters
 from tailwalker.model.status import OK
 
@@ -84,7 +84,7 @@ KEY_WALKS: tuple[KeyWalk, ...] = (
     _from_calibration("flat", "level, f 0.7, theta0 0.06"),
     _from_calibration("up8", "8 deg, f 0.5, theta0 0.10"),
     _from_calibration("up8-low", "8 deg, f 0.5, theta0 0.06 (Table 2's split)"),
-    KeyWalk("level, f 0.6, theta0 0.06", 0.0, GaitCommand(0.6, 9.5, 0.06, 0.5)),
+    KeyWalk(f"level, f {FLAT_GAIT.f:g}, theta0 {FLAT_GAIT.theta0:g}", 0.0, FLAT_GAIT),
 )
 
 

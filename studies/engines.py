@@ -27,7 +27,7 @@ from typing import Any
 import numpy as np
 
 from tailwalker.trial.walking import walks
-from tailwalker.model.command import GaitCommand
+from tailwalker.model.command import FLAT_GAIT, GaitCommand
 from tailwalker.model.parameters import ENGINES, EVOLUTION_VARIANT, ModelParameters
 from tailwalker.model.plotting import plt, save
 from tailwalker.model.run import run
@@ -52,17 +52,17 @@ class WalkCase:
     f: float
     theta0: float
     boundary: str = ""
-    K: float = 9.5
-    b: float = 0.5
+    K: float = FLAT_GAIT.K
+    b: float = FLAT_GAIT.b
 
     @property
     def key(self) -> str:
-        spring = "" if (self.K, self.b) == (9.5, 0.5) else f":K{self.K:g}:b{self.b:g}"
+        spring = "" if (self.K, self.b) == (FLAT_GAIT.K, FLAT_GAIT.b) else f":K{self.K:g}:b{self.b:g}"
         return f"s{self.slope_deg:g}:f{self.f:g}:t{self.theta0:g}{spring}"
 
     @property
     def label(self) -> str:
-        spring = "" if (self.K, self.b) == (9.5, 0.5) else f", K {self.K:g}, b {self.b:g}"
+        spring = "" if (self.K, self.b) == (FLAT_GAIT.K, FLAT_GAIT.b) else f", K {self.K:g}, b {self.b:g}"
         return f"{self.slope_deg:g} deg, f {self.f:g}, theta0 {self.theta0:g}{spring}"
 
 

@@ -23,7 +23,7 @@ from tailwalker.model.parameters import EVOLUTION_VARIANT, VARIANTS, ModelParame
 from tailwalker.model.plotting import plt, save
 from tailwalker.model.run import run
 from tailwalker.model.arguments import add_engine_option
-from tailwalker.model.command import GaitCommand
+from tailwalker.model.command import FLAT_GAIT, GaitCommand
 from tailwalker.model.slope import SlopeProfile
 
 from .jobs import Job, run_jobs
@@ -44,8 +44,8 @@ def constant_run(f: float, K: float, b: float, theta0: float, slope_deg: float, 
 def add_arguments(p: argparse.ArgumentParser) -> None:
     """The grid's options: the values of f, K, b and theta0, the slopes, the runs' length and the variant."""
     p.add_argument("--f", default="0.5,0.6,0.7", help="tail frequencies [Hz]")
-    p.add_argument("--K", default="9.5", help="ankle stiffnesses [N m/rad]")
-    p.add_argument("--b", default="0.5", help="ankle dampings [N m s/rad]")
+    p.add_argument("--K", default=f"{FLAT_GAIT.K:g}", help="ankle stiffnesses [N m/rad]")
+    p.add_argument("--b", default=f"{FLAT_GAIT.b:g}", help="ankle dampings [N m s/rad]")
     p.add_argument("--theta0", default="0.05,0.07,0.09,0.12", help="ankle rest angles [rad]")
     p.add_argument("--slopes", default="0,2,4,6,8", help="slopes [deg]")
     p.add_argument("--duration", type=float, default=15.0, help="run duration [s]")

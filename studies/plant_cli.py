@@ -13,7 +13,7 @@ from tailwalker.evolve.replay import genome_settings, trial_inputs
 from tailwalker.model.scenarios import BUILT_IN, recorded_spec
 from tailwalker.model.arguments import positive
 from tailwalker.model.parameters import VARIANTS, ModelParameters
-from tailwalker.model.command import GaitCommand
+from tailwalker.model.command import FLAT_GAIT, GaitCommand
 
 from tailwalker.fmu.plant_setup import FLAT_GROUND_COMMAND, PlantSetup, scenario_text
 from tailwalker.fmu.plant_variables import SLOPE_FROM_INPUT, SLOPE_FROM_SCENARIO
@@ -39,7 +39,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     plant.add_argument("--genome", type=Path, metavar="FILE",
                        help="a genome file: the inputs' start values are its controller's outputs at t = 0 (a "
                             "run's best.json also brings its model and scenario); default: the paper's "
-                            "flat-ground gait f 0.6, K 9.5, theta0 0.06, b 0.5")
+                            f"flat-ground gait f {FLAT_GAIT.f:g}, K {FLAT_GAIT.K:g}, theta0 {FLAT_GAIT.theta0:g}, b {FLAT_GAIT.b:g}")
     _common(plant)
     plant.add_argument("--slope-source", choices=tuple(SLOPE_SOURCES), default="scenario",
                        help="start value of slope_source: the scenario parameter (default) or the slope_in input")

@@ -27,7 +27,7 @@ from scipy.optimize import least_squares
 from scipy.special import expit, logit
 
 from tailwalker.controller.genome import GENE_INDEX, GENES, KIND_RANGES
-from tailwalker.controller.interface import ControllerSettings
+from tailwalker.controller.interface import COMMUNICATION_STEP, ControllerSettings
 from tailwalker.controller.reference import ReferenceController
 from tailwalker.evolve.config import EvolutionConfig
 from tailwalker.evolve.loading import load_run_config
@@ -119,8 +119,8 @@ def settled_theta0(genes: Sequence[float], cs: ControllerSettings, slope_deg: fl
     c = ReferenceController(cs)
     c.reset(genes)
     out = None
-    for _ in range(int(round(SETTLE_S / 0.01))):
-        out = c.step(math.radians(slope_deg), 0.01)
+    for _ in range(int(round(SETTLE_S / COMMUNICATION_STEP))):
+        out = c.step(math.radians(slope_deg), COMMUNICATION_STEP)
     return float(out.theta0)
 
 
