@@ -1,4 +1,5 @@
-"""``tailwalker study sensitivity``: which open quantity moves which number (Morris screening).
+"""``tailwalker study sensitivity``: which open quantity moves which number (Morris screening, or
+Sobol indices with ``--method sobol``, studies/sobol.py).
 
 A global screening with Morris elementary effects (SALib, ``pip install -e ".[sensitivity]"``) of
 every open quantity of the calibration (studies/calibration.py: ``OPEN_QUANTITIES``, the searched and
@@ -38,6 +39,11 @@ sensitivity.md (mu* of every quantity and output as a markdown table, docs/model
 sensitivity.json (the settings and the wall time of each call that simulated) and results.jsonl
 (raw, resumable). The sample grows by trajectories: a larger --trajectories with the same seed on
 the same folder keeps the first ones and runs only the new.
+
+``--method sobol --samples N`` samples the same box by Saltelli's scheme instead (N (D + 2) robots
+for the D quantities) and writes S1 and ST with their 95 % half-widths in place of mu* and sigma
+(sensitivity.csv, sensitivity.md, sensitivity_ranking.png; no plane figure); a larger N with the
+same seed keeps the first N's points.
 """
 from __future__ import annotations
 
@@ -71,6 +77,7 @@ SLOPE_SCAN = (6.0, 8.0, 10.0, 12.0)  #: deg, the slopes walked after level groun
 SETTLE = 5.0  #: s of level ground before the scan's slope
 SCAN_DURATION = 15.0  #: s per slope trial
 OUTPUT_SETS = ("walks", "claims", "both")
+METHODS = ("morris", "sobol")  #: Morris screening here, Sobol indices in studies/sobol.py
 
 
 @dataclass(frozen=True)
@@ -292,20 +299,29 @@ def _number(x: float) -> str:
     return f"{x:.3f}" if a < 1 else f"{x:.2f}" if a < 10 else f"{x:.1f}" if a < 100 else f"{x:.0f}"
 
 
-def markdown(rows: Sequence[Mapping[str, Any]], quantities: Sequence[OpenQuantity], outputs: Sequence[Output]) -> str:
-    """sensitivity.md's tables: one row per quantity (with its bounds), one column per output, mu* in
-    the output's unit, each output's three largest in bold; then per output its three largest with
-    the 95 % confidence half-width and mu (its sign: which way the quantity moves the output)."""
+def quantity_table(rows: Sequence[Mapping[str, Any]], quantities: Sequence[OpenQuantity], outputs: Sequence[Output],
+                   heading: Callable[[Output], str], cell: Callable[[Mapping[str, Any]], str]) -> list[str]:
+    """A markdown table with one row per quantity (with its bounds) and one column per output
+    (``heading``), each cell ``cell`` of the quantity's row for the output; each output's three
+    first-ranked in bold."""
     by = {(r["output"], r["quantity"]): r for r in rows}
-    lines = ["| quantity (bounds) | " + " | ".join(f"{o.name} [{o.unit}]" for o in outputs) + " |",
+    lines = ["| quantity (bounds) | " + " | ".join(heading(o) for o in outputs) + " |",
              "| --- |" + " --- |" * len(outputs)]
     for q in quantities:
         cells = []
         for o in outputs:
             r = by[(o.name, q.key)]
-            text = _number(float(r["mu_star"]))
-            cells.append(f"**{text}**" if int(r["rank"]) <= 3 else text)
+            cells.append(f"**{cell(r)}**" if int(r["rank"]) <= 3 else cell(r))
         lines.append(f"| `{q.key}` ({q.low:g} to {q.high:g}) | " + " | ".join(cells) + " |")
+    return lines
+
+
+def markdown(rows: Sequence[Mapping[str, Any]], quantities: Sequence[OpenQuantity], outputs: Sequence[Output]) -> str:
+    """sensitivity.md's tables: one row per quantity (with its bounds), one column per output, mu* in
+    the output's unit, each output's three largest in bold; then per output its three largest with
+    the 95 % confidence half-width and mu (its sign: which way the quantity moves the output)."""
+    lines = quantity_table(rows, quantities, outputs, lambda o: f"{o.name} [{o.unit}]",
+                           lambda r: _number(float(r["mu_star"])))
     named = {q.key: short(q) for q in quantities}
     lines += ["", "| output | first: mu* +- 95 % (mu) | second | third | sigma / mu* of the first |",
               "| --- | --- | --- | --- | --- |"]
@@ -412,26 +428,64 @@ def ranking_figure(rows: list[dict[str, Any]], outputs: Sequence[Output], quanti
 
 def _earlier_runs(path: Path, info: Mapping[str, Any]) -> list[dict[str, Any]]:
     """The runs an earlier sensitivity.json of the same screening records (the same settings, but
-    for the trajectories: a larger sample reuses a smaller one's)."""
+    for the sample's size: a larger sample reuses a smaller one's)."""
     try:
         old = json.loads(path.read_text())
     except (OSError, ValueError):
         return []
-    same = all(old.get(k) == v for k, v in info.items() if k not in ("runs", "trajectories", "points", "simulations"))
+    old.setdefault("method", "morris")  # folders written before Sobol was an option
+    grows = ("runs", "trajectories", "samples", "points", "simulations")
+    same = all(old.get(k) == v for k, v in info.items() if k not in grows)
     return list(old.get("runs", [])) if same else []
+
+
+def _design(method: str, quantities: Sequence[OpenQuantity], trajectories: int, levels: int, samples: int,
+            seed: int) -> tuple[np.ndarray, int, dict[str, Any]]:
+    """The sample of ``method`` in unit coordinates, its points per group (a Morris trajectory, a
+    Sobol base point) and what sensitivity.json records of its size."""
+    if method == "sobol":
+        from . import sobol
+
+        per = sobol.points_per_sample(quantities)
+        return sobol.sample(quantities, samples, seed), per, {"samples": samples, "points_per_sample": per}
+    per = len(quantities) + 1
+    return (sample(quantities, trajectories, levels, seed), per,
+            {"trajectories": trajectories, "points_per_trajectory": per, "levels": levels})
+
+
+def _write_analysis(out: Path, method: str, quantities: Sequence[OpenQuantity], x: np.ndarray,
+                    table: Mapping[str, Sequence[float]], outputs: Sequence[Output], levels: int,
+                    info: Mapping[str, Any]) -> list[dict[str, Any]]:
+    """Analyse every output by ``method`` and write sensitivity.csv, sensitivity.md and the figures
+    (Sobol: the ranking only; Morris: the ranking and the mu*-sigma plane); returns the csv's rows."""
+    seed = int(info["seed"])
+    if method == "sobol":
+        from . import sobol
+
+        rows = sobol.ranking(quantities, table, outputs, seed)
+        (out / "sensitivity.md").write_text(sobol.markdown(rows, quantities, outputs))
+        sobol.ranking_figure(rows, outputs, quantities, info, out / "sensitivity_ranking.png")
+    else:
+        rows = ranking(quantities, x, table, outputs, levels, seed)
+        (out / "sensitivity.md").write_text(markdown(rows, quantities, outputs))
+        plane_figure(rows, outputs, quantities, info, out / "sensitivity_plane.png")
+        ranking_figure(rows, outputs, quantities, info, out / "sensitivity_ranking.png")
+    write_rows(rows, out / "sensitivity.csv")
+    return rows
 
 
 def study(out: Path, trajectories: int = 10, levels: int = 4, seed: int = 1, engine: str = "exudyn",
           which: str = "both", duration: float = DURATION, workers: int = 1, executor: Executor | None = None,
           genome: Path = READER, quantities: Sequence[OpenQuantity] = QUANTITIES, claim_scale: float = 1.0,
-          say: Callable[[str], None] | None = None) -> list[dict[str, Any]]:
-    """Sample, simulate (resumable), analyse and write every output; returns sensitivity.csv's rows.
-    ``quantities`` and ``claim_scale`` (shorter claim trials) are for tests."""
+          say: Callable[[str], None] | None = None, method: str = "morris", samples: int = 16) -> list[dict[str, Any]]:
+    """Sample (Morris: ``trajectories`` on ``levels``; Sobol: ``samples`` base points), simulate
+    (resumable), analyse and write every output; returns sensitivity.csv's rows. ``quantities`` and
+    ``claim_scale`` (shorter claim trials) are for tests."""
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     started = time.perf_counter()
     outputs = outputs_of(which)
-    x = sample(quantities, trajectories, levels, seed)
+    x, per_group, size = _design(method, quantities, trajectories, levels, samples, seed)
     points = [values(quantities, u) for u in x]
     per_point: list[tuple[list[Job], list[Job]]] = []
     genes, base = None, None
@@ -445,11 +499,12 @@ def study(out: Path, trajectories: int = 10, levels: int = 4, seed: int = 1, eng
         wj = walk_jobs(p, engine, duration) if which in ("walks", "both") else []
         cj = claim_jobs(genes, base, p, engine, claim_scale) if genes is not None else []
         per_point.append((wj, cj))
-    unique = list({j.key: j for wj, cj in per_point for j in wj + cj}.values())  # a point two trajectories share runs once
+    unique = list({j.key: j for wj, cj in per_point for j in wj + cj}.values())  # a point two groups share runs once
     done = set(load_results(out))
     results = {r["key"]: r for r in run_jobs(unique, out, workers, label="sensitivity", progress=say, executor=executor)}
     table: dict[str, list[float]] = {o.name: [] for o in outputs}
-    samples = []
+    samples_rows = []
+    group = "base_point" if method == "sobol" else "trajectory"
     for i, (p, (wj, cj)) in enumerate(zip(points, per_point)):
         got: dict[str, float] = {}
         if wj:
@@ -458,31 +513,34 @@ def study(out: Path, trajectories: int = 10, levels: int = 4, seed: int = 1, eng
             got.update(claim_outputs([results[j.key] for j in cj], claim_scale))
         for o in outputs:
             table[o.name].append(got[o.name])
-        samples.append({"point": i, "trajectory": i // (len(quantities) + 1), **p, **{o.name: got[o.name] for o in outputs}})
-    rows = ranking(quantities, x, table, outputs, levels, seed)
-    info = {"trajectories": trajectories, "points_per_trajectory": len(quantities) + 1, "levels": levels, "seed": seed,
+        samples_rows.append({"point": i, group: i // per_group, **p, **{o.name: got[o.name] for o in outputs}})
+    info = {"method": method, **size, "seed": seed,
             "engine": engine, "outputs": which, "walk_duration_s": duration if which != "claims" else None,
             "genome": f"{Path(genome).resolve().parent.name}/{Path(genome).name}" if genes is not None else None, "quantities": [q.key for q in quantities],
             "points": len(points), "simulations": len(unique)}
     # each call on the folder that simulated: how many simulations it ran and how long it took
     earlier = _earlier_runs(out / "sensitivity.json", info)
     ran = len([j for j in unique if j.key not in done])
-    info["runs"] = earlier + ([{"trajectories": trajectories, "simulations_run": ran, "wall_time_s": round(time.perf_counter() - started, 1)}]
+    info["runs"] = earlier + ([{**{k: size[k] for k in ("trajectories", "samples") if k in size},
+                                "simulations_run": ran, "wall_time_s": round(time.perf_counter() - started, 1)}]
                               if ran or not earlier else [])
-    write_rows(rows, out / "sensitivity.csv")
-    write_rows(samples, out / "samples.csv")
-    (out / "sensitivity.md").write_text(markdown(rows, quantities, outputs))
-    plane_figure(rows, outputs, quantities, info, out / "sensitivity_plane.png")
-    ranking_figure(rows, outputs, quantities, info, out / "sensitivity_ranking.png")
+    write_rows(samples_rows, out / "samples.csv")
+    rows = _write_analysis(out, method, quantities, x, table, outputs, levels, info)
     (out / "sensitivity.json").write_text(json.dumps(info, indent=2) + "\n")
     return rows
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
-    """The screening's options: its size, seed, engine, outputs and where the simulations run."""
+    """The screening's options: its method and size, seed, engine, outputs and where the simulations run."""
+    p.add_argument("--method", choices=METHODS, default="morris",
+                   help="morris: elementary effects (mu*, sigma); sobol: variance shares (S1, ST), at many times "
+                        "the robots")
     p.add_argument("--trajectories", type=int, default=10,
                    help=f"Morris trajectories r (each {len(QUANTITIES) + 1} points: its start and one move per quantity)")
-    p.add_argument("--levels", type=int, default=4, help="grid levels per quantity (even, at least 2)")
+    p.add_argument("--levels", type=int, default=4, help="Morris grid levels per quantity (even, at least 2)")
+    p.add_argument("--samples", type=int, default=16,
+                   help=f"Sobol base points N, a power of 2 ({len(QUANTITIES) + 2} robots each: A, B and one cross "
+                        "point per quantity)")
     p.add_argument("--seed", type=int, default=1, help="seed of the sample and of the confidence bootstrap")
     add_engine_option(p, "exudyn; mujoco is about 8 times faster")
     p.add_argument("--outputs", choices=OUTPUT_SETS, default="both",
@@ -500,6 +558,8 @@ def check(args: argparse.Namespace) -> None:
     """Every option, before any simulation: a bad one is a one-line ValueError naming it."""
     if args.trajectories < 2:
         raise ValueError(f"--trajectories {args.trajectories}: expected at least 2")
+    if args.method == "sobol" and not (args.samples >= 2 and args.samples & (args.samples - 1) == 0):
+        raise ValueError(f"--samples {args.samples}: expected a power of 2, at least 2")
     if args.levels < 2 or args.levels % 2:
         raise ValueError(f"--levels {args.levels}: expected an even number, at least 2")
     if not (math.isfinite(args.duration) and args.duration > 5.0):
@@ -524,13 +584,17 @@ def main(args: argparse.Namespace) -> int:
     client = _dask_client(args.dask) if args.dask else None
     try:
         rows = study(args.out, args.trajectories, args.levels, args.seed, args.engine or "exudyn", args.outputs,
-                     args.duration, args.workers, client.get_executor() if client else None, args.genome)
+                     args.duration, args.workers, client.get_executor() if client else None, args.genome,
+                     method=args.method, samples=args.samples)
     finally:
         if client is not None:
             client.close()
     for r in rows:
         if r["rank"] == 1:
-            print(f"sensitivity: {r['output']}: {r['quantity']} first, mu* {r['mu_star']:.3g} {r['unit']}")
-    print(f"sensitivity: wrote {args.out / 'sensitivity.csv'}, samples.csv, sensitivity_plane.png, "
+            how = (f"ST {r['ST']:.2f}, S1 {r['S1']:.2f}" if args.method == "sobol"
+                   else f"mu* {r['mu_star']:.3g} {r['unit']}")
+            print(f"sensitivity: {r['output']}: {r['quantity']} first, {how}")
+    plane = "" if args.method == "sobol" else " sensitivity_plane.png,"
+    print(f"sensitivity: wrote {args.out / 'sensitivity.csv'}, samples.csv,{plane} "
           "sensitivity_ranking.png, sensitivity.md, sensitivity.json")
     return 0

@@ -1,5 +1,6 @@
-"""The Morris screening of the open quantities (studies/sensitivity.py): its sample, its analysis on a
-model whose answer is known, and the study end to end in MuJoCo on a tiny budget."""
+"""The Morris screening and the Sobol indices of the open quantities (studies/sensitivity.py,
+studies/sobol.py): their samples, their analyses on models whose answer is known, and the study end to
+end in MuJoCo on a tiny budget."""
 import csv
 import json
 from pathlib import Path
@@ -7,7 +8,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from tailwalker.studies import cli, sensitivity
+from tailwalker.studies import cli, sensitivity, sobol
 from tailwalker.studies.calibration import OPEN_QUANTITIES
 from tailwalker.studies.jobs import RESULTS
 
@@ -120,6 +121,7 @@ def test_the_study_runs_end_to_end_in_mujoco_and_a_rerun_runs_nothing_new(tmp_pa
 @pytest.mark.parametrize("option, message", [(["--trajectories", "1"], "--trajectories 1"),
                                              (["--levels", "3"], "--levels 3"),
                                              (["--duration", "5"], "--duration 5.0"),
+                                             (["--method", "sobol", "--samples", "12"], "--samples 12"),
                                              (["--outputs", "claims", "--genome", "nowhere.json"], "--genome nowhere.json")])
 def test_a_bad_option_is_a_one_line_error(tmp_path, capsys, option, message):
     assert cli.main(["study", "sensitivity", "--out", str(tmp_path / "s"), *option]) == 2
@@ -132,6 +134,60 @@ def test_a_larger_sample_keeps_the_first_trajectories():
     """More --trajectories on the same seed and folder adds trajectories: the finished ones are reused."""
     small, large = sensitivity.sample(THREE, 3, 4, seed=5), sensitivity.sample(THREE, 5, 4, seed=5)
     np.testing.assert_array_equal(small, large[:len(small)])
+
+
+def test_sobol_indices_of_a_product_are_the_analytic_ones():
+    """y = u1 u2 with u uniform on [0, 1]: Var y = 7/144 and Var E[y | u1] = 1/48, so S1 = 3/7 for
+    each factor and ST = 1 - S1 of the other = 4/7; the third quantity does nothing."""
+    x = sobol.sample(THREE, 1024, seed=1)
+    assert x.shape == (1024 * (len(THREE) + 2), len(THREE))
+    r = sobol.analyse(THREE, x[:, 0] * x[:, 1], seed=1)
+    np.testing.assert_allclose(r["S1"][:2], 3 / 7, atol=0.01)
+    np.testing.assert_allclose(r["ST"][:2], 4 / 7, atol=0.01)
+    assert r["S1"][2] == 0.0 and r["ST"][2] == 0.0
+    assert all(0 < c < 0.1 for c in r["S1_conf"][:2])
+    constant = sobol.analyse(THREE, np.ones(len(x)), seed=1)  # no variance: nothing to share
+    assert all((v == 0).all() for v in constant.values())
+
+
+def test_a_larger_sobol_sample_keeps_the_first_points():
+    small, large = sobol.sample(THREE, 8, seed=5), sobol.sample(THREE, 32, seed=5)
+    np.testing.assert_array_equal(small, large[:len(small)])
+    assert not np.array_equal(small, sobol.sample(THREE, 8, seed=6))
+
+
+def test_the_sobol_study_finds_the_stand_ins_indices_and_grows_on_its_folder(tmp_path, monkeypatch):
+    """The stand-in's level speed is linear in the foot width alone (S1 = ST = 1) and its 8 degree
+    speed is the product of the foot's width and length (S1 3/7, ST 4/7 each); a larger --samples on
+    the folder runs only the new points."""
+    monkeypatch.setattr(sensitivity, "walk", analytic_walk)
+    sensitivity.study(tmp_path, seed=2, engine="mujoco", which="walks", workers=1, quantities=THREE,
+                      say=lambda s: None, method="sobol", samples=32)
+    first = (tmp_path / RESULTS).read_text().splitlines()
+    assert len(first) == 32 * (len(THREE) + 2) * 3
+    rows = sensitivity.study(tmp_path, seed=2, engine="mujoco", which="walks", workers=1, quantities=THREE,
+                             say=lambda s: None, method="sobol", samples=128)
+    grown = (tmp_path / RESULTS).read_text().splitlines()
+    assert grown[:len(first)] == first and len(grown) == 128 * (len(THREE) + 2) * 3
+    flat = {r["quantity"]: r for r in rows if r["output"] == "flat_speed"}
+    assert flat["robot.foot_width"]["rank"] == 1
+    assert flat["robot.foot_width"]["S1"] == pytest.approx(1.0, abs=0.01)
+    assert flat["robot.foot_width"]["ST"] == pytest.approx(1.0, abs=0.01)
+    assert flat["robot.foot_width"]["output_sd"] == pytest.approx(0.08 / 12 ** 0.5, rel=0.02)  # a uniform's sd
+    for key in ("robot.foot_length", "actuator.ankle_zero"):
+        assert flat[key]["S1"] == 0.0 and flat[key]["ST"] == 0.0
+    up8 = {r["quantity"]: r for r in rows if r["output"] == "up8_speed"}
+    for key in ("robot.foot_width", "robot.foot_length"):
+        assert up8[key]["S1"] == pytest.approx(3 / 7, abs=0.08)
+        assert up8[key]["ST"] == pytest.approx(4 / 7, abs=0.08)
+    assert up8["actuator.ankle_zero"]["rank"] == 3 and up8["actuator.ankle_zero"]["ST"] == 0.0
+    info = json.loads((tmp_path / "sensitivity.json").read_text())
+    assert info["method"] == "sobol" and info["samples"] == 128 and info["points"] == 128 * (len(THREE) + 2)
+    assert [r["samples"] for r in info["runs"]] == [32, 128]
+    assert len(read_csv(tmp_path / "samples.csv")) == info["points"]
+    assert (tmp_path / "sensitivity_ranking.png").stat().st_size > 0
+    assert not (tmp_path / "sensitivity_plane.png").exists()
+    assert "S1 / ST" in (tmp_path / "sensitivity.md").read_text()
 
 
 MODEL_MD = Path(__file__).resolve().parent.parent / "docs" / "model.md"
