@@ -3,7 +3,8 @@
 Reads what the evolution and the studies wrote into RUN (nothing is simulated here) and writes
 ``report.md`` (figures linked) and ``report.html`` (figures embedded, so it opens from disk): a
 note at the top when the run is smaller than the paper's, the paper's claims beside this run's
-numbers, the figures in the order of the paper's argument with a caption each,
+numbers, the figures in the order of the paper's argument with a caption each, the sensitivity of
+the open quantities when a sensitivity study is in the run's studies or given with --sensitivity,
 provenance (when, by which command, how long, package versions, seed, git commit) and the config
 as a table.
 """
@@ -16,13 +17,15 @@ from dataclasses import dataclass
 from datetime import datetime, timezone
 from importlib import metadata
 from pathlib import Path
-from typing import Any
+from typing import Any, Sequence
 
 from tailwalker.evolve.runlog import read_log
 from tailwalker.model.scenarios import get_scenario
 
 from tailwalker.evolve import paper_numbers as paper
+from . import report_sensitivity
 from .claims import FLOOR_RULE, STUDIES, Claim, claims, read_csv, read_json, scenario_source
+from .report_sensitivity import SensitivityStudy
 from .run_folder import RunFolder
 
 PACKAGES = ("tailwalker", "exudyn", "fmpy", "numpy", "scipy", "matplotlib")
@@ -67,14 +70,16 @@ CATALOGUE: tuple[tuple[str, str, str], ...] = (
 )
 
 
-def figures(run: Path) -> list[Figure]:
+def figures(run: Path, leave_out: frozenset[Path] | set[Path] = frozenset()) -> list[Figure]:
     """The run's figures in the catalogue's order; any other figure a study wrote follows in its
-    study's section (e.g. a scenario given with ``--profile``), captioned by its file name."""
+    study's section (e.g. a scenario given with ``--profile``), captioned by its file name, but for
+    the study folders in ``leave_out`` (the sensitivity section shows those)."""
     found = [Figure(run / rel, section, caption) for section, rel, caption in CATALOGUE if (run / rel).is_file()]
     known = {f.path for f in found}
     sections = {Path(rel).parent.name: section for section, rel, _ in CATALOGUE}
     st = RunFolder(run).studies
-    extra = sorted(p for p in st.glob("*/*") if p.suffix in (".png", ".gif") and p not in known) if st.is_dir() else []
+    extra = sorted(p for p in st.glob("*/*") if p.suffix in (".png", ".gif") and p not in known
+                   and p.parent.resolve() not in leave_out) if st.is_dir() else []
     for p in extra:
         section = sections.get(p.parent.name, "Other studies")
         where = max((i for i, f in enumerate(found) if f.section == section), default=len(found) - 1)
@@ -166,7 +171,7 @@ def config_rows(config: dict[str, Any], prefix: str = "") -> list[tuple[str, str
 
 
 def _markdown(run: Path, notes: list[str], table: list[Claim], figs: list[Figure], prov: dict[str, str],
-              config: list[tuple[str, str]]) -> str:
+              config: list[tuple[str, str]], sensitivity: Sequence[SensitivityStudy] = ()) -> str:
     md = ["# tailwalker report", "", f"Run folder: `{run.name}`", ""]
     if notes:
         md += [f"> **A shortened run**: {'; '.join(notes)}. Its trials are shorter than the paper's, and the "
@@ -182,6 +187,7 @@ def _markdown(run: Path, notes: list[str], table: list[Claim], figs: list[Figure
             md += [f"## {section}", ""]
         md += [f"![{f.path.name}]({f.path.relative_to(run).as_posix()})", "", f"*{f.caption}* "
                f"(`{f.path.relative_to(run).as_posix()}`)", ""]
+    md += report_sensitivity.markdown(sensitivity, run)
     md += ["## Provenance", "", "| | |", "| --- | --- |"] + [f"| {k} | {v} |" for k, v in prov.items()]
     md += ["", "## Config", "", "| key | value |", "| --- | --- |"] + [f"| {k} | {v} |" for k, v in config] + [""]
     return "\n".join(md)
@@ -198,8 +204,14 @@ padding:.6em 1em}figure{margin:1.5em 0}figcaption{font-size:.95em;color:#333}img
 code{font-size:.9em}"""
 
 
+def _image(path: Path) -> str:
+    """A figure embedded as an ``<img>``, so the page opens from disk."""
+    mime = "image/gif" if path.suffix == ".gif" else "image/png"
+    return f'<img src="data:{mime};base64,{base64.b64encode(path.read_bytes()).decode()}" alt="{html.escape(path.name)}">'
+
+
 def _html(run: Path, notes: list[str], table: list[Claim], figs: list[Figure], prov: dict[str, str],
-          config: list[tuple[str, str]]) -> str:
+          config: list[tuple[str, str]], sensitivity: Sequence[SensitivityStudy] = ()) -> str:
     e = html.escape
     rows = "".join(f"<tr><td>{e(c.what)}</td><td>{e(c.paper)}</td><td>{e(c.ours)}</td>"
                    f"<td class='{c.holds.grid if c.holds.grid != 'other' else 'not'}'>{e(str(c.holds))}</td></tr>" for c in table)
@@ -208,9 +220,7 @@ def _html(run: Path, notes: list[str], table: list[Claim], figs: list[Figure], p
         if f.section != section:
             section = f.section
             body.append(f"<h2>{e(section)}</h2>")
-        mime = "image/gif" if f.path.suffix == ".gif" else "image/png"
-        data = base64.b64encode(f.path.read_bytes()).decode()
-        body.append(f'<figure><img src="data:{mime};base64,{data}" alt="{e(f.path.name)}"><figcaption>'
+        body.append(f"<figure>{_image(f.path)}<figcaption>"
                     f"{e(f.caption)} <code>{e(f.path.relative_to(run).as_posix())}</code></figcaption></figure>")
     note = (f"<p class='note'><b>A shortened run</b>: {e('; '.join(notes))}. Its trials are shorter than the "
             "paper's, and the paper's claims are not expected to hold for it.</p>" if notes else "")
@@ -221,22 +231,26 @@ def _html(run: Path, notes: list[str], table: list[Claim], figs: list[Figure], p
 <h2>The paper's claims and this run</h2><table><tr><th>what was measured</th><th>paper</th><th>this run</th>
 <th>holds</th></tr>{rows}</table><p>{e(RULES)}</p>
 {"".join(body)}
+{report_sensitivity.html(sensitivity, run, _image)}
 <h2>Provenance</h2><table>{prov_rows}</table><h2>Config</h2><table><tr><th>key</th><th>value</th></tr>{config_html}</table>
 </body></html>
 """
 
 
-def write_report(run: Path, running: dict[str, str] | None = None) -> tuple[Path, Path]:
+def write_report(run: Path, running: dict[str, str] | None = None,
+                 sensitivity: Sequence[Path] = ()) -> tuple[Path, Path]:
     """Write ``report.md`` and ``report.html`` from what the evolution and the studies left in ``run``;
-    ``running`` is the command writing it (see :func:`provenance`); returns both paths."""
+    ``running`` is the command writing it (see :func:`provenance`), ``sensitivity`` sensitivity study
+    folders to show beside those in the run's studies; returns both paths."""
     run = Path(run)
     if not run.is_dir():
         raise FileNotFoundError(f"run folder {run} does not exist")
     folder = RunFolder(run)
     if not folder.checkpoint.is_file() and not folder.studies.is_dir():
         raise ValueError(f"{run} holds no evolution (checkpoint.json) and no studies/: nothing to report")
-    parts = (run, scale_notes(run), claims(run), figures(run), provenance(run, running),
-             config_rows(read_json(folder.config) or {}))
+    shown = report_sensitivity.find(run, sensitivity)
+    parts = (run, scale_notes(run), claims(run), figures(run, report_sensitivity.folders(shown)),
+             provenance(run, running), config_rows(read_json(folder.config) or {}), shown)
     md_path, html_path = run / "report.md", run / "report.html"
     md_path.write_text(_markdown(*parts))
     html_path.write_text(_html(*parts))

@@ -87,17 +87,26 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--workers", type=int, default=os.cpu_count() or 1, help="worker processes")
     p.add_argument("--dask", metavar="ADDRESS",
                    help="run the evolution's trials on this Dask scheduler (the studies run on --workers)")
+    add_sensitivity_option(p)
+
+
+def add_sensitivity_option(p: argparse.ArgumentParser) -> None:
+    """``--sensitivity DIR ...``: sensitivity study folders the report shows beside the run's own."""
+    p.add_argument("--sensitivity", type=Path, nargs="+", default=[], metavar="DIR",
+                   help="folders of tailwalker study sensitivity for the report's sensitivity section "
+                        "(one under the run's studies/ is found without it)")
 
 
 def reproduce(out: Path, preset: Preset, config: Path | None = None, seed: int | None = None, workers: int = 1,
               console: ConsoleProgress | None = None, dask: str | None = None,
               engine: str | None = None, studies_engine: str | None = None,
-              running: dict[str, str] | None = None) -> tuple[Path, Path]:
+              running: dict[str, str] | None = None, sensitivity: tuple[Path, ...] = ()) -> tuple[Path, Path]:
     """The evolution (resumed if the folder holds one; its trials on the Dask scheduler at ``dask``
     if given, else on ``workers`` local processes; in ``engine`` if given, else the config's), every
     study on its best genome (on ``workers``; in ``studies_engine`` if given, else the evolution's)
     and the report, whose provenance names ``running`` (the command line and when it started) as
-    the command that wrote it; returns the report's paths."""
+    the command that wrote it and which shows the ``sensitivity`` study folders too; returns the
+    report's paths."""
     out = Path(out)
     cfg = with_overrides(load_config(config), population=preset.population, generations=preset.generations,
                          seed=seed, duration=preset.trial_duration, engine=engine)
@@ -139,7 +148,7 @@ def reproduce(out: Path, preset: Preset, config: Path | None = None, seed: int |
                       poses=True)
         animation.animate(r.series, cfg.model.robot, st / "animation" / "walk.gif", preset.fps,
                           trial_title("paper", r.status, r.series, r.fitness, f"first {preset.animation_duration:g} s"))
-    return write_report(out, running)
+    return write_report(out, running, sensitivity)
 
 
 def main(args: argparse.Namespace) -> int:
@@ -149,14 +158,16 @@ def main(args: argparse.Namespace) -> int:
         preset = dataclasses.replace(preset, generations=args.generations)
     with logged(args.out, getattr(args, "command_line", "tailwalker reproduce")) as entry:
         md, page = reproduce(args.out, preset, args.config, args.seed, args.workers, dask=args.dask,
-                             engine=args.engine, studies_engine=args.studies_engine, running=entry)
+                             engine=args.engine, studies_engine=args.studies_engine, running=entry,
+                             sensitivity=tuple(args.sensitivity))
     print(f"reproduce: wrote {page} and {md}")
     return 0
 
 
 def report_main(args: argparse.Namespace) -> int:
     """Run ``tailwalker report RUN``: write the report of a run folder; returns the exit status."""
-    md, page = write_report(args.run, {"command": getattr(args, "command_line", f"tailwalker report {args.run}")})
+    md, page = write_report(args.run, {"command": getattr(args, "command_line", f"tailwalker report {args.run}")},
+                            tuple(args.sensitivity))
     print(f"report: wrote {page} and {md}")
     return 0
 
@@ -169,4 +180,5 @@ def register(sub: argparse._SubParsersAction) -> None:
     r = sub.add_parser("report", help="write RUN/report.html and RUN/report.md from a run's results",
                        description=report_doc)
     r.add_argument("run", type=Path, help="run folder")
+    add_sensitivity_option(r)
     r.set_defaults(func=report_main)

@@ -2,6 +2,8 @@
 shown as a fall), the figures in the paper's order, the note on shortened runs."""
 import html
 import json
+import shutil
+from pathlib import Path
 
 import pytest
 
@@ -335,3 +337,88 @@ def test_the_report_states_the_one_sided_rule_and_its_threshold(tmp_path):
         assert "one-sided" in text and "0.8 times the paper's value" in text and "a floor and not a band" in text
         assert "any fitness from 2.4 m holds the paper's 3.0 m" in text
         assert "0.08 m/s (section 6, Fig. 14a); holds from 0.064" in text
+
+
+SENSITIVITY = Path(__file__).resolve().parent.parent / "docs" / "figures" / "sensitivity"
+
+
+def copy_sensitivity(src, dst):
+    dst.mkdir(parents=True)
+    for name in ("sensitivity.json", "sensitivity.csv", "sensitivity_ranking.png", "sensitivity_plane.png"):
+        shutil.copy(src / name, dst / name)
+    return dst
+
+
+def sobol_folder(path):
+    """A Sobol study's folder as the study writes it: two outputs of known indices."""
+    from tailwalker.studies import sensitivity, sobol
+    from tailwalker.studies.tables import write_rows
+
+    path.mkdir(parents=True)
+    q = sensitivity.QUANTITIES[:3]
+    rows = []
+    for output, st in (("flat_speed", (0.2, 0.8, 0.05)), ("falls", (0.6, 0.1, 0.3))):
+        order = sorted(range(3), key=lambda i: -st[i])
+        rows += [{"output": output, "unit": "m/s" if output == "flat_speed" else "walks", "rank": rank,
+                  "quantity": q[i].key, "low": q[i].low, "high": q[i].high, "S1": st[i] / 2, "S1_conf": 0.1,
+                  "ST": st[i], "ST_conf": 0.1, "output_sd": 0.03} for rank, i in enumerate(order, 1)]
+    write_rows(rows, path / "sensitivity.csv")
+    (path / "sensitivity.json").write_text(json.dumps({"method": "sobol", "samples": 32, "points_per_sample": 5,
+                                                       "points": 160, "seed": 1, "engine": "mujoco",
+                                                       "outputs": "walks", "genome": None}))
+    assert sobol.points_per_sample(q) == 5
+    return path
+
+
+def test_a_sensitivity_study_in_the_run_gets_its_own_section(tmp_path):
+    """The committed Morris screening of the walks, copied into a run's studies: the section shows its
+    ranking figure and each output's three leading quantities, and its figures are not repeated
+    among the other studies."""
+    copy_sensitivity(SENSITIVITY / "walks", tmp_path / "studies" / "sensitivity")
+    md, page = write_report(tmp_path)
+    text = md.read_text()
+    section = text[text.index("## Sensitivity of the open quantities"):text.index("## Provenance")]
+    assert "Morris screening (40 trajectories of 16 points, 640 robots)" in section and "in mujoco" in section
+    assert "](studies/sensitivity/sensitivity_ranking.png)" in section
+    rows = read_csv_rows(SENSITIVITY / "walks" / "sensitivity.csv")
+    first = next(r for r in rows if r["output"] == "flat_speed" and r["rank"] == "1")
+    assert first["quantity"] == "robot.foot_width"
+    line = next(l for l in section.splitlines() if l.startswith("| flat_speed [m/s] |"))
+    assert line.split(" | ")[1] == f"foot_width (mu* {float(first['mu_star']):.3g} m/s)"
+    assert len([l for l in section.splitlines() if l.startswith("| ") and "[" in l.split(" | ")[0]]) == 8
+    assert "sensitivity_plane" not in text and "Other studies" not in text
+    assert "Sensitivity of the open quantities" in page.read_text() and page.read_text().count("data:image/png") == 1
+
+
+def read_csv_rows(path):
+    import csv
+
+    with open(path, newline="") as fh:
+        return list(csv.DictReader(fh))
+
+
+def test_sensitivity_folders_given_on_the_command_line_are_shown_in_order(tmp_path):
+    from tailwalker.studies.cli import main
+
+    run = tmp_path / "run"
+    (run / "studies").mkdir(parents=True)
+    sobol = sobol_folder(tmp_path / "sobol")
+    claims_folder = copy_sensitivity(SENSITIVITY / "claims", tmp_path / "claims")
+    assert main(["report", str(run), "--sensitivity", str(sobol), str(claims_folder)]) == 0
+    text = (run / "report.md").read_text()
+    section = text[text.index("## Sensitivity of the open quantities"):text.index("## Provenance")]
+    assert section.index("`../sobol`") < section.index("`../claims`")
+    assert "Sobol indices (Saltelli sample of N 32 base points, 160 robots)" in section
+    assert ("| flat_speed [m/s] | foot_width (ST 0.80, S1 0.40) | foot_length (ST 0.20, S1 0.10) | "
+            "foot_gap (ST 0.05, S1 0.03) |") in section  # ranked by ST
+    assert "| falls [walks] | foot_length (ST 0.60, S1 0.30) |" in section
+    assert "the claims of slope-reader/genome.json" in section
+    assert "](../claims/sensitivity_ranking.png)" in section and "../sobol/sensitivity_ranking.png" not in section
+
+
+def test_no_sensitivity_study_no_section_and_a_wrong_folder_is_an_error(tmp_path):
+    (tmp_path / "studies" / "scenarios").mkdir(parents=True)
+    md, _ = write_report(tmp_path)
+    assert "Sensitivity" not in md.read_text()
+    with pytest.raises(ValueError, match="--sensitivity .*nowhere: no sensitivity.json"):
+        write_report(tmp_path, sensitivity=(tmp_path / "nowhere",))
