@@ -38,6 +38,7 @@ STUDIES: dict[str, Study] = {
     "slope-reader": Study("tailwalker.studies.slope_reader", "main", parallel=False),
     "engines": Study("tailwalker.studies.engines", "main"),
     "sensitivity": Study("tailwalker.studies.sensitivity", "main"),
+    "calibration-seeds": Study("tailwalker.studies.calibration_seeds", "main"),
 }
 
 
