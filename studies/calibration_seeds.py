@@ -26,7 +26,7 @@ import json
 import math
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, Callable, Sequence
+from typing import Any, Callable, Mapping, Sequence
 
 from tailwalker.model.parameters import ENGINES, ModelParameters
 from tailwalker.model.plotting import plt, save
@@ -112,12 +112,13 @@ def row(robot: Robot, engine: str, stats: dict[str, dict[str, Any]]) -> dict[str
 
 
 def study(out: Path, robots: Sequence[Robot], engines: Sequence[str] = ENGINES, workers: int = 1,
-          say: Callable[[str], None] | None = None) -> list[dict[str, Any]]:
-    """Walk every robot in every engine (resumable), write seeds.csv, seeds.md and seeds.png; returns
-    the csv's rows."""
+          say: Callable[[str], None] | None = None, only: Mapping[str, Sequence[str]] | None = None) -> list[dict[str, Any]]:
+    """Walk every robot in every engine (resumable; ``only[label]``: the engines that robot walks in,
+    when not all), write seeds.csv, seeds.md and seeds.png; returns the csv's rows."""
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
-    plan = [(r, e, jobs(r, e)) for r in robots for e in engines]
+    only = only or {}
+    plan = [(r, e, jobs(r, e)) for r in robots for e in engines if e in only.get(r.label, engines)]
     unique = list({j.key: j for _, _, js in plan for j in js}.values())
     results = {r["key"]: r for r in run_jobs(unique, out, workers, label="calibration-seeds", progress=say)}
     rows = [row(r, e, {w.name: results[j.key] for w, j in zip(WALKS, js)}) for r, e, js in plan]
@@ -146,12 +147,11 @@ def markdown(rows: Sequence[dict[str, Any]], robots: Sequence[Robot], engines: S
     """seeds.md: the values side by side (each with its place between its bounds), then per engine
     the cost and the gait numbers of every robot."""
     by = {(r["robot"], r["engine"]): r for r in rows}
-    first = {rb.label: by[(rb.label, engines[0])] for rb in robots}
     lines = ["| quantity (bounds) | " + " | ".join(rb.label for rb in robots) + " | spread / range |",
              "| --- |" + " --- |" * (len(robots) + 1)]
     for q in SEARCHED:
-        places = [first[rb.label][f"{q.key} (place)"] for rb in robots]
-        cells = [f"{first[rb.label][q.key]:.4g} ({p:.2f})" for rb, p in zip(robots, places)]
+        places = [q.unit(rb.values[q.key]) for rb in robots]
+        cells = [f"{rb.values[q.key]:.4g} ({p:.2f})" for rb, p in zip(robots, places)]
         lines.append(f"| `{q.key}` ({q.low:g} to {q.high:g}) | " + " | ".join(cells) +
                      f" | {max(places) - min(places):.2f} |")
     lines.append("| search: seed, candidates, cost | " + " | ".join(
@@ -161,6 +161,8 @@ def markdown(rows: Sequence[dict[str, Any]], robots: Sequence[Robot], engines: S
               "| --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
     for e in engines:
         for rb in robots:
+            if (rb.label, e) not in by:
+                continue
             r = by[(rb.label, e)]
             lines.append(f"| {rb.label} | {e} | {r['cost']:.1f} | {_gait(r)} | {_f(r['split'], 2)} | "
                          f"{_f(r['flat_drift_percent'], 1)} | {_f(r['flat_heading_deg'], 1)} |")
@@ -178,9 +180,8 @@ def figure(rows: Sequence[dict[str, Any]], robots: Sequence[Robot], engines: Seq
     fig, (ax, bx) = plt.subplots(1, 2, figsize=(13, 5.2), layout="constrained", width_ratios=(1.1, 1))
     colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
     for k, rb in enumerate(robots):
-        r = by[(rb.label, engines[0])]
         ys = [i + 0.12 * (k - (len(robots) - 1) / 2) for i in range(len(SEARCHED))]
-        ax.plot([r[f"{q.key} (place)"] for q in SEARCHED], ys, MARKERS[k % len(MARKERS)], color=colours[k % len(colours)],
+        ax.plot([q.unit(rb.values[q.key]) for q in SEARCHED], ys, MARKERS[k % len(MARKERS)], color=colours[k % len(colours)],
                 ms=7, ls="none", label=rb.label)
     ax.set_yticks(range(len(SEARCHED)), [f"{q.name}\n({q.low:g} to {q.high:g})" for q in SEARCHED], fontsize=8)
     ax.invert_yaxis()
@@ -197,6 +198,8 @@ def figure(rows: Sequence[dict[str, Any]], robots: Sequence[Robot], engines: Seq
             bx.plot([TARGETS[target].value], [i], "k*", ms=12, label="paper" if i == 0 else None)
         for k, rb in enumerate(robots):
             for m, e in enumerate(engines):
+                if (rb.label, e) not in by:
+                    continue
                 v = by[(rb.label, e)][col]
                 y = i + 0.07 * (k - (len(robots) - 1) / 2) + (0.3 if m else 0.0)
                 bx.plot([0.0 if v is None else v], [y], MARKERS[k % len(MARKERS)], color=colours[k % len(colours)], ms=7,
@@ -220,6 +223,9 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--engines", nargs="+", choices=ENGINES, default=list(ENGINES),
                    help="the engines every chosen robot walks in")
     p.add_argument("--no-default", action="store_true", help="leave the default robot's geometry out")
+    p.add_argument("--only", nargs="+", default=[], metavar="LABEL=ENGINE[,ENGINE]",
+                   help="the engines one robot walks in, when not all of --engines (e.g. a calibration "
+                        "searched in Exudyn, whose own checks hold its Exudyn walks: exudyn-seed1=mujoco)")
 
 
 def main(args: argparse.Namespace) -> int:
@@ -230,7 +236,15 @@ def main(args: argparse.Namespace) -> int:
         raise ValueError(f"--runs: the calibrations read eq. 1 differently ({', '.join(sorted(readings))})")
     if not args.no_default:
         robots.append(default_robot(readings.pop()))
-    rows = study(args.out, robots, tuple(args.engines), args.workers)
+    only = {}
+    for text in args.only:
+        label, sep, names = text.partition("=")
+        engines = [n for n in names.split(",") if n]
+        if not sep or label not in {r.label for r in robots} or not engines or set(engines) - set(ENGINES):
+            raise ValueError(f"--only {text}: expected LABEL=ENGINE[,ENGINE] with a robot's label and "
+                             f"engines of {', '.join(ENGINES)}")
+        only[label] = engines
+    rows = study(args.out, robots, tuple(args.engines), args.workers, only=only)
     for r in rows:
         print(f"calibration-seeds: {r['robot']} in {r['engine']}: cost {r['cost']:.1f}")
     print(f"calibration-seeds: wrote {args.out / 'seeds.csv'}, seeds.md, seeds.png")

@@ -64,6 +64,10 @@ def test_each_chosen_robot_walks_in_both_engines_and_a_rerun_walks_nothing_new(t
     assert len(recorded) == 2 * 2 * len(WALKS)
     assert seeds.study(out, robots, ("exudyn", "mujoco"), say=lambda s: None) == rows
     assert (out / RESULTS).read_text().splitlines() == recorded
+    fewer = seeds.study(out, robots, ("exudyn", "mujoco"), say=lambda s: None, only={"b": ["mujoco"]})
+    assert [(r["robot"], r["engine"]) for r in fewer] == [("wide", "exudyn"), ("wide", "mujoco"), ("b", "mujoco")]
+    assert "| b | exudyn |" not in (out / "seeds.md").read_text()
+    assert "0.07 (0.10)" in (out / "seeds.md").read_text()  # its values stay in the table
 
 
 def test_the_committed_calibration_reads_back_and_the_default_is_the_models():
@@ -84,3 +88,6 @@ def test_a_folder_without_a_calibration_or_mixed_readings_are_one_line_errors(tm
     (b / "calibrate.json").write_text(json.dumps(text))
     assert main(["study", "calibration-seeds", "--out", str(tmp_path / "o"), "--runs", str(a), str(b)]) == 2
     assert "read eq. 1 differently (foot, gravity)" in capsys.readouterr().err
+    assert main(["study", "calibration-seeds", "--out", str(tmp_path / "o"), "--runs", str(a),
+                 "--only", "nobody=mujoco"]) == 2
+    assert "--only nobody=mujoco" in capsys.readouterr().err
