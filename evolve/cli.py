@@ -17,6 +17,7 @@ from .figures import ankle_figure, hidden_figure, outputs_figure
 from .progress import ConsoleProgress
 from .runlog import logged
 from .replay import trial_inputs
+from .reuse import add_reuse_option, reusing
 from tailwalker.model.scenarios import BUILT_IN
 from tailwalker.trial.trial import run_trial
 
@@ -69,6 +70,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     e.add_argument("--dask", metavar="ADDRESS", help="run trials on this Dask scheduler")
     e.add_argument("--dask-local", type=int, metavar="N", help="run trials on a local Dask cluster of N workers")
     e.add_argument("--no-fmu-export", action="store_true", help="do not export best.fmu at the end")
+    add_reuse_option(e)
     e.set_defaults(func=evolve_main, resume_hint=resume_hint)
 
 
@@ -86,16 +88,14 @@ def evolve_main(args: argparse.Namespace) -> int:
     """Start or resume an evolution as the options say; returns the exit status."""
     import os
 
-    from .config import load_config, with_overrides
+    from .config import with_overrides
     from .evaluate import make_evaluator
-    from .evolution import config_of_run, evolve
+    from .evolution import evolve
+    from .loading import load_run_config
 
     if (args.out is None) == (args.resume is None):
         raise ValueError("give either --out RUN (a new run) or --resume RUN (continue one)")
-    if args.resume is not None and args.config is None:
-        cfg = config_of_run(args.resume)
-    else:
-        cfg = load_config(args.config)
+    cfg = load_run_config(args.config if args.config is not None or args.resume is None else args.resume)
     cfg = with_overrides(cfg, generations=args.generations, population=args.population, seed=args.seed,
                          duration=args.duration, engine=args.engine)
     workers = args.workers if args.workers is not None else (os.cpu_count() or 1)
@@ -103,7 +103,7 @@ def evolve_main(args: argparse.Namespace) -> int:
         raise ValueError(f"--workers {workers}: expected at least 1")
     run = args.resume or args.out
     console = ConsoleProgress()
-    evaluator = make_evaluator(workers, args.dask, args.dask_local)
+    evaluator = reusing(make_evaluator(workers, args.dask, args.dask_local), args.reuse_scores, cfg)
     try:
         with logged(run, getattr(args, "command_line", "tailwalker evolve")):
             result = evolve(cfg, run, evaluator, resume=args.resume is not None, force=args.force,

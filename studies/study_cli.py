@@ -39,6 +39,7 @@ STUDIES: dict[str, Study] = {
     "engines": Study("tailwalker.studies.engines", "main"),
     "sensitivity": Study("tailwalker.studies.sensitivity", "main"),
     "calibration-seeds": Study("tailwalker.studies.calibration_seeds", "main"),
+    "cycles": Study("tailwalker.studies.cycles", "main"),
 }
 
 
