@@ -16,6 +16,12 @@ status; the level walk's drift in per cent of its distance and heading change in
 theta0 0.06's speed over 0.10's on 8 degrees), ``seeds.md`` (the values and the gait numbers as
 markdown tables) and ``seeds.png`` (the values between their bounds, and the gait numbers against the
 paper's).
+
+With ``--claims``, every robot also carries the hand-made slope reader of docs/results.md (or
+``--genome``) through the claims the sensitivity study measures (studies/sensitivity.py
+``claim_trials``: the paper trial, the steepest slope walked after level ground, scenarios A and B),
+with the default robot's reading of eq. 1 and ankle zero, in each engine; seeds.csv gains those
+outputs and seeds.md a table of them.
 """
 from __future__ import annotations
 
@@ -32,6 +38,7 @@ from tailwalker.model.parameters import ENGINES, ModelParameters
 from tailwalker.model.plotting import plt, save
 from tailwalker.model.status import OK
 
+from . import sensitivity
 from .calibration import SEARCHED, TARGETS, WALKS, OpenQuantity, candidate, cost, terms, walk
 from .jobs import Job, run_jobs
 from .tables import write_rows
@@ -111,17 +118,41 @@ def row(robot: Robot, engine: str, stats: dict[str, dict[str, Any]]) -> dict[str
     return out
 
 
+@dataclass(frozen=True)
+class Claims:
+    """A controller whose claims every robot is measured on: its genes and its trial settings (the
+    robot of each row replaces the settings' model, as the sensitivity study's claims do)."""
+
+    genes: tuple[float, ...]
+    settings: Any
+    scale: float = 1.0  #: shortens every claim trial, for tests only
+
+
+def claim_jobs(robot: Robot, engine: str, claims: Claims | None) -> list[Job]:
+    """The claims' trials of one robot in one engine (none without ``claims``)."""
+    if claims is None:
+        return []
+    return sensitivity.claim_jobs(claims.genes, claims.settings, robot.values, engine, claims.scale)
+
+
 def study(out: Path, robots: Sequence[Robot], engines: Sequence[str] = ENGINES, workers: int = 1,
-          say: Callable[[str], None] | None = None, only: Mapping[str, Sequence[str]] | None = None) -> list[dict[str, Any]]:
+          say: Callable[[str], None] | None = None, only: Mapping[str, Sequence[str]] | None = None,
+          claims: Claims | None = None) -> list[dict[str, Any]]:
     """Walk every robot in every engine (resumable; ``only[label]``: the engines that robot walks in,
-    when not all), write seeds.csv, seeds.md and seeds.png; returns the csv's rows."""
+    when not all; with ``claims``, its controller's claim trials too), write seeds.csv, seeds.md and
+    seeds.png; returns the csv's rows."""
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     only = only or {}
-    plan = [(r, e, jobs(r, e)) for r in robots for e in engines if e in only.get(r.label, engines)]
-    unique = list({j.key: j for _, _, js in plan for j in js}.values())
+    plan = [(r, e, jobs(r, e), claim_jobs(r, e, claims)) for r in robots for e in engines
+            if e in only.get(r.label, engines)]
+    unique = list({j.key: j for _, _, js, cs in plan for j in js + cs}.values())
     results = {r["key"]: r for r in run_jobs(unique, out, workers, label="calibration-seeds", progress=say)}
-    rows = [row(r, e, {w.name: results[j.key] for w, j in zip(WALKS, js)}) for r, e, js in plan]
+    rows = []
+    for r, e, js, cs in plan:
+        rows.append(row(r, e, {w.name: results[j.key] for w, j in zip(WALKS, js)}))
+        if claims is not None:
+            rows[-1].update(sensitivity.claim_outputs([results[j.key] for j in cs], claims.scale))
     write_rows(rows, out / "seeds.csv")
     (out / "seeds.md").write_text(markdown(rows, robots, engines))
     figure(rows, robots, engines, out / "seeds.png")
@@ -166,6 +197,12 @@ def markdown(rows: Sequence[dict[str, Any]], robots: Sequence[Robot], engines: S
             r = by[(rb.label, e)]
             lines.append(f"| {rb.label} | {e} | {r['cost']:.1f} | {_gait(r)} | {_f(r['split'], 2)} | "
                          f"{_f(r['flat_drift_percent'], 1)} | {_f(r['flat_heading_deg'], 1)} |")
+    if rows and "paper_distance" in rows[0]:
+        lines += ["", "| robot | engine | paper trial: distance m | steepest slope walked after level ground, deg | "
+                      "scenario A: forward m | scenario B: forward m | scenarios walked through |",
+                  "| --- | --- | --- | --- | --- | --- | --- |"]
+        lines += [f"| {r['robot']} | {r['engine']} | {r['paper_distance']:.2f} | {r['steepest_slope']:g} | "
+                  f"{r['scenario_a']:.2f} | {r['scenario_b']:.2f} | {r['scenarios_walked']:g} of 2 |" for r in rows]
     return "\n".join(lines) + "\n"
 
 
@@ -223,9 +260,27 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--engines", nargs="+", choices=ENGINES, default=list(ENGINES),
                    help="the engines every chosen robot walks in")
     p.add_argument("--no-default", action="store_true", help="leave the default robot's geometry out")
+    p.add_argument("--claims", action="store_true",
+                   help="also measure a controller's claims on every robot (the sensitivity study's claim "
+                        "trials), with the default robot's reading of eq. 1 and ankle zero")
+    p.add_argument("--genome", type=Path, default=sensitivity.READER,
+                   help="the controller of --claims, with the trial settings it records (default: the "
+                        "hand-made slope reader of docs/results.md)")
     p.add_argument("--only", nargs="+", default=[], metavar="LABEL=ENGINE[,ENGINE]",
                    help="the engines one robot walks in, when not all of --engines (e.g. a calibration "
                         "searched in Exudyn, whose own checks hold its Exudyn walks: exudyn-seed1=mujoco)")
+
+
+def read_claims(genome: Path) -> Claims:
+    """The controller of ``--claims``: a genome file and the trial settings it records (else the
+    paper's)."""
+    from tailwalker.evolve.config import load_config
+    from tailwalker.evolve.replay import read_genome_file
+
+    if not Path(genome).is_file():
+        raise ValueError(f"--genome {genome}: no such file")
+    genes, cfg, _ = read_genome_file(Path(genome))
+    return Claims(tuple(float(g) for g in genes), (cfg or load_config(None)).settings)
 
 
 def main(args: argparse.Namespace) -> int:
@@ -244,7 +299,8 @@ def main(args: argparse.Namespace) -> int:
             raise ValueError(f"--only {text}: expected LABEL=ENGINE[,ENGINE] with a robot's label and "
                              f"engines of {', '.join(ENGINES)}")
         only[label] = engines
-    rows = study(args.out, robots, tuple(args.engines), args.workers, only=only)
+    rows = study(args.out, robots, tuple(args.engines), args.workers, only=only,
+                 claims=read_claims(args.genome) if args.claims else None)
     for r in rows:
         print(f"calibration-seeds: {r['robot']} in {r['engine']}: cost {r['cost']:.1f}")
     print(f"calibration-seeds: wrote {args.out / 'seeds.csv'}, seeds.md, seeds.png")

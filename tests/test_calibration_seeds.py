@@ -6,6 +6,7 @@ from pathlib import Path
 
 import pytest
 
+from tailwalker.model.parameters import ModelParameters
 from tailwalker.studies import calibration_seeds as seeds
 from tailwalker.studies.calibration import SEARCHED, WALKS, cost
 from tailwalker.studies.cli import main
@@ -91,3 +92,37 @@ def test_a_folder_without_a_calibration_or_mixed_readings_are_one_line_errors(tm
     assert main(["study", "calibration-seeds", "--out", str(tmp_path / "o"), "--runs", str(a),
                  "--only", "nobody=mujoco"]) == 2
     assert "--only nobody=mujoco" in capsys.readouterr().err
+
+
+def stand_in_claim(genes, settings, trial):
+    """The paper trial 30 m per metre of foot width, every slope walked by feet of 100 mm or wider,
+    scenarios walked through by them; checks that the robot keeps the default's reading and zero."""
+    robot, actuator = settings.model.robot, settings.model.actuator
+    assert actuator.ankle_reference == "foot" and actuator.ankle_zero == ModelParameters().actuator.ankle_zero
+    wide = robot.foot_width >= 0.1
+    if trial["kind"] == "slope":
+        return {"status": "ok" if wide else "fell", "walks": wide}
+    if trial["spec"] == "paper":
+        return {"status": "ok", "fitness_m": 30.0 * robot.foot_width, "walks": True}
+    return {"status": "ok" if wide else "fell", "forward_m": 4.0 if wide else 0.5, "walks": wide}
+
+
+def test_claims_measure_the_controller_on_each_robot_with_the_default_reading(tmp_path, monkeypatch):
+    from tailwalker.studies import sensitivity
+
+    monkeypatch.setattr(seeds, "walk", stand_in)
+    monkeypatch.setattr(sensitivity, "claim_trial", stand_in_claim)
+    robots = [seeds.read_robot(f"wide={calibration_folder(tmp_path / 'a', 0.16, 1)}"),
+              seeds.read_robot(f"narrow={calibration_folder(tmp_path / 'b', 0.07, 2)}")]
+    claims = seeds.read_claims(sensitivity.READER)
+    rows = seeds.study(tmp_path / "out", robots, ("mujoco",), say=lambda s: None, claims=claims)
+    wide, narrow = rows
+    assert wide["paper_distance"] == pytest.approx(4.8) and wide["steepest_slope"] == 12.0
+    assert wide["scenarios_walked"] == 2.0 and wide["scenario_b"] == 4.0
+    assert narrow["paper_distance"] == pytest.approx(2.1) and narrow["steepest_slope"] == 4.0
+    assert narrow["scenarios_walked"] == 0.0
+    md = (tmp_path / "out" / "seeds.md").read_text()
+    assert "| wide | mujoco | 4.80 | 12 | 4.00 | 4.00 | 2 of 2 |" in md
+    assert "| narrow | mujoco | 2.10 | 4 | 0.50 | 0.50 | 0 of 2 |" in md
+    with pytest.raises(ValueError, match="--genome .*nowhere.json: no such file"):
+        seeds.read_claims(tmp_path / "nowhere.json")
