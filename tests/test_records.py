@@ -160,11 +160,15 @@ def test_the_paper_study_screened_in_mujoco_replays_to_the_bit(seed, fitness, ex
 
 @pytest.mark.parametrize("run, mujoco, exudyn", [("every-claim-f65-seed1", 3.3221785304291274, 3.345102574293566),
                                                  ("every-claim-f65-seed2", 3.4977462192394846, 2.5419319886744924),
-                                                 ("every-claim-f65-seed3", 3.45741645456559, 3.3612890434042604)])
+                                                 ("every-claim-f65-seed3", 3.45741645456559, 3.3612890434042604),
+                                                 ("every-claim-select-seed1", 3.2779555054946, 3.3597924530565657),
+                                                 ("every-claim-select-seed2", 3.360395432291627, 3.384871111423035),
+                                                 ("every-claim-select-seed3", 3.312992225452552, 3.2355027457497467)])
 def test_the_every_claim_controllers_replay_to_the_bit(run, mujoco, exudyn, tmp_path):
-    """The every-claim-f65 runs (docs/results.md leads with them), screened in MuJoCo: each best.json
-    replays on the paper trial in MuJoCo, the engine it records, to the bit; its paper-trial study,
-    run in Exudyn, holds the distance an Exudyn replay gives (the slow test replays it)."""
+    """The every-claim-f65 and every-claim-select runs (docs/results.md leads with them), screened in
+    MuJoCo: each best.json replays on the paper trial in MuJoCo, the engine it records, to the bit; its
+    paper-trial study, run in Exudyn, holds the distance an Exudyn replay gives (the slow test replays
+    it)."""
     from tailwalker.studies.cli import main
 
     folder = RESULTS / "calibrated-foot" / run
@@ -176,7 +180,10 @@ def test_the_every_claim_controllers_replay_to_the_bit(run, mujoco, exudyn, tmp_
 @pytest.mark.slow
 @pytest.mark.parametrize("run, exudyn", [("every-claim-f65-seed1", 3.345102574293566),
                                          ("every-claim-f65-seed2", 2.5419319886744924),
-                                         ("every-claim-f65-seed3", 3.3612890434042604)])
+                                         ("every-claim-f65-seed3", 3.3612890434042604),
+                                         ("every-claim-select-seed1", 3.3597924530565657),
+                                         ("every-claim-select-seed2", 3.384871111423035),
+                                         ("every-claim-select-seed3", 3.2355027457497467)])
 def test_the_every_claim_controllers_replay_in_exudyn_to_the_bit(run, exudyn, tmp_path):
     from tailwalker.studies.cli import main
 
