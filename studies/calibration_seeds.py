@@ -39,7 +39,7 @@ from tailwalker.model.plotting import plt, save
 from tailwalker.model.status import OK
 
 from . import sensitivity
-from .calibration import SEARCHED, TARGETS, WALKS, OpenQuantity, candidate, cost, terms, walk
+from .calibration import SEARCHED, TARGETS, WALKS, candidate, cost, terms, walk
 from .jobs import Job, run_jobs
 from .tables import write_rows
 

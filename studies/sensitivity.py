@@ -54,7 +54,6 @@ import json
 import math
 import time
 from concurrent.futures import Executor
-from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Callable, Mapping, Sequence
 
@@ -62,11 +61,13 @@ import numpy as np
 
 from tailwalker.model.arguments import add_engine_option
 from tailwalker.model.parameters import ENGINES
-from tailwalker.model.plotting import plt, save
+from tailwalker.model.plotting import save
 from tailwalker.model.status import OK
 
 from .calibration import ANKLE_ZERO, DURATION, OPEN_QUANTITIES, SEARCH_STEP, WALKS, OpenQuantity, candidate, walk
 from .jobs import Job, load_results, run_jobs
+from .sensitivity_outputs import (GROUP_COLOURS, Output, grid, group_legend, outputs_of, problem, quantity_table,
+                                  short)
 from .tables import write_rows
 
 #: every quantity the screening moves, in the order of the sample's columns
@@ -78,48 +79,6 @@ SETTLE = 5.0  #: s of level ground before the scan's slope
 SCAN_DURATION = 15.0  #: s per slope trial
 OUTPUT_SETS = ("walks", "claims", "both")
 METHODS = ("morris", "sobol")  #: Morris screening here, Sobol indices in studies/sobol.py
-
-
-@dataclass(frozen=True)
-class Output:
-    """One number the screening ranks the quantities for: its column, unit and what it is."""
-
-    name: str
-    unit: str
-    label: str
-    group: str  #: walks or claims
-
-
-OUTPUTS: tuple[Output, ...] = (
-    Output("flat_speed", "m/s", "level speed (f 0.7 Hz, theta0 0.06)", "walks"),
-    Output("flat_step", "m", "level step length", "walks"),
-    Output("up8_speed", "m/s", "8 deg speed (f 0.5 Hz, theta0 0.10)", "walks"),
-    Output("up8_step", "m", "8 deg step length", "walks"),
-    Output("split_speed", "m/s", "Table 2's split walk: 8 deg, theta0 0.06", "walks"),
-    Output("drift", "%", "level lateral drift, % of the distance", "walks"),
-    Output("heading", "deg", "level heading change, |deg|", "walks"),
-    Output("falls", "walks", "walks that fall (of 3)", "walks"),
-    Output("paper_distance", "m", "claims: paper trial, eq. 15 distance", "claims"),
-    Output("steepest_slope", "deg", "claims: steepest slope after 5 s level (4: none of 6-12)", "claims"),
-    Output("scenario_a", "m", "claims: scenario A, forward progress", "claims"),
-    Output("scenario_b", "m", "claims: scenario B, forward progress", "claims"),
-    Output("scenarios_walked", "scenarios", "claims: scenarios A and B walked through (of 2)", "claims"),
-)
-
-
-def outputs_of(which: str) -> tuple[Output, ...]:
-    """The outputs of ``--outputs`` walks, claims or both."""
-    return tuple(o for o in OUTPUTS if which == "both" or o.group == which)
-
-
-def short(q: OpenQuantity) -> str:
-    """A quantity's name in figures: its parameter name, the contact's with its group."""
-    return f"contact {q.name}" if q.group == "contact" else q.name
-
-
-def problem(quantities: Sequence[OpenQuantity]) -> dict[str, Any]:
-    """SALib's problem: every quantity in its unit coordinate [0, 1] (:meth:`OpenQuantity.value`)."""
-    return {"num_vars": len(quantities), "names": [q.key for q in quantities], "bounds": [[0.0, 1.0]] * len(quantities)}
 
 
 def sample(quantities: Sequence[OpenQuantity], trajectories: int, levels: int, seed: int) -> np.ndarray:
@@ -299,23 +258,6 @@ def _number(x: float) -> str:
     return f"{x:.3f}" if a < 1 else f"{x:.2f}" if a < 10 else f"{x:.1f}" if a < 100 else f"{x:.0f}"
 
 
-def quantity_table(rows: Sequence[Mapping[str, Any]], quantities: Sequence[OpenQuantity], outputs: Sequence[Output],
-                   heading: Callable[[Output], str], cell: Callable[[Mapping[str, Any]], str]) -> list[str]:
-    """A markdown table with one row per quantity (with its bounds) and one column per output
-    (``heading``), each cell ``cell`` of the quantity's row for the output; each output's three
-    first-ranked in bold."""
-    by = {(r["output"], r["quantity"]): r for r in rows}
-    lines = ["| quantity (bounds) | " + " | ".join(heading(o) for o in outputs) + " |",
-             "| --- |" + " --- |" * len(outputs)]
-    for q in quantities:
-        cells = []
-        for o in outputs:
-            r = by[(o.name, q.key)]
-            cells.append(f"**{cell(r)}**" if int(r["rank"]) <= 3 else cell(r))
-        lines.append(f"| `{q.key}` ({q.low:g} to {q.high:g}) | " + " | ".join(cells) + " |")
-    return lines
-
-
 def markdown(rows: Sequence[Mapping[str, Any]], quantities: Sequence[OpenQuantity], outputs: Sequence[Output]) -> str:
     """sensitivity.md's tables: one row per quantity (with its bounds), one column per output, mu* in
     the output's unit, each output's three largest in bold; then per output its three largest with
@@ -336,23 +278,6 @@ def markdown(rows: Sequence[Mapping[str, Any]], quantities: Sequence[OpenQuantit
 
 # --- the figures ---------------------------------------------------------------------------------
 
-GROUP_COLOURS = {"robot": "tab:blue", "actuator": "tab:orange", "contact": "tab:green"}
-
-
-def _grid(n: int, ncols: int, width: float, height: float):
-    nrows = math.ceil(n / ncols)
-    fig, axes = plt.subplots(nrows, ncols, figsize=(width * ncols, height * nrows), layout="constrained",
-                             squeeze=False)
-    for ax in axes.flat[n:]:
-        ax.set_visible(False)
-    return fig, list(axes.flat[:n])
-
-
-def _legend(fig) -> None:
-    handles = [plt.Line2D([], [], marker="s", ls="none", color=c, label=f"{g} quantity") for g, c in GROUP_COLOURS.items()]
-    fig.legend(handles=handles, loc="outside lower center", ncols=len(handles), fontsize=9)
-
-
 def _title(fig, what: str, info: Mapping[str, Any]) -> None:
     fall = "; in the walks one that falls counts as 0 m/s and 0 m" if info["outputs"] != "claims" else ""
     fall += f"; the claims of {info['genome']}" if info.get("genome") else ""
@@ -365,7 +290,7 @@ def plane_figure(rows: list[dict[str, Any]], outputs: Sequence[Output], quantiti
                  info: Mapping[str, Any], path: Path) -> None:
     """mu* against sigma, one panel per output; the three largest mu* named."""
     by_key = {q.key: q for q in quantities}
-    fig, axes = _grid(len(outputs), 4 if len(outputs) > 9 else 3, 4.3, 3.5)
+    fig, axes = grid(len(outputs), 4 if len(outputs) > 9 else 3, 4.3, 3.5)
     for ax, o in zip(axes, outputs):
         mine = [r for r in rows if r["output"] == o.name]
         mu = np.array([r["mu_star"] for r in mine])
@@ -398,7 +323,7 @@ def plane_figure(rows: list[dict[str, Any]], outputs: Sequence[Output], quantiti
         ax.grid(alpha=0.3)
     _title(fig, "which open quantity moves which number: mu* (how much) against sigma (how much it depends "
                 "on the rest; above the dashed line: mostly nonlinear or interacting)", info)
-    _legend(fig)
+    group_legend(fig)
     save(fig, path)
 
 
@@ -406,7 +331,7 @@ def ranking_figure(rows: list[dict[str, Any]], outputs: Sequence[Output], quanti
                    info: Mapping[str, Any], path: Path) -> None:
     """The quantities ranked by mu* with its 95 % confidence interval, one panel per output."""
     by_key = {q.key: q for q in quantities}
-    fig, axes = _grid(len(outputs), 4 if len(outputs) > 9 else 3, 4.3, 0.2 * len(quantities) + 1.3)
+    fig, axes = grid(len(outputs), 4 if len(outputs) > 9 else 3, 4.3, 0.2 * len(quantities) + 1.3)
     for ax, o in zip(axes, outputs):
         mine = [r for r in rows if r["output"] == o.name]
         y = np.arange(len(mine))
@@ -420,7 +345,7 @@ def ranking_figure(rows: list[dict[str, Any]], outputs: Sequence[Output], quanti
         ax.tick_params(axis="x", labelsize=7)
         ax.grid(alpha=0.3, axis="x")
     _title(fig, "which open quantity moves which number, ranked by mu*", info)
-    _legend(fig)
+    group_legend(fig)
     save(fig, path)
 
 

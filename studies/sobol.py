@@ -12,7 +12,8 @@ redoing anything. The estimators are Saltelli's first order and Jansen's total o
 their 95 % confidence half-widths are SALib's bootstrap.
 
 This module holds only what differs from Morris: the sample, the analysis, the table and the figure;
-the study, its walks and claims and its resumable jobs are studies/sensitivity.py's.
+the study, its walks and claims and its resumable jobs are studies/sensitivity.py's, the outputs
+and the tables' and figures' parts studies/sensitivity_outputs.py's.
 """
 from __future__ import annotations
 
@@ -24,7 +25,7 @@ import numpy as np
 from tailwalker.model.plotting import save
 
 from .calibration import OpenQuantity
-from .sensitivity import GROUP_COLOURS, Output, _grid, _legend, problem, quantity_table, short
+from .sensitivity_outputs import GROUP_COLOURS, Output, grid, group_legend, problem, quantity_table, short
 
 
 def points_per_sample(quantities: Sequence[OpenQuantity]) -> int:
@@ -94,7 +95,7 @@ def ranking_figure(rows: list[dict[str, Any]], outputs: Sequence[Output], quanti
     """The quantities ranked by ST (wide bar) with S1 beside it (narrow bar), each with its 95 %
     confidence whisker, one panel per output."""
     by_key = {q.key: q for q in quantities}
-    fig, axes = _grid(len(outputs), 4 if len(outputs) > 9 else 3, 4.3, 0.24 * len(quantities) + 1.3)
+    fig, axes = grid(len(outputs), 4 if len(outputs) > 9 else 3, 4.3, 0.24 * len(quantities) + 1.3)
     for ax, o in zip(axes, outputs):
         mine = [r for r in rows if r["output"] == o.name]
         y = np.arange(len(mine))
@@ -119,6 +120,6 @@ def ranking_figure(rows: list[dict[str, Any]], outputs: Sequence[Output], quanti
                  f"= {info['points']} robots, seed {info['seed']}{fall}\n"
                  "solid: ST (alone and with its interactions); hatched: S1 (alone); whiskers: 95 % confidence",
                  fontsize=10)
-    _legend(fig)
+    group_legend(fig)
     save(fig, path)
 
