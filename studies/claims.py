@@ -133,14 +133,23 @@ FLOOR_RULE = (f"Speeds, step lengths and the fitness are one-sided claims: each 
               f"{paper.PLATEAU.text(1)}); each such row's paper column says where it holds from.")
 
 
+def walks(row: dict[str, str]) -> bool:
+    """A slope or scenario study's CSV row's ``walks`` column as the bool the study wrote; anything
+    else is an error naming the value."""
+    flags = {"True": True, "False": False}
+    if row.get("walks") not in flags:
+        raise ValueError(f"a study's row: walks = {row.get('walks')!r}, expected True or False")
+    return flags[row["walks"]]
+
+
 def limits(rows: list[dict[str, str]]) -> tuple[float | None, float | None]:
     """Steepest up and down slope walked without a gap from 0 (from a slope study's CSV)."""
-    return contiguous_limits({float(r["slope_deg"]): r["walks"] == "True" for r in rows})
+    return contiguous_limits({float(r["slope_deg"]): walks(r) for r in rows})
 
 
 def walked_ranges(rows: list[dict[str, str]]) -> str:
     """The walked slopes as contiguous ranges, e.g. "2 to 3 deg, 5 deg", or "none"."""
-    ok = sorted(float(r["slope_deg"]) for r in rows if r["walks"] == "True")
+    ok = sorted(float(r["slope_deg"]) for r in rows if walks(r))
     tested = sorted(float(r["slope_deg"]) for r in rows)
     runs: list[list[float]] = []
     for s in ok:
@@ -324,7 +333,7 @@ def _scenario_claim(row: dict[str, str], what: str, expected: str, duration: flo
             + f" (eq. 15 distance {float(row['fitness_m']):.2f} m)" + ("" if fell else f" in {time_s:.1f} s"))
     if fell:
         verdict = no(f"{row['status']}{end}")
-    elif row.get("walks", "True") != "True":
+    elif "walks" in row and not walks(row):
         verdict = no("went backwards" if forward is not None and forward < 0 else "did not go forward")
     elif ran < duration - 1e-6:
         verdict = not_measured(f"shortened to {ran:g} s")

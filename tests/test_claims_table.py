@@ -77,3 +77,13 @@ def test_the_grid_states_the_one_sided_rule_and_each_row_its_floor(tmp_path, mon
     assert row["paper"] == "0.08 m/s (section 6, Fig. 14a); holds from 0.064"
     assert row["seed1: ours"] == "0.122 m/s" and row["seed1: holds"] == "yes"
     assert len(rows) == len(table)
+
+
+def test_a_study_rows_walks_column_reads_as_the_bool_it_wrote():
+    from tailwalker.studies.claims import limits, walks
+
+    assert walks({"walks": "True"}) is True and walks({"walks": "False"}) is False
+    rows = [{"slope_deg": str(s), "walks": str(s <= 4)} for s in (-2, 0, 2, 4, 6)]
+    assert limits(rows) == (4.0, -2.0)
+    with pytest.raises(ValueError, match="walks = 'yes', expected True or False"):
+        walks({"walks": "yes"})
