@@ -34,7 +34,7 @@ def shape(config: dict) -> tuple[str, ...]:
 
 
 #: one committed record of each version-0 shape (which left-out keys it lacks)
-SHAPES = {shape(c): p for p, c in ((p, recorded_config(p)) for p in reversed(RECORDS))}
+SHAPES = {shape(c): p for p, c in ((p, recorded_config(p)) for p in reversed(RECORDS)) if VERSION_KEY not in c}
 
 
 def test_every_version_has_its_documented_step():
