@@ -231,17 +231,21 @@ def test_a_failed_genome_replays_to_the_bit_from_its_log_and_not_from_nine_decim
 
 
 @pytest.mark.slow
-def test_the_committed_slope_reader_is_what_its_command_makes_and_replays(tmp_path):
+@pytest.mark.parametrize("folder, config, options, fitness", [
+    ("slope-reader", "every-claim.toml", [], 3.4191840243320355),
+    ("slope-reader-f655", "every-claim-select.toml", ["--f", "0.655"], 3.2687046754025313)])
+def test_the_committed_slope_reader_is_what_its_command_makes_and_replays(folder, config, options, fitness, tmp_path):
     """docs/figures/results/calibrated-foot/slope-reader/genome.json is, gene for gene, what
-    ``tailwalker study slope-reader --config studies/configs/every-claim.toml`` writes, and walks the
-    paper trial to the bit as docs/results.md reports."""
+    ``tailwalker study slope-reader --config studies/configs/every-claim.toml`` writes (and the reader
+    at the evolved runs' tail frequency what the same command with that config and ``--f 0.655``
+    writes), and walks the paper trial to the bit as docs/results.md reports."""
     from tailwalker.studies.cli import main
 
     root = RESULTS.parents[2]
-    committed = RESULTS / "calibrated-foot" / "slope-reader" / "genome.json"
-    assert main(["study", "slope-reader", "--config", str(root / "studies" / "configs" / "every-claim.toml"),
+    committed = RESULTS / "calibrated-foot" / folder / "genome.json"
+    assert main(["study", "slope-reader", "--config", str(root / "studies" / "configs" / config), *options,
                  "--out", str(tmp_path / "made")]) == 0
     made = json.loads((tmp_path / "made" / "genome.json").read_text())
     assert made["genes"] == json.loads(committed.read_text())["genes"]
     assert main(["trial", "--genome", str(committed), "--scenario", "paper", "--out", str(tmp_path / "t")]) == 0
-    assert json.loads((tmp_path / "t" / "summary.json").read_text())["fitness_m"] == 3.4191840243320355
+    assert json.loads((tmp_path / "t" / "summary.json").read_text())["fitness_m"] == fitness
