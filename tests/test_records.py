@@ -233,7 +233,8 @@ def test_a_failed_genome_replays_to_the_bit_from_its_log_and_not_from_nine_decim
 @pytest.mark.slow
 @pytest.mark.parametrize("folder, config, options, fitness", [
     ("slope-reader", "every-claim.toml", [], 3.4191840243320355),
-    ("slope-reader-f655", "every-claim-select.toml", ["--f", "0.655"], 3.2687046754025313)])
+    ("slope-reader-f655", "every-claim-select.toml", ["--f", "0.655"], 3.2687046754025313),
+    ("slope-reader-f655-level06", "every-claim-select.toml", ["--f", "0.655", "--level", "0.06"], 3.2689513070894036)])
 def test_the_committed_slope_reader_is_what_its_command_makes_and_replays(folder, config, options, fitness, tmp_path):
     """docs/figures/results/calibrated-foot/slope-reader/genome.json is, gene for gene, what
     ``tailwalker study slope-reader --config studies/configs/every-claim.toml`` writes (and the reader
