@@ -29,7 +29,7 @@ from tailwalker.controller.genome import GENES, decode
 from tailwalker.model.status import OK
 
 from . import checkpoint as ckpt
-from .confirm import candidates, confirm, generation_candidates, score_in_reference, select, write_confirmed
+from .confirm import REFERENCE, candidates, confirm, generation_candidates, score_in_reference, select, write_confirmed
 from .config import EvolutionConfig
 from .records import config_of_record
 from .evaluate import Evaluator, Score
@@ -248,7 +248,7 @@ def _write_best(run: Path, genes: list[float], fitness: float, status: str, gene
 def confirms_each_generation(cfg: EvolutionConfig) -> bool:
     """Whether the run scores its candidates in the reference after every generation: screened in a
     fast engine with ``evolution.confirm = "each-generation"``."""
-    return cfg.model.solver.engine != "exudyn" and cfg.ga.confirm == "each-generation"
+    return cfg.model.solver.engine != REFERENCE and cfg.ga.confirm == "each-generation"
 
 
 def _confirm_generation(state: RunState, new: np.ndarray, cfg: EvolutionConfig, evaluator: Evaluator,
@@ -281,7 +281,7 @@ def _finish(run: Path, state: RunState, cfg: EvolutionConfig, evaluator: Evaluat
                  f"the fast engine's best {fitness:.3f} m; wrote {run / 'confirm.csv'}")
         return chosen["genes"], chosen["fitness_m"]
     _write_best(run, genes, fitness, status, state.generation, cfg, version, export_best)
-    if cfg.model.solver.engine != "exudyn":  # screened in a fast engine: confirm in the reference
+    if cfg.model.solver.engine != REFERENCE:  # screened in a fast engine: confirm in the reference
         confirm(run, cfg, candidates(genes, fitness, status, state.population, state.fitness, state.status),
                 evaluator, progress)
     return genes, fitness

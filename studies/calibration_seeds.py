@@ -101,7 +101,7 @@ def row(robot: Robot, engine: str, stats: dict[str, dict[str, Any]]) -> dict[str
     for q in SEARCHED:
         v = robot.values.get(q.key)
         out[q.key] = v
-        out[f"{q.key} (place)"] = None if v is None else (v - q.low) / (q.high - q.low)
+        out[f"{q.key} (place)"] = None if v is None else q.unit(v)
     out.update({f"cost_{k}": v for k, v in terms(stats).items()})
     for w in WALKS:
         s = stats[w.name]
@@ -274,13 +274,10 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
 def read_claims(genome: Path) -> Claims:
     """The controller of ``--claims``: a genome file and the trial settings it records (else the
     paper's)."""
-    from tailwalker.evolve.config import load_config
-    from tailwalker.evolve.replay import read_genome_file
-
     if not Path(genome).is_file():
         raise ValueError(f"--genome {genome}: no such file")
-    genes, cfg, _ = read_genome_file(Path(genome))
-    return Claims(tuple(float(g) for g in genes), (cfg or load_config(None)).settings)
+    genes, settings = sensitivity.claim_controller(genome)
+    return Claims(tuple(float(g) for g in genes), settings)
 
 
 def main(args: argparse.Namespace) -> int:

@@ -191,6 +191,16 @@ def claim_trial(genes: list[float], settings: Any, trial: dict[str, Any]) -> dic
     return {**row, "walks": walked_through(row)}
 
 
+def claim_controller(genome: Path) -> tuple[tuple[float, ...], Any]:
+    """The claims' controller: a genome file's genes and the trial settings it records (else the
+    paper's)."""
+    from tailwalker.evolve.config import load_config
+    from tailwalker.evolve.replay import read_genome_file
+
+    genes, cfg, _ = read_genome_file(Path(genome))
+    return genes, (cfg or load_config(None)).settings
+
+
 def claim_settings(base: Any, point: Mapping[str, float], engine: str) -> Any:
     """The controller's trial settings with the robot of one point, in ``engine``."""
     groups: dict[str, dict[str, Any]] = {}
@@ -413,13 +423,7 @@ def study(out: Path, trajectories: int = 10, levels: int = 4, seed: int = 1, eng
     x, per_group, size = _design(method, quantities, trajectories, levels, samples, seed)
     points = [values(quantities, u) for u in x]
     per_point: list[tuple[list[Job], list[Job]]] = []
-    genes, base = None, None
-    if which in ("claims", "both"):
-        from tailwalker.evolve.config import load_config
-        from tailwalker.evolve.replay import read_genome_file
-
-        genes, cfg, _ = read_genome_file(Path(genome))
-        base = (cfg or load_config(None)).settings
+    genes, base = claim_controller(genome) if which in ("claims", "both") else (None, None)
     for p in points:
         wj = walk_jobs(p, engine, duration) if which in ("walks", "both") else []
         cj = claim_jobs(genes, base, p, engine, claim_scale) if genes is not None else []
