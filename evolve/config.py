@@ -26,6 +26,7 @@ from tailwalker.model.config import read_toml
 from tailwalker.model.parameters import EVOLUTION_VARIANT, ModelParameters, dataclass_from_table, to_dict, with_tables
 
 from .evaluate import Scoring
+from .jitter import check_jitter, jittered
 from .parameters import GAParameters
 from tailwalker.model.scenarios import Scenario, get_scenario, recorded_spec
 from tailwalker.trial.trial import TrialSettings
@@ -38,7 +39,7 @@ LOOP_KEYS = ("controller", "fmi_version", "communication_step")
 CONTROLLER_KEYS = ("internal_step", "integrator", "slope_unit", "tau_map")
 #: the form of the record :meth:`EvolutionConfig.to_dict` writes (its ``record_version``); a record
 #: of an earlier form is read through :mod:`.records`, which upgrades it to this one
-RECORD_VERSION = 1
+RECORD_VERSION = 2
 VERSION_KEY = "record_version"
 
 
@@ -55,6 +56,8 @@ class TrialConfig:
     duration: float | None = None      #: override the scenarios' duration [s]
     #: how several scenarios' distances make the fitness (:data:`~.evaluate.AGGREGATES`)
     aggregate: str = "mean"
+    #: each generation moves every slope change of the scenarios by up to this much [s] (evolve/jitter.py)
+    timing_jitter: float = 0.0
 
     def __post_init__(self) -> None:
         d = self.duration
@@ -65,6 +68,7 @@ class TrialConfig:
         if not (isinstance(self.extra_scenarios, tuple) and all(isinstance(x, (str, dict)) for x in self.extra_scenarios)):
             raise ValueError(f"trial.extra_scenarios = {self.extra_scenarios!r}: expected a list of scenario names or files")
         Scoring((), self.aggregate)  # names a bad aggregate
+        check_jitter(self.timing_jitter, ())  # names a bad number; the scenarios' bound is checked by the config
 
 
 def evolution_model() -> ModelParameters:
@@ -111,15 +115,20 @@ class EvolutionConfig:
         found = [get_scenario(name) for name in (self.trial.scenario, *self.trial.extra_scenarios)]
         return tuple(s.with_duration(self.trial.duration) if self.trial.duration else s for s in found)
 
-    def scoring(self) -> Scoring:
-        """What genomes are scored on: :meth:`scenarios` and ``trial.aggregate``."""
-        return Scoring(self.scenarios(), self.trial.aggregate)
+    def scoring(self, generation: int | None = None) -> Scoring:
+        """What genomes are scored on: :meth:`scenarios` and ``trial.aggregate``; for a ``generation``
+        of the search, the scenarios with that generation's ``trial.timing_jitter`` (evolve/jitter.py)."""
+        scenarios = self.scenarios()
+        if generation is not None:
+            scenarios = jittered(scenarios, self.trial.timing_jitter, self.ga.seed, generation)
+        return Scoring(scenarios, self.trial.aggregate)
 
     def trial_table(self) -> dict[str, Any]:
         """The ``[trial]`` table as a config file and a run's record hold it: every key."""
         cs, loop = self.settings.controller_settings, self.settings
         return {"scenario": self.trial.scenario, "extra_scenarios": list(self.trial.extra_scenarios),
                 "duration": self.trial.duration, "aggregate": self.trial.aggregate,
+                "timing_jitter": self.trial.timing_jitter,
                 **{k: getattr(loop, k) for k in LOOP_KEYS},
                 "internal_step": cs.internal_step, "integrator": cs.integrator.name.lower(),
                 "slope_unit": cs.slope_unit, "tau_map": cs.tau_map}
@@ -139,8 +148,9 @@ class EvolutionConfig:
         return hashlib.sha256(json.dumps(self.to_dict(), sort_keys=True).encode()).hexdigest()[:16]
 
     def validate(self) -> "EvolutionConfig":
-        """Build the scenarios once, so a bad one fails before any trial (the settings check themselves)."""
-        self.scenarios()
+        """Build the scenarios once, so a bad one (or a jitter that would reorder their slope changes)
+        fails before any trial (the settings check themselves)."""
+        check_jitter(self.trial.timing_jitter, self.scenarios())
         return self
 
 

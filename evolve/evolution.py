@@ -209,7 +209,7 @@ def _next_generation(state: RunState) -> np.ndarray:
 def _score(state: RunState, new: np.ndarray, cfg: EvolutionConfig, evaluator: Evaluator,
            trials: Callable[[int, int, int], None] | None) -> list[Score]:
     """Score the new genomes of the state's generation (telling ``trials`` how far it got)."""
-    scoring, settings = cfg.scoring(), cfg.settings
+    scoring, settings = cfg.scoring(state.generation), cfg.settings
     per_genome, generation = len(scoring.scenarios), state.generation
     if trials is not None:
         trials(generation, 0, len(new) * per_genome)
@@ -232,6 +232,8 @@ def _write_best(run: Path, genes: list[float], fitness: float, status: str, gene
     chosen = {} if selected is None else {"selected": {
         "by": "exudyn_fitness_m", "source": selected["source"], "exudyn_fitness_m": selected["exudyn_fitness_m"],
         "exudyn_status": selected["exudyn_status"]}}
+    if cfg.trial.timing_jitter > 0:  # fitness_m is the score on its generation's profiles: name them
+        chosen["scored_on"] = [s.describe() for s in cfg.scoring(generation).scenarios]
     (run / "best.json").write_text(json.dumps({"genes": genes, "fitness_m": fitness,
                                                "status": status, "generation": generation,
                                                "network": network, "scenario": scenarios[0].describe(),

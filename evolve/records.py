@@ -63,8 +63,17 @@ def _v0_to_v1(record: dict[str, Any]) -> dict[str, Any]:
     return record
 
 
+def _v1_to_v2(record: dict[str, Any]) -> dict[str, Any]:
+    """Version 2 adds [trial] ``timing_jitter``, how far each generation moves the training
+    profiles' slope changes (evolve/jitter.py). Every run of version 1 scored every generation on its
+    profiles as given, which is a jitter of 0: the record gets ``timing_jitter = 0.0`` and replays,
+    resumes and reuses its scores as it did."""
+    _fill(record, {"trial": {"timing_jitter": 0.0}})
+    return record
+
+
 #: ``UPGRADES[v]`` brings a config of version ``v`` to version ``v + 1``: one step per version
-UPGRADES: tuple[Callable[[dict[str, Any]], dict[str, Any]], ...] = (_v0_to_v1,)
+UPGRADES: tuple[Callable[[dict[str, Any]], dict[str, Any]], ...] = (_v0_to_v1, _v1_to_v2)
 
 
 def version_of(record: Mapping[str, Any]) -> int:

@@ -49,6 +49,25 @@ class Scenario:
         """The same slope profile for ``duration`` seconds (quick runs shorten a scenario)."""
         return Scenario(self.name, self.slope, duration)
 
+    def with_changes_moved(self, offsets: "tuple[float, ...]") -> "Scenario":
+        """The same slopes with each change after the start (every profile time after 0) moved by
+        its offset [s]; the duration stays. The order of the changes must stay as it was."""
+        moving = [i for i, t in enumerate(self.slope.times) if t > 0]
+        if len(offsets) != len(moving):
+            raise ValueError(f"scenario {self.name!r}: {len(offsets)} offsets for its {len(moving)} slope changes")
+        times = list(self.slope.times)
+        for i, dt in zip(moving, offsets):
+            times[i] += dt
+        if any(t <= 0 for t in (times[i] for i in moving)) or any(b <= a for a, b in zip(times, times[1:])):
+            raise ValueError(f"scenario {self.name!r}: moving its slope changes {list(self.slope.times)} by "
+                             f"{list(offsets)} s gives {times}: expected changes after 0 s, in their order")
+        return Scenario(self.name, SlopeProfile(tuple(times), self.slope.values, self.slope.interpolation),
+                        self.duration)
+
+    def changes(self) -> tuple[float, ...]:
+        """The times [s] after the start at which the slope changes (or a ramp bends)."""
+        return tuple(t for t in self.slope.times if t > 0)
+
     def describe(self) -> dict[str, object]:
         """The scenario as a summary records it: name, duration, slope times and values [deg],
         interpolation."""
