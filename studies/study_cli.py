@@ -40,6 +40,7 @@ STUDIES: dict[str, Study] = {
     "sensitivity": Study("tailwalker.studies.sensitivity", "main"),
     "calibration-seeds": Study("tailwalker.studies.calibration_seeds", "main"),
     "cycles": Study("tailwalker.studies.cycles", "main"),
+    "step-timing": Study("tailwalker.studies.step_timing", "main"),
 }
 
 
