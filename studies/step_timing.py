@@ -56,7 +56,7 @@ def study(source: controller_source.ControllerSource, out: Path, slope_deg: floa
         w = csv.DictWriter(fh, fieldnames=FIELDS, extrasaction="ignore")
         w.writeheader()
         w.writerows(rows)
-    _figure(rows, slope_deg, out / "step-timing.png", source.origin)
+    _figure(rows, slope_deg, out / "step-timing.png", f"{source.origin}, {source.config.model.solver.engine}")
     return rows
 
 
@@ -66,7 +66,8 @@ def verdict(rows: list[dict[str, Any]]) -> str:
 
 
 def _figure(rows: list[dict[str, Any]], slope_deg: float, path: Path, origin: str) -> None:
-    """Eq. 15's distance per step time (green walks, red does not) and when each trial ended."""
+    """Eq. 15's distance per step time (green walks, red does not) and when each trial ended;
+    ``origin`` names the controller and the engine."""
     t = np.array([r["step_s"] for r in rows], dtype=float)
     width = 0.7 * (float(np.diff(t).min()) if t.size > 1 else 0.1)
     fig, (a1, a2) = plt.subplots(2, 1, figsize=(8, 5.5), sharex=True, layout="constrained")
