@@ -139,8 +139,10 @@ def header(cfg: EvolutionConfig, run: Path, evaluator: Evaluator, generation: in
         who = f"CMA-ES, {ga.population} genomes per generation, sigma0 {ga.sigma0:g}"
     else:
         who = f"{ga.population} genomes ({ga.elites} elite{'' if ga.elites == 1 else 's'} kept, not scored again)"
+    jitter = cfg.trial.timing_jitter
+    moved = f" (each generation their slope changes moved by up to {jitter:g} s)" if jitter > 0 else ""
     return (f"evolve {run}: generations 0-{ga.generations - 1} of {who}, each genome "
-            f"scored on {per_genome}; {start}: {left} trials to run on {where}")
+            f"scored on {per_genome}{moved}; {start}: {left} trials to run on {where}")
 
 
 def _resume(cfg: EvolutionConfig, run: Path, force: bool, progress: Callable[[str], None]) -> RunState:

@@ -91,8 +91,9 @@ def jittery(generations=3):
 
 
 def test_each_generation_is_scored_on_its_own_draw_and_a_resumed_run_draws_the_same(tmp_path):
-    cfg, seen = jittery(), Recording()
-    evolve(cfg, tmp_path / "whole", seen, progress=lambda s: None, export_best=False)
+    cfg, seen, lines = jittery(), Recording(), []
+    evolve(cfg, tmp_path / "whole", seen, progress=lines.append, export_best=False)
+    assert "(each generation their slope changes moved by up to 0.05 s)" in lines[0]
     assert seen.seen == [tuple(s.slope.times for s in cfg.scoring(g).scenarios) for g in range(3)]
     assert len(set(seen.seen)) == 3
     best = json.loads((tmp_path / "whole" / "best.json").read_text())
