@@ -177,8 +177,10 @@ def fitness_claims(run: Path) -> list[Claim]:
     names = [spec_name(x) for x in (trial.get("scenario", "paper"), *trial.get("extra_scenarios", []))]
     duration = trial.get("duration") or get_scenario(trial.get("scenario", "paper")).duration
     if len(names) > 1:
+        jitter = trial.get("timing_jitter", 0.0)
+        moved = f", their slope changes moved by up to {jitter:g} s each generation" if jitter else ""
         what = (f"best fitness: {AGGREGATE_WORDS[trial.get('aggregate', 'mean')]} eq. 15 distance over {len(names)} "
-                f"profiles ({', '.join(names)}), {duration:g} s each")
+                f"profiles ({', '.join(names)}), {duration:g} s each{moved}")
         verdict = Verdict("not comparable", "the paper scores one profile")
     else:
         what = f"best fitness: eq. 15 distance in {duration:g} s on {names[0]}"
