@@ -163,9 +163,11 @@ def test_the_paper_study_screened_in_mujoco_replays_to_the_bit(seed, fitness, ex
                                                  ("every-claim-f65-seed3", 3.45741645456559, 3.3612890434042604),
                                                  ("every-claim-select-seed1", 3.2779555054946, 3.3597924530565657),
                                                  ("every-claim-select-seed2", 3.360395432291627, 3.384871111423035),
-                                                 ("every-claim-select-seed3", 3.312992225452552, 3.2355027457497467)])
+                                                 ("every-claim-select-seed3", 3.312992225452552, 3.2355027457497467),
+                                                 ("every-claim-jitter-seed2", 3.3792237537734042, 3.5761127104714707),
+                                                 ("every-claim-jitter-seed3", 3.377482267075349, 3.521938343878243)])
 def test_the_every_claim_controllers_replay_to_the_bit(run, mujoco, exudyn, tmp_path):
-    """The every-claim-f65 and every-claim-select runs (docs/results.md leads with them), screened in
+    """The every-claim-f65, -select and -jitter runs (docs/results.md leads with them), screened in
     MuJoCo: each best.json replays on the paper trial in MuJoCo, the engine it records, to the bit; its
     paper-trial study, run in Exudyn, holds the distance an Exudyn replay gives (the slow test replays
     it)."""
@@ -183,7 +185,9 @@ def test_the_every_claim_controllers_replay_to_the_bit(run, mujoco, exudyn, tmp_
                                          ("every-claim-f65-seed3", 3.3612890434042604),
                                          ("every-claim-select-seed1", 3.3597924530565657),
                                          ("every-claim-select-seed2", 3.384871111423035),
-                                         ("every-claim-select-seed3", 3.2355027457497467)])
+                                         ("every-claim-select-seed3", 3.2355027457497467),
+                                         ("every-claim-jitter-seed2", 3.5761127104714707),
+                                         ("every-claim-jitter-seed3", 3.521938343878243)])
 def test_the_every_claim_controllers_replay_in_exudyn_to_the_bit(run, exudyn, tmp_path):
     from tailwalker.studies.cli import main
 
