@@ -99,12 +99,30 @@ def extra_caption(path: Path) -> str:
 def scale_notes(run: Path) -> list[str]:
     """How this run is smaller than the paper's (generations, population, trial length, shortened
     studies); empty for a run at the paper's scale."""
+    search, trials = _scale(run)
+    return search + trials
+
+
+def banner(run: Path) -> str:
+    """The report's note on a run smaller than the paper's, empty for one at its scale: what is
+    smaller, and whether its trials are (then the paper's claims are not expected to hold)."""
+    search, trials = _scale(run)
+    if not (search or trials):
+        return ""
+    then = ("Its trials are shorter than the paper's, and the paper's claims are not expected to hold for it"
+            if trials else "Its trials and studies are the paper's length, so its claims are measured as the paper's")
+    return f"{'; '.join(search + trials)}. {then}."
+
+
+def _scale(run: Path) -> tuple[list[str], list[str]]:
+    """How the run's search (generations, population) and its trials (evolution trials, studies)
+    are smaller than the paper's."""
     cfg = read_json(RunFolder(run).config) or {}
     ga, trial = cfg.get("evolution", {}), cfg.get("trial", {})
-    notes = []
+    search, notes = [], []
     if ga and (ga.get("generations", 70) < paper.GENERATIONS.value or ga.get("population", 20) < paper.POPULATION.value):
-        notes.append(f"{ga.get('generations')} generations of {ga.get('population')} genomes (the paper: "
-                     f"{paper.GENERATIONS.value:g} of {paper.POPULATION.value:g})")
+        search.append(f"{ga.get('generations')} generations of {ga.get('population')} genomes (the paper: "
+                      f"{paper.GENERATIONS.value:g} of {paper.POPULATION.value:g})")
     if trial and trial.get("duration") and trial["duration"] < paper.TRIAL_DURATION.value:
         notes.append(f"{trial['duration']:g} s evolution trials (the paper: {paper.TRIAL_DURATION.text()})")
     for row in read_csv(RunFolder(run).scenarios):
@@ -115,7 +133,7 @@ def scale_notes(run: Path) -> list[str]:
         durations = {float(r["duration_s"]) for r in read_csv(RunFolder(run).table(name)) if r.get("duration_s")}
         if durations and max(durations) < paper.TRIAL_DURATION.value:
             notes.append(f"{name} trials of {max(durations):g} s")
-    return notes
+    return search, notes
 
 
 def provenance(run: Path, running: dict[str, str] | None = None) -> dict[str, str]:
@@ -170,12 +188,11 @@ def config_rows(config: dict[str, Any], prefix: str = "") -> list[tuple[str, str
     return rows
 
 
-def _markdown(run: Path, notes: list[str], table: list[Claim], figs: list[Figure], prov: dict[str, str],
+def _markdown(run: Path, notes: str, table: list[Claim], figs: list[Figure], prov: dict[str, str],
               config: list[tuple[str, str]], sensitivity: Sequence[SensitivityStudy] = ()) -> str:
     md = ["# tailwalker report", "", f"Run folder: `{run.name}`", ""]
     if notes:
-        md += [f"> **A shortened run**: {'; '.join(notes)}. Its trials are shorter than the paper's, and the "
-               "paper's claims are not expected to hold for it.", ""]
+        md += [f"> **A shortened run**: {notes}", ""]
     md += ["## The paper's claims and this run", "", "| what was measured | paper | this run | holds |",
            "| --- | --- | --- | --- |"]
     md += [f"| {c.what} | {c.paper} | {c.ours} | {c.holds} |" for c in table]
@@ -210,7 +227,7 @@ def _image(path: Path) -> str:
     return f'<img src="data:{mime};base64,{base64.b64encode(path.read_bytes()).decode()}" alt="{html.escape(path.name)}">'
 
 
-def _html(run: Path, notes: list[str], table: list[Claim], figs: list[Figure], prov: dict[str, str],
+def _html(run: Path, notes: str, table: list[Claim], figs: list[Figure], prov: dict[str, str],
           config: list[tuple[str, str]], sensitivity: Sequence[SensitivityStudy] = ()) -> str:
     e = html.escape
     rows = "".join(f"<tr><td>{e(c.what)}</td><td>{e(c.paper)}</td><td>{e(c.ours)}</td>"
@@ -222,8 +239,7 @@ def _html(run: Path, notes: list[str], table: list[Claim], figs: list[Figure], p
             body.append(f"<h2>{e(section)}</h2>")
         body.append(f"<figure>{_image(f.path)}<figcaption>"
                     f"{e(f.caption)} <code>{e(f.path.relative_to(run).as_posix())}</code></figcaption></figure>")
-    note = (f"<p class='note'><b>A shortened run</b>: {e('; '.join(notes))}. Its trials are shorter than the "
-            "paper's, and the paper's claims are not expected to hold for it.</p>" if notes else "")
+    note = f"<p class='note'><b>A shortened run</b>: {e(notes)}</p>" if notes else ""
     prov_rows = "".join(f"<tr><td>{e(k)}</td><td>{e(v)}</td></tr>" for k, v in prov.items())
     config_html = "".join(f"<tr><td><code>{e(k)}</code></td><td>{e(v)}</td></tr>" for k, v in config)
     return f"""<!doctype html><html><head><meta charset="utf-8"><title>tailwalker report: {e(run.name)}</title>
@@ -249,7 +265,7 @@ def write_report(run: Path, running: dict[str, str] | None = None,
     if not folder.checkpoint.is_file() and not folder.studies.is_dir():
         raise ValueError(f"{run} holds no evolution (checkpoint.json) and no studies/: nothing to report")
     shown = report_sensitivity.find(run, sensitivity)
-    parts = (run, scale_notes(run), claims(run), figures(run, report_sensitivity.folders(shown)),
+    parts = (run, banner(run), claims(run), figures(run, report_sensitivity.folders(shown)),
              provenance(run, running), config_rows(read_json(folder.config) or {}), shown)
     md_path, html_path = run / "report.md", run / "report.html"
     md_path.write_text(_markdown(*parts))

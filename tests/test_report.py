@@ -9,7 +9,7 @@ import pytest
 
 from tailwalker.evolve import paper_numbers as paper
 from tailwalker.studies.claims import claims, limits, walked_ranges
-from tailwalker.studies.report import config_rows, figures, scale_notes, write_report
+from tailwalker.studies.report import banner, config_rows, figures, scale_notes, write_report
 
 
 def slope_csv(path, walks: dict[float, bool]):
@@ -144,6 +144,10 @@ def test_a_shortened_run_says_so_and_a_paper_scale_run_does_not(tmp_path):
     assert "5 generations of 10 genomes (the paper: 70 of 20)" in notes[0] and "10 s evolution trials" in notes[1]
     (tmp_path / "studies").mkdir()
     assert "A shortened run" in write_report(tmp_path)[1].read_text()
+    assert "Its trials are shorter than the paper's" in banner(tmp_path)
+    (tmp_path / "config.json").write_text(json.dumps({"evolution": {"generations": 40, "population": 15}, "trial": {}}))
+    assert banner(tmp_path) == ("40 generations of 15 genomes (the paper: 70 of 20). Its trials and studies are the "
+                                "paper's length, so its claims are measured as the paper's.")
     (tmp_path / "config.json").write_text(json.dumps({"evolution": {"generations": 70, "population": 20},
                                                       "trial": {}}))
     assert scale_notes(tmp_path) == []
