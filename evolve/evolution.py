@@ -231,17 +231,17 @@ def _write_best(run: Path, genes: list[float], fitness: float, status: str, gene
     scenarios = cfg.scenarios()
     net = decode(genes, cfg.tau_map)
     network = {f.name: np.asarray(getattr(net, f.name)).tolist() for f in dataclasses.fields(net)}
-    chosen = {} if selected is None else {"selected": {
+    extra = {} if selected is None else {"selected": {
         "by": "exudyn_fitness_m", "source": selected["source"], "exudyn_fitness_m": selected["exudyn_fitness_m"],
         "exudyn_status": selected["exudyn_status"]}}
     if cfg.trial.timing_jitter > 0:  # fitness_m is the score on its generation's profiles: name them
-        chosen["scored_on"] = [s.describe() for s in cfg.scoring(generation).scenarios]
+        extra["scored_on"] = [s.describe() for s in cfg.scoring(generation).scenarios]
     (run / "best.json").write_text(json.dumps({"genes": genes, "fitness_m": fitness,
                                                "status": status, "generation": generation,
                                                "network": network, "scenario": scenarios[0].describe(),
                                                **({"extra_scenarios": [s.describe() for s in scenarios[1:]]}
                                                   if len(scenarios) > 1 else {}),
-                                               **chosen, "seed": cfg.ga.seed, "code_version": version,
+                                               **extra, "seed": cfg.ga.seed, "code_version": version,
                                                "config": cfg.to_dict()}, indent=1) + "\n")
     if export_best:
         from tailwalker.fmu.export import export_fmu

@@ -104,6 +104,11 @@ def study(study_name: str, source: controller_source.ControllerSource, out: Path
     return rows
 
 
+def inclusive_range(lo: float, hi: float, step: float) -> list[float]:
+    """``lo``, ``lo + step``, ... up to ``hi`` included, each rounded to 6 decimals (a scan's points)."""
+    return [round(float(v), 6) for v in np.arange(lo, hi + step * 1e-6, step)]
+
+
 def walk_limits(rows: list[dict[str, Any]]) -> tuple[float | None, float | None]:
     """Steepest uphill and downhill slope [deg] walked, counting outward from 0 without a gap."""
     return contiguous_limits({r["slope_deg"]: walked(r) for r in rows})
@@ -175,7 +180,7 @@ def _main(study_name: str, args: argparse.Namespace) -> int:
     source = controller_source.from_args(args)
     if not args.step > 0 or args.hi < args.lo:
         raise ValueError(f"slopes from {args.lo} to {args.hi} in steps of {args.step}: expected --from <= --to, --step > 0")
-    slopes = [round(v, 6) for v in np.arange(args.lo, args.hi + 1e-9, args.step)]
+    slopes = inclusive_range(args.lo, args.hi, args.step)
     rows = study(study_name, source, args.out, slopes, args.duration, args.settle, args.workers)
     print(f"{study_name}: {reach(rows)}; wrote {args.out}")
     return 0

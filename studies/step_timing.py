@@ -22,7 +22,7 @@ from tailwalker.model.plotting import plt, save
 
 from . import controller_source
 from .jobs import Job, run_jobs
-from .slopes import slope_trial, walked
+from .slopes import inclusive_range, slope_trial, walked
 
 FIELDS = ["step_s", "walks", "status", "fitness_m", "forward_m", "lateral_m", "speed_on_slope_mps", "time_s"]
 
@@ -42,7 +42,7 @@ def step_times(lo: float, hi: float, every: float, duration: float) -> list[floa
     if not (np.isfinite([lo, hi, every]).all() and every > 0 and 0 < lo <= hi < duration):
         raise ValueError(f"step times from {lo} to {hi} s every {every} s in a {duration} s trial: expected "
                          f"0 < --from <= --to < --duration and --every > 0")
-    return [round(float(t), 6) for t in np.arange(lo, hi + every * 1e-6, every)]
+    return inclusive_range(lo, hi, every)
 
 
 def study(source: controller_source.ControllerSource, out: Path, slope_deg: float, times: list[float],
