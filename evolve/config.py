@@ -39,7 +39,7 @@ LOOP_KEYS = ("controller", "fmi_version", "communication_step")
 CONTROLLER_KEYS = ("internal_step", "integrator", "slope_unit", "tau_map")
 #: the form of the record :meth:`EvolutionConfig.to_dict` writes (its ``record_version``); a record
 #: of an earlier form is read through :mod:`.records`, which upgrades it to this one
-RECORD_VERSION = 2
+RECORD_VERSION = 3
 VERSION_KEY = "record_version"
 
 
@@ -139,6 +139,7 @@ class EvolutionConfig:
         evolution = dataclasses.asdict(self.ga)
         for table in ("initial_ranges", "search_ranges"):
             evolution[table] = {k: [float(v) for v in span] for k, span in sorted(evolution[table].items())}
+        evolution["validation"] = self.ga.validation_set().table()
         return {VERSION_KEY: RECORD_VERSION, "evolution": evolution, "trial": self.trial_table(),
                 "ranges": {k: list(v) for k, v in dataclasses.asdict(self.ranges).items()},
                 "model": to_dict(self.model)}

@@ -27,6 +27,7 @@ from typing import Callable, Sequence
 import numpy as np
 
 from tailwalker.model.status import OK
+from tailwalker.trial.trial import TrialSettings
 
 from .config import EvolutionConfig
 from .evaluate import Evaluator, Score, Scoring
@@ -76,6 +77,11 @@ def generation_candidates(generation: int, population: np.ndarray, fitness: np.n
     return rows
 
 
+def reference_settings(cfg: EvolutionConfig) -> TrialSettings:
+    """The run's trial settings in Exudyn, the reference: the same robot, controller and loop."""
+    return dataclasses.replace(cfg.settings, model=cfg.model.replace(solver={"engine": REFERENCE}))
+
+
 def score_in_reference(cfg: EvolutionConfig, rows: list[dict], evaluator: Evaluator,
                        until_a_fall: bool = False) -> list[dict]:
     """``rows`` with each genome's score in Exudyn on the run's scenarios and settings added
@@ -88,7 +94,7 @@ def score_in_reference(cfg: EvolutionConfig, rows: list[dict], evaluator: Evalua
     a few seconds of Exudyn instead of a walk through every scenario."""
     if not rows:
         return []
-    reference = dataclasses.replace(cfg.settings, model=cfg.model.replace(solver={"engine": REFERENCE}))
+    reference = reference_settings(cfg)
     scoring = cfg.scoring()
     if not until_a_fall:
         scores = evaluator.evaluate([r["genes"] for r in rows], scoring, reference)
@@ -137,11 +143,15 @@ def write_confirmed(run: Path, cfg: EvolutionConfig, rows: list[dict], selected:
          "scenarios": [s.describe() for s in cfg.scenarios()], "rows": marked}, indent=1) + "\n")
     with open(Path(run) / CONFIRM_CSV, "w", newline="") as fh:
         w = csv.writer(fh)
+        validated = any("validation_walked" in r for r in marked)
         w.writerow(["source", f"{screened}_fitness_m", f"{screened}_status", "exudyn_fitness_m", "exudyn_status",
-                    *(["selected"] if selected is not None else [])])
+                    *(["validation_walked"] if validated else []), *(["selected"] if selected is not None else [])])
         for r in marked:
             w.writerow([r["source"], f"{r['fitness_m']:.6f}", r["status"], f"{r['exudyn_fitness_m']:.6f}",
-                        r["exudyn_status"], *([str(r["selected"]).lower()] if selected is not None else [])])
+                        r["exudyn_status"],
+                        *([f"{r['validation_walked']}/{r['validation_of']}" if "validation_walked" in r else ""]
+                          if validated else []),
+                        *([str(r["selected"]).lower()] if selected is not None else [])])
 
 
 def confirm(run: Path, cfg: EvolutionConfig, rows: list[dict], evaluator: Evaluator,

@@ -36,6 +36,7 @@ from .evaluate import Evaluator, Score
 from . import paper_numbers
 
 from .figures import fitness_figure
+from .validation import RULE, select_validated, validate, write_validation
 from .ga import ranking
 from .optimizers import Optimizer, fresh, restored
 from .progress import minutes
@@ -141,8 +142,10 @@ def header(cfg: EvolutionConfig, run: Path, evaluator: Evaluator, generation: in
         who = f"{ga.population} genomes ({ga.elites} elite{'' if ga.elites == 1 else 's'} kept, not scored again)"
     jitter = cfg.trial.timing_jitter
     moved = f" (each generation their slope changes moved by up to {jitter:g} s)" if jitter > 0 else ""
+    checked = len(ga.validation_set())
+    validated = f"; at the end its Exudyn walkers run {checked} validation profiles each" if checked else ""
     return (f"evolve {run}: generations 0-{ga.generations - 1} of {who}, each genome "
-            f"scored on {per_genome}{moved}; {start}: {left} trials to run on {where}")
+            f"scored on {per_genome}{moved}{validated}; {start}: {left} trials to run on {where}")
 
 
 def _resume(cfg: EvolutionConfig, run: Path, force: bool, progress: Callable[[str], None]) -> RunState:
@@ -232,8 +235,9 @@ def _write_best(run: Path, genes: list[float], fitness: float, status: str, gene
     net = decode(genes, cfg.tau_map)
     network = {f.name: np.asarray(getattr(net, f.name)).tolist() for f in dataclasses.fields(net)}
     extra = {} if selected is None else {"selected": {
-        "by": "exudyn_fitness_m", "source": selected["source"], "exudyn_fitness_m": selected["exudyn_fitness_m"],
-        "exudyn_status": selected["exudyn_status"]}}
+        "by": RULE if "validation_walked" in selected else "exudyn_fitness_m", "source": selected["source"],
+        "exudyn_fitness_m": selected["exudyn_fitness_m"], "exudyn_status": selected["exudyn_status"],
+        **{k: selected[k] for k in ("validation_walked", "validation_of", "validation_fails") if k in selected}}}
     if cfg.trial.timing_jitter > 0:  # fitness_m is the score on its generation's profiles: name them
         extra["scored_on"] = [s.describe() for s in cfg.scoring(generation).scenarios]
     (run / "best.json").write_text(json.dumps({"genes": genes, "fitness_m": fitness,
@@ -270,18 +274,33 @@ def _confirm_generation(state: RunState, new: np.ndarray, cfg: EvolutionConfig, 
              f"{len(state.confirmed)} so far{top}")
 
 
+def _choose(run: Path, cfg: EvolutionConfig, confirmed: list[dict],
+            progress: Callable[[str], None]) -> tuple[list[dict], dict]:
+    """The confirmed rows (with their validation, if the run has a validation set and walkers to
+    validate) and the one the run reports: :func:`~.validation.select_validated`'s choice, else
+    :func:`~.confirm.select`'s."""
+    if not len(cfg.ga.validation_set()) or not any(r["exudyn_status"] == OK for r in confirmed):
+        return confirmed, select(confirmed)
+    rows = validate(run, cfg, confirmed, progress)
+    chosen = select_validated(rows)
+    write_validation(run, cfg, rows, chosen)
+    return rows, chosen
+
+
 def _finish(run: Path, state: RunState, cfg: EvolutionConfig, evaluator: Evaluator, version: dict,
             export_best: bool, progress: Callable[[str], None]) -> tuple[list[float], float]:
     """best.json and best.fmu, and a fast engine's confirmation: the reference's choice among the
     confirmed rows, or (``confirm = "end"``) the best genomes scored once now."""
     genes, fitness, status = state.optimizer.best_of(state.population, state.fitness, state.status)
     if confirms_each_generation(cfg) and state.confirmed:
-        chosen = select(state.confirmed)
+        rows, chosen = _choose(run, cfg, state.confirmed, progress)
         _write_best(run, chosen["genes"], chosen["fitness_m"], chosen["status"], chosen["generation"], cfg,
                     version, export_best, selected=chosen)
-        write_confirmed(run, cfg, state.confirmed, chosen)
+        write_confirmed(run, cfg, rows, chosen)
+        validated = (f", walks {chosen['validation_walked']} of {chosen['validation_of']} validation profiles"
+                     if "validation_walked" in chosen else "")
         progress(f"confirm: best.json is {chosen['source']}, {chosen['exudyn_fitness_m']:.3f} m in Exudyn "
-                 f"({chosen['exudyn_status']}), {chosen['fitness_m']:.3f} m in {cfg.model.solver.engine}; "
+                 f"({chosen['exudyn_status']}){validated}, {chosen['fitness_m']:.3f} m in {cfg.model.solver.engine}; "
                  f"the fast engine's best {fitness:.3f} m; wrote {run / 'confirm.csv'}")
         return chosen["genes"], chosen["fitness_m"]
     _write_best(run, genes, fitness, status, state.generation, cfg, version, export_best)
@@ -298,6 +317,9 @@ def evolve(cfg: EvolutionConfig, run: Path, evaluator: Evaluator, resume: bool =
     one per generation); ``trials(generation, done, total)``, if given, the trials done within a
     generation (0 when it starts)."""
     run = Path(run)
+    if len(cfg.ga.validation_set()) and not confirms_each_generation(cfg):
+        raise ValueError("evolution.validation chooses among the genomes a fast engine screened and Exudyn "
+                         f"confirmed: expected a run in mujoco (--engine mujoco), not in {cfg.model.solver.engine}")
     state = _resume(cfg, run, force, progress) if resume else _start(cfg, run, force)
     (run / "config.json").write_text(json.dumps(cfg.to_dict(), indent=1) + "\n")
     version = ckpt.code_version()

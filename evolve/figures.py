@@ -90,3 +90,25 @@ def fitness_figure(generations: Sequence[int], best: Sequence[float], mean: Sequ
     ax.legend(loc="lower right")
     ax.set_title(title or "best and mean fitness per generation (paper Fig. 10)")
     save(fig, path)
+
+
+def validation_figure(path: Path, walkers: Sequence[dict], vs, selected: dict | None, seed: int) -> None:
+    """The validation grid (evolve/validation.py): one row per confirmed walker, one column per
+    validation profile, green where it walks and red where it does not; the reported walker's row
+    is marked."""
+    profiles = vs.profiles()
+    grid = np.array([[name not in r["validation_fails"] for name, *_ in profiles] for r in walkers], dtype=float)
+    fig, ax = plt.subplots(figsize=(max(6.0, 0.45 * len(profiles) + 3.5), max(2.2, 0.4 * len(walkers) + 1.8)))
+    ax.imshow(grid.reshape(len(walkers), len(profiles)), cmap="RdYlGn", vmin=0, vmax=1, aspect="auto")
+    ax.set_xticks(range(len(profiles)))
+    ax.set_xticklabels([f"{np.degrees(s):g} deg at {at:g} s" if kind == "step" else f"start on {np.degrees(s):g} deg"
+                        for _, kind, s, at in profiles], rotation=60, ha="right", fontsize=8)
+    ax.set_yticks(range(len(walkers)))
+    ax.set_yticklabels([f"{'> ' if r is selected else ''}{r['source']} ({r['validation_walked']}/"
+                        f"{r['validation_of']}, {r['exudyn_fitness_m']:.3f} m)" for r in walkers], fontsize=8)
+    ax.set_xticks(np.arange(len(profiles) + 1) - 0.5, minor=True)
+    ax.set_yticks(np.arange(len(walkers) + 1) - 0.5, minor=True)
+    ax.grid(which="minor", color="white", lw=1.5)
+    ax.tick_params(which="minor", length=0)
+    finish(fig, path, f"seed {seed}: the confirmed walkers on the validation profiles in Exudyn "
+                      f"(green walks; > the one reported)")

@@ -16,6 +16,8 @@ import numpy as np
 
 from tailwalker.controller.genome import GENES
 
+from .validation_set import ValidationSet
+
 #: the optimizers ``algorithm`` names: the paper's GA, or CMA-ES
 ALGORITHMS = ("ga", "cmaes")
 #: where CMA-ES starts (``cma_start``): "draw", its mean at one genome of generation 0's uniform draw
@@ -57,6 +59,9 @@ class GAParameters:
     search_ranges: dict = field(default_factory=dict)
     #: a run in a fast engine: when its genomes are scored in Exudyn, one of :data:`CONFIRM_MODES`
     confirm: str = "end"
+    #: a run confirmed each generation: the profiles its Exudyn walkers are validated on before one
+    #: is reported (evolve/validation_set.py); empty, the walker Exudyn scores highest is reported
+    validation: dict = field(default_factory=dict)
 
     def __post_init__(self) -> None:
         if self.algorithm not in ALGORITHMS:
@@ -65,6 +70,9 @@ class GAParameters:
             raise ValueError(f"evolution.cma_start = {self.cma_start!r}: expected one of {', '.join(CMA_STARTS)}")
         if self.confirm not in CONFIRM_MODES:
             raise ValueError(f"evolution.confirm = {self.confirm!r}: expected one of {', '.join(CONFIRM_MODES)}")
+        if len(self.validation_set()) and self.confirm != "each-generation":
+            raise ValueError(f"evolution.validation chooses among the genomes confirmed each generation: "
+                             f"expected evolution.confirm = \"each-generation\", not {self.confirm!r}")
         ints = {"population": (2, 10_000), "elites": (0, self.population - 1), "generations": (1, 100_000),
                 "mutation_genes": (1, 24), "seed": (0, 2**63 - 1)}
         for name, (lo, hi) in ints.items():
@@ -91,6 +99,10 @@ class GAParameters:
         if self.search_ranges and self.algorithm != "cmaes":
             raise ValueError("evolution.search_ranges: only CMA-ES (algorithm = \"cmaes\") keeps genes inside a span; "
                              "the paper's GA searches every gene's whole range")
+
+    def validation_set(self) -> ValidationSet:
+        """The ``validation`` table, read and checked (a bad key or value is an error naming it)."""
+        return ValidationSet.from_table(self.validation)
 
     def initial_gene_spans(self, tau_map: str = "linear", table: str = "initial_ranges") -> dict[int, tuple[float, float]]:
         """Gene index -> (first, last) gene value of generation 0's draw, from ``initial_ranges`` (or

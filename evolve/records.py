@@ -72,8 +72,17 @@ def _v1_to_v2(record: dict[str, Any]) -> dict[str, Any]:
     return record
 
 
+def _v2_to_v3(record: dict[str, Any]) -> dict[str, Any]:
+    """Version 3 adds [evolution] ``validation``, the profiles a run's confirmed walkers are validated
+    on before one is reported (evolve/validation_set.py). Every run of version 2 reported the walker
+    Exudyn scores highest, which is an empty validation: the record gets ``validation = {}`` and
+    replays, resumes and reuses its scores as it did."""
+    _fill(record, {"evolution": {"validation": {}}})
+    return record
+
+
 #: ``UPGRADES[v]`` brings a config of version ``v`` to version ``v + 1``: one step per version
-UPGRADES: tuple[Callable[[dict[str, Any]], dict[str, Any]], ...] = (_v0_to_v1, _v1_to_v2)
+UPGRADES: tuple[Callable[[dict[str, Any]], dict[str, Any]], ...] = (_v0_to_v1, _v1_to_v2, _v2_to_v3)
 
 
 def version_of(record: Mapping[str, Any]) -> int:

@@ -81,6 +81,18 @@ def _ramped(name: str, times: tuple[float, ...], degrees: tuple[float, ...], dur
     return Scenario(name, SlopeProfile(times, tuple(math.radians(d) for d in degrees), "linear"), duration)
 
 
+def level_then(name: str, slope: float, at: float, duration: float) -> Scenario:
+    """Level ground until ``at`` s, then the constant slope ``slope`` [rad] to the end: a step of
+    the slope met at a walk (the slope-range study's trial, the validation's steps)."""
+    return Scenario(name, SlopeProfile((0.0, at), (0.0, slope)), duration)
+
+
+def constant(name: str, slope: float, duration: float) -> Scenario:
+    """The constant slope ``slope`` [rad] from the start, where the robot stands at rest (the
+    initial-conditions study's trial, the validation's starts)."""
+    return Scenario(name, SlopeProfile.constant(slope), duration)
+
+
 def staircase(name: str, start_deg: float, step_deg: float, count: int, period: float = 5.0) -> Scenario:
     """A staircase scenario: ``count`` slopes from ``start_deg`` in steps of ``step_deg``, each for
     ``period`` s."""

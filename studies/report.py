@@ -55,6 +55,8 @@ PAPER_TRIAL_FIGURES = (
 CATALOGUE: tuple[tuple[str, str, str], ...] = (
     ("Evolution", "fitness.png", "Best and mean fitness per generation (paper Fig. 10); generation 0 is the "
                                  "random initial population."),
+    ("Evolution", "validation.png", "The genomes that walk every training profile in Exudyn on the validation "
+                                    "profiles (green walks); the one reported is marked (docs/evolution.md)."),
     *(("The paper trial", f"{STUDIES}/paper-trial/{name}.png", caption) for name, caption in PAPER_TRIAL_FIGURES),
     ("Constant slopes", f"{STUDIES}/slope-range/slope-range.png",
      "Walking onto constant slopes after level ground: forward progress and speed on the slope (section 6)."),

@@ -10,11 +10,10 @@ from typing import Any
 
 import numpy as np
 
-from tailwalker.model.scenarios import Scenario
+from tailwalker.model.scenarios import Scenario, constant, level_then
 from tailwalker.trial.trial import TrialSettings, run_trial
-from tailwalker.trial.walking import MIN_SPEED, Progress, contiguous_limits, walks
+from tailwalker.trial.walking import MIN_SPEED, Progress, contiguous_limits, speed_after, start_speed_from, walks_on
 from tailwalker.model.plotting import plt, save
-from tailwalker.model.slope import SlopeProfile
 from tailwalker.model.status import ERROR, FELL, OK, SOLVER_FAILED
 
 from . import controller_source
@@ -49,8 +48,8 @@ def scenario_for(study: str, slope_deg: float, duration: float, settle: float) -
     start (initial-conditions)."""
     gamma = math.radians(slope_deg)
     if study == "slope-range":
-        return Scenario(f"flat-then-{slope_deg:g}", SlopeProfile((0.0, settle), (0.0, gamma)), duration)
-    return Scenario(f"start-on-{slope_deg:g}", SlopeProfile.constant(gamma), duration)
+        return level_then(f"flat-then-{slope_deg:g}", gamma, settle, duration)
+    return constant(f"start-on-{slope_deg:g}", gamma, duration)
 
 
 def slope_trial(genes: list[float], settings: TrialSettings, study: str, slope_deg: float, duration: float,
@@ -58,21 +57,17 @@ def slope_trial(genes: list[float], settings: TrialSettings, study: str, slope_d
     """One trial; the forward speed is measured over the part of the trial on the test slope."""
     scenario = scenario_for(study, slope_deg, duration, settle)
     r = run_trial(genes, scenario, settings)
-    t, x = r.series["t"], r.series["torso_x"]
-    start = settle if study == "slope-range" else min(5.0, duration / 2)
-    i = int(np.searchsorted(t, start))
-    on_slope = float((x[-1] - x[i]) / (t[-1] - t[i])) if i < t.size - 1 else float("nan")
+    on_slope = speed_after(r.series, settle if study == "slope-range" else start_speed_from(duration))
     moved = Progress.of(r.series)
     return {"status": r.status, "fitness_m": r.fitness, "forward_m": moved.forward, "lateral_m": moved.lateral,
-            "duration_s": duration, "time_s": float(t[-1]), "speed_on_slope_mps": on_slope,
+            "duration_s": duration, "time_s": float(r.series["t"][-1]), "speed_on_slope_mps": on_slope,
             "step_length_m": r.summary["step_length_m"]}
 
 
 def walked(row: dict[str, Any]) -> bool:
     """The trial ended ``ok``, went forward on its test slope (speed measured on that slope only)
-    and did not end behind its start."""
-    forward = row.get("forward_m")
-    return walks(row.get("status"), row.get("speed_on_slope_mps")) and (forward is None or forward > 0)
+    and did not end behind its start (:func:`~tailwalker.trial.walking.walks_on`)."""
+    return walks_on(row.get("status"), row.get("speed_on_slope_mps"), row.get("forward_m"))
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:

@@ -110,7 +110,7 @@ def test_a_version_1_record_scored_on_the_profiles_as_given():
     del record["trial"]["timing_jitter"]
     record[VERSION_KEY] = 1
     new = upgrade(record)
-    assert new["trial"]["timing_jitter"] == 0.0 and new[VERSION_KEY] == RECORD_VERSION == 2
+    assert new["trial"]["timing_jitter"] == 0.0 and new[VERSION_KEY] == RECORD_VERSION
 
 
 def test_a_run_with_a_jitter_takes_no_recorded_score():

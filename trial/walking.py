@@ -16,6 +16,8 @@ import math
 from dataclasses import dataclass
 from typing import Any
 
+import numpy as np
+
 from tailwalker.model.status import OK
 
 MIN_SPEED = 0.01  #: m/s forward to count as walking (less is standing or sliding back)
@@ -42,9 +44,29 @@ class Progress:
         return f"forward {self.forward:+.2f} m, lateral {self.lateral:+.2f} m"
 
 
+def speed_after(series: dict[str, Any], start: float) -> float:
+    """The torso's mean forward speed [m/s] from ``start`` s to the run's last sample (NaN when
+    the run ended before ``start``): the speed on a test slope, not counting the way onto it."""
+    t, x = series["t"], series["torso_x"]
+    i = int(np.searchsorted(t, start))
+    return float((x[-1] - x[i]) / (t[-1] - t[i])) if i < len(t) - 1 else float("nan")
+
+
+def start_speed_from(duration: float) -> float:
+    """When a start at rest's speed is measured from [s]: after the first 5 s (half of a shorter
+    trial), so getting going does not count."""
+    return min(5.0, duration / 2)
+
+
 def walks(status: Any, speed: Any) -> bool:
     """A run walks when it ended ``ok`` with a finite forward speed of at least :data:`MIN_SPEED`."""
     return status == OK and speed is not None and math.isfinite(speed) and speed >= MIN_SPEED
+
+
+def walks_on(status: Any, speed: Any, forward: Any) -> bool:
+    """A trial on a test slope walks when it :func:`walks` there (``speed``, measured on that slope
+    alone) and did not end behind its start (``forward`` [m], None when not measured)."""
+    return walks(status, speed) and (forward is None or forward > 0)
 
 
 def contiguous_limits(walked: dict[float, bool]) -> tuple[float | None, float | None]:

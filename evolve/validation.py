@@ -1,0 +1,133 @@
+"""Validate a run's confirmed walkers, and report the one that walks the most validation profiles.
+
+A run confirmed each generation (evolve/confirm.py) ends with the genomes that walk every training
+profile in Exudyn. Without a validation set it reports the one Exudyn scores highest; with one
+(``[evolution] validation``, evolve/validation_set.py) each of those walkers also runs the
+validation profiles in Exudyn, and the run reports the walker that walks the most of them (ties:
+the higher Exudyn score on the training profiles, then the earlier row). Training, validation and
+the claims' profiles are three sets apart: the search fits the first, the choice among its walkers
+the second, and the claims measure on the third.
+
+A profile counts as walked as the slope studies count it (:func:`~tailwalker.trial.walking.walks_on`):
+the trial ends ok, the torso makes at least 0.01 m/s forward on the test slope (after the step, or
+after the first 5 s of a start) and ends ahead of where it began. Each result is written to
+``validation.json`` as it comes, so a run stopped while validating resumes with the trials it lacks;
+``validation.csv`` holds one row per walker and profile, ``validation.png`` the grid of them.
+"""
+from __future__ import annotations
+
+import csv
+import json
+import math
+import traceback
+from pathlib import Path
+from typing import Any, Callable, Sequence
+
+from tailwalker.model.scenarios import Scenario, constant, level_then
+from tailwalker.model.status import ERROR, OK
+from tailwalker.trial.trial import TrialSettings, run_trial
+from tailwalker.trial.walking import Progress, speed_after, start_speed_from, walks_on
+
+from .config import EvolutionConfig
+from .confirm import reference_settings
+from .validation_set import ValidationSet
+
+VALIDATION_JSON, VALIDATION_CSV, VALIDATION_PNG = "validation.json", "validation.csv", "validation.png"
+#: how best.json names the rule that chose it
+RULE = "validation_walked, then exudyn_fitness_m"
+
+
+def scenario(profile: tuple[str, str, float, float | None], duration: float) -> Scenario:
+    """A validation profile (:meth:`~.validation_set.ValidationSet.profiles`) as a scenario."""
+    name, kind, slope, at = profile
+    return level_then(name, slope, at, duration) if kind == "step" else constant(name, slope, duration)
+
+
+def validation_trial(genes: Sequence[float], profile: tuple[str, str, float, float | None], duration: float,
+                     settings: TrialSettings) -> dict[str, Any]:
+    """One genome on one validation profile: how it ended, its speed on the test slope, its forward
+    progress and whether that walks; a trial that raises is recorded as ``error``, never raised."""
+    name, kind, slope, at = profile
+    try:
+        r = run_trial(list(genes), scenario(profile, duration), settings)
+    except Exception as exc:  # a diverging solver is a result, not a crash
+        return {"status": ERROR, "message": traceback.format_exception_only(type(exc), exc)[-1].strip(),
+                "time_s": math.nan, "speed_mps": math.nan, "forward_m": math.nan, "walks": False}
+    speed = speed_after(r.series, at if kind == "step" else start_speed_from(duration))
+    forward = Progress.of(r.series).forward
+    return {"status": r.status, "message": r.message, "time_s": float(r.series["t"][-1]), "speed_mps": speed,
+            "forward_m": forward, "walks": walks_on(r.status, speed, forward)}
+
+
+def _key(genes: Sequence[float]) -> str:
+    return json.dumps([float(g) for g in genes])
+
+
+def _described(vs: ValidationSet) -> list[dict[str, Any]]:
+    return [scenario(p, vs.duration_s).describe() for p in vs.profiles()]
+
+
+def validate(run: Path, cfg: EvolutionConfig, rows: Sequence[dict],
+             progress: Callable[[str], None] = print) -> list[dict]:
+    """``rows`` (the confirmed genomes) with each Exudyn walker's validation added
+    (``validation_walked``, ``validation_of``, ``validation_fails``: the names of the profiles it did
+    not walk); the trials run in Exudyn, the reference, one at a time, each written to
+    ``validation.json`` as it ends (a file holding other profiles is started afresh)."""
+    run, vs = Path(run), cfg.ga.validation_set()
+    profiles, described = vs.profiles(), _described(vs)
+    path = run / VALIDATION_JSON
+    done: dict[str, dict[str, dict]] = {}
+    if path.is_file():
+        held = json.loads(path.read_text())
+        if held.get("profiles") == described:
+            done = held["results"]
+    settings = reference_settings(cfg)
+    walkers = [r for r in rows if r["exudyn_status"] == OK]
+    todo = sum(1 for r in walkers for p in profiles if p[0] not in done.get(_key(r["genes"]), {}))
+    progress(f"validation: {len(walkers)} walker(s) on {len(profiles)} profiles in Exudyn ({todo} trials to run)")
+    out = []
+    for r in rows:
+        if r["exudyn_status"] != OK:
+            out.append(dict(r))
+            continue
+        results = done.setdefault(_key(r["genes"]), {})
+        for p in profiles:
+            if p[0] not in results:
+                results[p[0]] = validation_trial(r["genes"], p, vs.duration_s, settings)
+                path.write_text(json.dumps({"profiles": described, "results": done}, indent=1) + "\n")
+        fails = [p[0] for p in profiles if not results[p[0]]["walks"]]
+        out.append({**r, "validation_walked": len(profiles) - len(fails), "validation_of": len(profiles),
+                    "validation_fails": fails})
+        progress(f"validation: {r['source']} walks {len(profiles) - len(fails)} of {len(profiles)}"
+                 + (f" (not: {', '.join(fails)})" if fails else ""))
+    return out
+
+
+def select_validated(rows: Sequence[dict]) -> dict:
+    """The validated walker that walks the most validation profiles; ties go to the higher Exudyn
+    score on the training profiles, then to the earlier row. Rows without a validation (no walker
+    among them) are an error: :func:`~.confirm.select` chooses then."""
+    validated = [r for r in rows if "validation_walked" in r]
+    if not validated:
+        raise ValueError("no confirmed genome walks every training profile in Exudyn: none was validated")
+    return max(validated, key=lambda r: (r["validation_walked"], r["exudyn_fitness_m"]))
+
+
+def write_validation(run: Path, cfg: EvolutionConfig, rows: Sequence[dict], selected: dict | None) -> None:
+    """``validation.csv`` (one row per walker and profile) and ``validation.png`` (the grid)."""
+    run, vs = Path(run), cfg.ga.validation_set()
+    results = json.loads((run / VALIDATION_JSON).read_text())["results"]
+    walkers = [r for r in rows if "validation_walked" in r]
+    with open(run / VALIDATION_CSV, "w", newline="") as fh:
+        w = csv.writer(fh)
+        w.writerow(["source", "selected", "exudyn_fitness_m", "profile", "kind", "slope_deg", "step_time_s",
+                    "walks", "status", "time_s", "speed_mps", "forward_m"])
+        for r in walkers:
+            for name, kind, slope, at in vs.profiles():
+                t = results[_key(r["genes"])][name]
+                w.writerow([r["source"], str(r is selected).lower(), f"{r['exudyn_fitness_m']:.6f}", name, kind,
+                            f"{math.degrees(slope):g}", "" if at is None else f"{at:g}", str(t["walks"]).lower(),
+                            t["status"], f"{t['time_s']:.3f}", f"{t['speed_mps']:.4f}", f"{t['forward_m']:.4f}"])
+    from .figures import validation_figure
+
+    validation_figure(run / VALIDATION_PNG, walkers, vs, selected, cfg.ga.seed)

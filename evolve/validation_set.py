@@ -1,0 +1,97 @@
+"""The ``[evolution] validation`` table: the profiles a run's confirmed walkers are validated on.
+
+A run screened in a fast engine and confirmed each generation (evolve/confirm.py) ends with a few
+genomes that walk every training profile in Exudyn; which of them holds the claims is, on the
+training profiles alone, a matter of luck: a step of the slope is walked through or not depending
+on where in its stride it comes (docs/results.md). The validation is a third set of profiles, apart
+from the training profiles and from the profiles the claims are measured on: level ground then a
+constant slope from a given time (``steps_deg`` at each of ``step_times_s``), and starts at rest on
+constant slopes (``starts_deg``), each ``duration_s`` long. The run reports the walker that walks
+the most of them in Exudyn (evolve/validation.py).
+
+Degrees and seconds at the user's edge, as the table is written; the trials run in radians. This
+module only reads and checks the table (no physics), so the ``[evolution]`` table can hold it.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any, Mapping
+
+#: the keys of the table, and what each holds
+KEYS = {"steps_deg": "slopes met after level ground [deg]",
+        "step_times_s": "when each of those slopes begins [s]",
+        "starts_deg": "slopes started on at rest [deg]",
+        "duration_s": "each trial's length [s]"}
+#: the steepest slope a validation trial may ask, either way [deg]
+STEEPEST_DEG = 30.0
+DEFAULT_DURATION = 25.0
+
+
+@dataclass(frozen=True)
+class ValidationSet:
+    """The validation profiles, as the config gives them (an empty set: no validation)."""
+
+    steps_deg: tuple[float, ...] = ()
+    step_times_s: tuple[float, ...] = ()
+    starts_deg: tuple[float, ...] = ()
+    duration_s: float = DEFAULT_DURATION
+
+    @classmethod
+    def from_table(cls, table: Any) -> "ValidationSet":
+        """The set a config's ``evolution.validation`` table holds; a bad key or value is an error
+        naming it and what was expected."""
+        where = "evolution.validation"
+        if not isinstance(table, Mapping):
+            raise ValueError(f"{where} = {table!r}: expected a table with some of {', '.join(KEYS)}")
+        unknown = sorted(set(table) - set(KEYS))
+        if unknown:
+            raise ValueError(f"{where}: unknown key(s) {', '.join(map(str, unknown))}; expected some of "
+                             + "; ".join(f"{k} ({what})" for k, what in KEYS.items()))
+        duration = table.get("duration_s", DEFAULT_DURATION)
+        if not _number(duration) or duration <= 0:
+            raise ValueError(f"{where}.duration_s = {duration!r}: expected a positive number of seconds")
+        lists = {}
+        for key in ("steps_deg", "step_times_s", "starts_deg"):
+            values = table.get(key, [])
+            if not isinstance(values, (list, tuple)) or not all(_number(v) for v in values):
+                raise ValueError(f"{where}.{key} = {values!r}: expected a list of numbers ({KEYS[key]})")
+            lists[key] = tuple(float(v) for v in values)
+        for key in ("steps_deg", "starts_deg"):
+            bad = [v for v in lists[key] if abs(v) > STEEPEST_DEG]
+            if bad:
+                raise ValueError(f"{where}.{key}: {bad[0]:g} deg: expected slopes from {-STEEPEST_DEG:g} "
+                                 f"to {STEEPEST_DEG:g} deg")
+        bad = [t for t in lists["step_times_s"] if not 0 < t < duration]
+        if bad:
+            raise ValueError(f"{where}.step_times_s: {bad[0]:g} s: expected times after 0 and before "
+                             f"duration_s ({float(duration):g} s)")
+        if bool(lists["steps_deg"]) != bool(lists["step_times_s"]):
+            raise ValueError(f"{where}: steps_deg = {list(lists['steps_deg'])} with step_times_s = "
+                             f"{list(lists['step_times_s'])}: expected both or neither (each step is met "
+                             f"at each time)")
+        return cls(lists["steps_deg"], lists["step_times_s"], lists["starts_deg"], float(duration))
+
+    def table(self) -> dict[str, Any]:
+        """The set as a run records it: every key, numbers as floats; an empty set as an empty
+        table (so ``[5]`` and ``[5.0]`` record, and hash, alike)."""
+        if not len(self):
+            return {}
+        return {"steps_deg": list(self.steps_deg), "step_times_s": list(self.step_times_s),
+                "starts_deg": list(self.starts_deg), "duration_s": self.duration_s}
+
+    def __len__(self) -> int:
+        """How many trials a genome's validation runs."""
+        return len(self.steps_deg) * len(self.step_times_s) + len(self.starts_deg)
+
+    def profiles(self) -> tuple[tuple[str, str, float, float | None], ...]:
+        """Each validation trial as (name, kind, slope [rad], the step's time [s] or None for a start):
+        every step at every time, then every start."""
+        steps = tuple((f"validation-level-then-{d:g}-at-{t:g}s", "step", math.radians(d), t)
+                      for d in self.steps_deg for t in self.step_times_s)
+        starts = tuple((f"validation-start-on-{d:g}", "start", math.radians(d), None) for d in self.starts_deg)
+        return steps + starts
+
+
+def _number(v: Any) -> bool:
+    return isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v)

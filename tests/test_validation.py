@@ -1,0 +1,186 @@
+"""The validation set (``[evolution] validation``): its table and errors, its profiles, which walker
+it chooses, that it leaves the search as it is, that its trials count walking as the slope studies
+do, and that every-claim-validated.toml's three sets of profiles (training, validation, claims) are
+apart."""
+import json
+import math
+from pathlib import Path
+
+import pytest
+
+from tailwalker.evolve import validation
+from tailwalker.evolve.config import from_mapping, load_config, with_overrides
+from tailwalker.evolve.loading import load_run_config
+from tailwalker.evolve.confirm import reference_settings
+from tailwalker.evolve.evaluate import SerialEvaluator
+from tailwalker.evolve.evolution import evolve
+from tailwalker.evolve.validation import scenario, select_validated, validate, validation_trial
+from tailwalker.evolve.validation_set import ValidationSet
+from tailwalker.studies.slopes import scenario_for, slope_trial
+
+ROOT = Path(__file__).resolve().parents[1]
+CONFIG = ROOT / "studies" / "configs" / "every-claim-validated.toml"
+TABLE = {"steps_deg": [5.5, 8], "step_times_s": [4.4, 6.3], "starts_deg": [-2.5], "duration_s": 25}
+
+
+def test_the_table_gives_each_step_at_each_time_then_each_start():
+    vs = ValidationSet.from_table(TABLE)
+    names = [p[0] for p in vs.profiles()]
+    assert len(vs) == 5 and names == ["validation-level-then-5.5-at-4.4s", "validation-level-then-5.5-at-6.3s",
+                                      "validation-level-then-8-at-4.4s", "validation-level-then-8-at-6.3s",
+                                      "validation-start-on--2.5"]
+    step = scenario(vs.profiles()[1], vs.duration_s)
+    assert step.slope.times == (0.0, 6.3) and step.slope.values == (0.0, math.radians(5.5)) and step.duration == 25
+    start = scenario(vs.profiles()[-1], vs.duration_s)
+    assert start.slope.values == (math.radians(-2.5),) and start.changes() == ()
+
+
+def test_the_record_holds_every_key_as_floats_so_equal_sets_hash_alike():
+    a = from_mapping({"evolution": {"confirm": "each-generation", "validation": TABLE}})
+    b = from_mapping({"evolution": {"confirm": "each-generation", "validation": {
+        **TABLE, "steps_deg": [5.5, 8.0], "duration_s": 25.0}}})
+    assert a.digest() == b.digest()
+    assert a.to_dict()["evolution"]["validation"] == {"steps_deg": [5.5, 8.0], "step_times_s": [4.4, 6.3],
+                                                      "starts_deg": [-2.5], "duration_s": 25.0}
+    assert from_mapping({}).to_dict()["evolution"]["validation"] == {}
+
+
+@pytest.mark.parametrize("table, message", [
+    ({"step": [1]}, r"unknown key\(s\) step; expected some of steps_deg"),
+    ({"steps_deg": [1, "x"], "step_times_s": [1]}, r"validation.steps_deg = \[1, 'x'\]: expected a list of numbers"),
+    ({"starts_deg": [float("nan")]}, r"validation.starts_deg = \[nan\]"),
+    ({"starts_deg": [40]}, r"validation.starts_deg: 40 deg: expected slopes from -30 to 30 deg"),
+    ({"steps_deg": [5], "step_times_s": [30]}, r"step_times_s: 30 s: expected times after 0 and before duration_s \(25 s\)"),
+    ({"steps_deg": [5]}, r"steps_deg = \[5.0\] with step_times_s = \[\]: expected both or neither"),
+    ({"duration_s": 0}, r"validation.duration_s = 0: expected a positive number of seconds"),
+    ("steep", r"validation = 'steep': expected a dict"),
+])
+def test_a_bad_table_is_named(table, message):
+    with pytest.raises(ValueError, match=message):
+        from_mapping({"evolution": {"confirm": "each-generation", "validation": table}})
+
+
+def test_a_validation_needs_a_run_confirmed_each_generation_in_a_fast_engine(tmp_path):
+    with pytest.raises(ValueError, match=r'expected evolution.confirm = "each-generation", not \'end\''):
+        from_mapping({"evolution": {"validation": TABLE}})
+    cfg = from_mapping({"evolution": {"confirm": "each-generation", "validation": TABLE}})
+    with pytest.raises(ValueError, match="expected a run in mujoco"):
+        evolve(cfg, tmp_path, SerialEvaluator(), progress=lambda s: None)
+
+
+def test_the_run_reports_the_walker_that_walks_the_most_then_the_higher_score():
+    rows = [{"source": "a", "exudyn_fitness_m": 3.6, "validation_walked": 12},
+            {"source": "b", "exudyn_fitness_m": 3.2, "validation_walked": 14},
+            {"source": "c", "exudyn_fitness_m": 3.4, "validation_walked": 14},
+            {"source": "d", "exudyn_fitness_m": 3.4, "validation_walked": 14},
+            {"source": "e", "exudyn_fitness_m": 3.9}]  # fell in Exudyn: not validated
+    assert select_validated(rows)["source"] == "c"
+    with pytest.raises(ValueError, match="none was validated"):
+        select_validated([rows[-1]])
+
+
+def confirmed_rows():
+    return [{"source": "w1", "genes": [0.1] * 24, "exudyn_status": "ok", "exudyn_fitness_m": 3.0},
+            {"source": "f", "genes": [0.2] * 24, "exudyn_status": "fell", "exudyn_fitness_m": 3.5},
+            {"source": "w2", "genes": [0.3] * 24, "exudyn_status": "ok", "exudyn_fitness_m": 2.0}]
+
+
+def test_only_walkers_are_validated_and_each_trial_is_kept_as_it_ends(tmp_path, monkeypatch):
+    cfg = from_mapping({"evolution": {"confirm": "each-generation", "validation": TABLE}})
+    ran = []
+
+    def fake(genes, profile, duration, settings):
+        ran.append((genes[0], profile[0]))
+        assert settings.model.solver.engine == "exudyn" and duration == 25.0
+        walks = not (genes[0] == 0.1 and profile[1] == "start")
+        return {"status": "ok" if walks else "fell", "message": "", "time_s": 25.0, "speed_mps": 0.1,
+                "forward_m": 2.0, "walks": walks}
+
+    monkeypatch.setattr(validation, "validation_trial", fake)
+    out = validate(tmp_path, cfg, confirmed_rows(), progress=lambda s: None)
+    assert len(ran) == 10 and {g for g, _ in ran} == {0.1, 0.3}
+    assert [r.get("validation_walked") for r in out] == [4, None, 5]
+    assert out[0]["validation_fails"] == ["validation-start-on--2.5"] and select_validated(out)["source"] == "w2"
+    ran.clear()
+    assert validate(tmp_path, cfg, confirmed_rows(), progress=lambda s: None) == out and ran == []
+    other = from_mapping({"evolution": {"confirm": "each-generation", "validation": {**TABLE, "starts_deg": [-2]}}})
+    validate(tmp_path, other, confirmed_rows(), progress=lambda s: None)
+    assert len(ran) == 10  # other profiles: the file's results are not theirs
+
+
+def test_a_validation_trial_counts_walking_as_the_slope_studies_do():
+    """The same trials through two paths: a validation step and start equal slope-range's and
+    initial-conditions' rows to the bit, and the evolved controller walks a 5.5 deg step."""
+    run = ROOT / "docs" / "figures" / "results" / "calibrated-foot" / "every-claim-jitter-seed3"
+    cfg = load_run_config(run)
+    genes = json.loads((run / "best.json").read_text())["genes"]
+    ref = reference_settings(cfg)
+    step, start = ("v-step", "step", math.radians(5.5), 2.0), ("v-start", "start", math.radians(4.0), None)
+    v = validation_trial(genes, step, 4.0, ref)
+    s = slope_trial(genes, ref, "slope-range", 5.5, 4.0, 2.0)
+    assert (v["status"], v["speed_mps"], v["forward_m"]) == (s["status"], s["speed_on_slope_mps"], s["forward_m"])
+    assert v["walks"] and v["speed_mps"] > 0.05
+    assert scenario(step, 4.0).slope == scenario_for("slope-range", 5.5, 4.0, 2.0).slope
+    v = validation_trial(genes, start, 4.0, ref)
+    s = slope_trial(genes, ref, "initial-conditions", 4.0, 4.0, 2.0)
+    assert (v["status"], v["speed_mps"], v["forward_m"]) == (s["status"], s["speed_on_slope_mps"], s["forward_m"])
+
+
+def test_training_validation_and_claims_profiles_are_apart():
+    cfg = load_config(CONFIG)
+    vs = cfg.ga.validation_set()
+    assert len(vs) == 14
+    def profile(s):
+        return json.dumps([s.slope.times, s.slope.values])
+
+    validating = {profile(scenario(p, vs.duration_s)) for p in vs.profiles()}
+    training = {profile(s) for s in cfg.scenarios()}
+    claims = {profile(scenario_for(study, d, 25.0, 5.0)) for study in ("slope-range", "initial-conditions")
+              for d in range(-6, 15)}
+    assert len(validating) == 14 and not validating & training and not validating & claims
+
+
+def small(validation_table=None, generations=2):
+    """CMA-ES, 4 genomes, 1 s trials in MuJoCo, confirmed each generation."""
+    evo = {"algorithm": "cmaes", "population": 4, "elites": 1, "generations": generations, "seed": 4,
+           "confirm": "each-generation"}
+    if validation_table is not None:
+        evo["validation"] = validation_table
+    return with_overrides(from_mapping({"evolution": evo, "trial": {"duration": 1.0}}), engine="mujoco")
+
+
+SHORT = {"steps_deg": [3.0], "step_times_s": [0.6], "starts_deg": [2.0], "duration_s": 1.5}
+
+
+def test_a_validation_leaves_the_search_and_a_validation_added_to_a_finished_run_equals_a_fresh_one(tmp_path):
+    plain, fresh, added = tmp_path / "plain", tmp_path / "fresh", tmp_path / "added"
+    evolve(small(), plain, SerialEvaluator(), progress=lambda s: None, export_best=False)
+    evolve(small(SHORT), fresh, SerialEvaluator(), progress=lambda s: None, export_best=False)
+    evolve(small(), added, SerialEvaluator(), progress=lambda s: None, export_best=False)
+    evolve(small(SHORT), added, SerialEvaluator(), resume=True, force=True, progress=lambda s: None,
+           export_best=False)
+    a, b = (json.loads((r / "checkpoint.json").read_text()) for r in (plain, fresh))
+    assert a["population"] == b["population"] and a["fitness"] == b["fitness"] and a["confirmed"] == b["confirmed"]
+    best = json.loads((fresh / "best.json").read_text())
+    assert best == json.loads((added / "best.json").read_text())
+    walkers = [r for r in b["confirmed"] if r["exudyn_status"] == "ok"]
+    assert walkers  # 1.5 s trials: every confirmed genome walks them, so the validation chooses
+    assert best["selected"]["by"] == "validation_walked, then exudyn_fitness_m"
+    assert best["selected"]["validation_of"] == 2
+    rows = json.loads((fresh / "confirm.json").read_text())["rows"]
+    assert [r["source"] for r in rows if r["selected"]] == [best["selected"]["source"]]
+    lines = (fresh / "validation.csv").read_text().splitlines()
+    assert len(lines) == 1 + 2 * len(walkers) and (fresh / "validation.png").stat().st_size > 0
+
+
+def test_a_version_2_record_reports_its_walker_as_it_did():
+    from tailwalker.evolve.config import EvolutionConfig, VERSION_KEY
+    from tailwalker.evolve.records import upgrade
+
+    record = EvolutionConfig().to_dict()
+    del record["evolution"]["validation"]
+    record[VERSION_KEY] = 2
+    assert upgrade(record)["evolution"]["validation"] == {}
+    run = ROOT / "docs" / "figures" / "results" / "calibrated-foot" / "every-claim-jitter-seed3"
+    assert json.loads((run / "config.json").read_text())[VERSION_KEY] == 2
+    assert len(load_run_config(run).ga.validation_set()) == 0
