@@ -152,6 +152,9 @@ class EvolutionConfig:
         """Build the scenarios once, so a bad one (or a jitter that would reorder their slope changes)
         fails before any trial (the settings check themselves)."""
         check_jitter(self.trial.timing_jitter, self.scenarios())
+        for name, kind, spec, _ in self.ga.validation_set().profiles():
+            if kind == "scenario":
+                get_scenario(spec)
         return self
 
 
@@ -231,7 +234,11 @@ def from_mapping(data: dict[str, Any], base: Path | None = None) -> EvolutionCon
     scoring, loop, controller = _split_trial(data.get("trial", {}))
     model = with_tables(evolution_model(), data.get("model", {}))
     ranges = dataclass_from_table(OutputRanges, data.get("ranges", {}), "ranges")
-    cfg = EvolutionConfig(ga=dataclass_from_table(GAParameters, data.get("evolution", {}), "evolution"),
+    evolution = dict(data.get("evolution", {}))
+    if isinstance(evolution.get("validation"), dict) and isinstance(evolution["validation"].get("scenarios"), list):
+        evolution["validation"] = {**evolution["validation"], "scenarios": [
+            recorded_spec(x, base) for x in evolution["validation"]["scenarios"]]}  # a profile file: its table
+    cfg = EvolutionConfig(ga=dataclass_from_table(GAParameters, evolution, "evolution"),
                           trial=_trial_config(scoring, base),
                           settings=_trial_settings(loop, model, _controller_settings(controller, ranges)))
     return cfg.validate()

@@ -101,8 +101,9 @@ def validation_figure(path: Path, walkers: Sequence[dict], vs, selected: dict | 
     fig, ax = plt.subplots(figsize=(max(6.0, 0.45 * len(profiles) + 3.5), max(2.2, 0.4 * len(walkers) + 1.8)))
     ax.imshow(grid.reshape(len(walkers), len(profiles)), cmap="RdYlGn", vmin=0, vmax=1, aspect="auto")
     ax.set_xticks(range(len(profiles)))
-    ax.set_xticklabels([f"{np.degrees(s):g} deg at {at:g} s" if kind == "step" else f"start on {np.degrees(s):g} deg"
-                        for _, kind, s, at in profiles], rotation=60, ha="right", fontsize=8)
+    ax.set_xticklabels([f"{np.degrees(s):g} deg at {at:g} s" if kind == "step" else
+                        f"start on {np.degrees(s):g} deg" if kind == "start" else name
+                        for name, kind, s, at in profiles], rotation=60, ha="right", fontsize=8)
     ax.set_yticks(range(len(walkers)))
     ax.set_yticklabels([f"{'> ' if r is selected else ''}{r['source']} ({r['validation_walked']}/"
                         f"{r['validation_of']}, {r['exudyn_fitness_m']:.3f} m)" for r in walkers], fontsize=8)

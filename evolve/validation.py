@@ -23,7 +23,7 @@ import traceback
 from pathlib import Path
 from typing import Any, Callable, Sequence
 
-from tailwalker.model.scenarios import Scenario, constant, level_then
+from tailwalker.model.scenarios import Scenario, constant, get_scenario, level_then
 from tailwalker.model.status import ERROR, OK
 from tailwalker.trial.trial import TrialSettings, run_trial
 from tailwalker.trial.walking import Progress, speed_after, start_speed_from, walks_on
@@ -37,9 +37,12 @@ VALIDATION_JSON, VALIDATION_CSV, VALIDATION_PNG = "validation.json", "validation
 RULE = "validation_walked, then exudyn_fitness_m"
 
 
-def scenario(profile: tuple[str, str, float, float | None], duration: float) -> Scenario:
-    """A validation profile (:meth:`~.validation_set.ValidationSet.profiles`) as a scenario."""
+def scenario(profile: tuple[str, str, Any, float | None], duration: float) -> Scenario:
+    """A validation profile (:meth:`~.validation_set.ValidationSet.profiles`) as a scenario (a
+    further profile keeps its own duration)."""
     name, kind, slope, at = profile
+    if kind == "scenario":
+        return get_scenario(slope)
     return level_then(name, slope, at, duration) if kind == "step" else constant(name, slope, duration)
 
 
@@ -48,12 +51,13 @@ def validation_trial(genes: Sequence[float], profile: tuple[str, str, float, flo
     """One genome on one validation profile: how it ended, its speed on the test slope, its forward
     progress and whether that walks; a trial that raises is recorded as ``error``, never raised."""
     name, kind, slope, at = profile
+    trial_scenario = scenario(profile, duration)
     try:
-        r = run_trial(list(genes), scenario(profile, duration), settings)
+        r = run_trial(list(genes), trial_scenario, settings)
     except Exception as exc:  # a diverging solver is a result, not a crash
         return {"status": ERROR, "message": traceback.format_exception_only(type(exc), exc)[-1].strip(),
                 "time_s": math.nan, "speed_mps": math.nan, "forward_m": math.nan, "walks": False}
-    speed = speed_after(r.series, at if kind == "step" else start_speed_from(duration))
+    speed = speed_after(r.series, at if kind == "step" else start_speed_from(trial_scenario.duration))
     forward = Progress.of(r.series).forward
     return {"status": r.status, "message": r.message, "time_s": float(r.series["t"][-1]), "speed_mps": speed,
             "forward_m": forward, "walks": walks_on(r.status, speed, forward)}
@@ -72,15 +76,16 @@ def validate(run: Path, cfg: EvolutionConfig, rows: Sequence[dict],
     """``rows`` (the confirmed genomes) with each Exudyn walker's validation added
     (``validation_walked``, ``validation_of``, ``validation_fails``: the names of the profiles it did
     not walk); the trials run in Exudyn, the reference, one at a time, each written to
-    ``validation.json`` as it ends (a file holding other profiles is started afresh)."""
+    ``validation.json`` as it ends (the trials a file holds for a profile that is still the same are
+    kept, those of profiles that changed or went are not)."""
     run, vs = Path(run), cfg.ga.validation_set()
     profiles, described = vs.profiles(), _described(vs)
     path = run / VALIDATION_JSON
     done: dict[str, dict[str, dict]] = {}
-    if path.is_file():
+    if path.is_file():  # keep the trials of the profiles that are still the same
         held = json.loads(path.read_text())
-        if held.get("profiles") == described:
-            done = held["results"]
+        same = {d["name"] for d in held.get("profiles", []) if d in described}
+        done = {k: {n: t for n, t in v.items() if n in same} for k, v in held.get("results", {}).items()}
     settings = reference_settings(cfg)
     walkers = [r for r in rows if r["exudyn_status"] == OK]
     todo = sum(1 for r in walkers for p in profiles if p[0] not in done.get(_key(r["genes"]), {}))
@@ -126,7 +131,8 @@ def write_validation(run: Path, cfg: EvolutionConfig, rows: Sequence[dict], sele
             for name, kind, slope, at in vs.profiles():
                 t = results[_key(r["genes"])][name]
                 w.writerow([r["source"], str(r is selected).lower(), f"{r['exudyn_fitness_m']:.6f}", name, kind,
-                            f"{math.degrees(slope):g}", "" if at is None else f"{at:g}", str(t["walks"]).lower(),
+                            "" if kind == "scenario" else f"{math.degrees(slope):g}", "" if at is None else f"{at:g}",
+                            str(t["walks"]).lower(),
                             t["status"], f"{t['time_s']:.3f}", f"{t['speed_mps']:.4f}", f"{t['forward_m']:.4f}"])
     from .figures import validation_figure
 

@@ -6,7 +6,8 @@ training profiles alone, a matter of luck: a step of the slope is walked through
 on where in its stride it comes (docs/results.md). The validation is a third set of profiles, apart
 from the training profiles and from the profiles the claims are measured on: level ground then a
 constant slope from a given time (``steps_deg`` at each of ``step_times_s``), and starts at rest on
-constant slopes (``starts_deg``), each ``duration_s`` long. The run reports the walker that walks
+constant slopes (``starts_deg``), each ``duration_s`` long, and any further profiles (``scenarios``:
+built-in names or profile files, recorded as tables like the training profiles). The run reports the walker that walks
 the most of them in Exudyn (evolve/validation.py).
 
 Degrees and seconds at the user's edge, as the table is written; the trials run in radians. This
@@ -22,6 +23,7 @@ from typing import Any, Mapping
 KEYS = {"steps_deg": "slopes met after level ground [deg]",
         "step_times_s": "when each of those slopes begins [s]",
         "starts_deg": "slopes started on at rest [deg]",
+        "scenarios": "further profiles: built-in names or profile files, as [trial] extra_scenarios",
         "duration_s": "each trial's length [s]"}
 #: the steepest slope a validation trial may ask, either way [deg]
 STEEPEST_DEG = 30.0
@@ -36,6 +38,8 @@ class ValidationSet:
     step_times_s: tuple[float, ...] = ()
     starts_deg: tuple[float, ...] = ()
     duration_s: float = DEFAULT_DURATION
+    #: further profiles, each a built-in scenario's name or a scenario table (a profile file, read)
+    scenarios: tuple[Any, ...] = ()
 
     @classmethod
     def from_table(cls, table: Any) -> "ValidationSet":
@@ -70,7 +74,10 @@ class ValidationSet:
             raise ValueError(f"{where}: steps_deg = {list(lists['steps_deg'])} with step_times_s = "
                              f"{list(lists['step_times_s'])}: expected both or neither (each step is met "
                              f"at each time)")
-        return cls(lists["steps_deg"], lists["step_times_s"], lists["starts_deg"], float(duration))
+        scenarios = table.get("scenarios", [])
+        if not isinstance(scenarios, (list, tuple)) or not all(isinstance(x, (str, Mapping)) for x in scenarios):
+            raise ValueError(f"{where}.scenarios = {scenarios!r}: expected a list of scenario names or profile files")
+        return cls(lists["steps_deg"], lists["step_times_s"], lists["starts_deg"], float(duration), tuple(scenarios))
 
     def table(self) -> dict[str, Any]:
         """The set as a run records it: every key, numbers as floats; an empty set as an empty
@@ -78,19 +85,23 @@ class ValidationSet:
         if not len(self):
             return {}
         return {"steps_deg": list(self.steps_deg), "step_times_s": list(self.step_times_s),
-                "starts_deg": list(self.starts_deg), "duration_s": self.duration_s}
+                "starts_deg": list(self.starts_deg), "duration_s": self.duration_s,
+                **({"scenarios": [dict(x) if isinstance(x, Mapping) else x for x in self.scenarios]}
+                   if self.scenarios else {})}
 
     def __len__(self) -> int:
         """How many trials a genome's validation runs."""
-        return len(self.steps_deg) * len(self.step_times_s) + len(self.starts_deg)
+        return len(self.steps_deg) * len(self.step_times_s) + len(self.starts_deg) + len(self.scenarios)
 
-    def profiles(self) -> tuple[tuple[str, str, float, float | None], ...]:
-        """Each validation trial as (name, kind, slope [rad], the step's time [s] or None for a start):
-        every step at every time, then every start."""
+    def profiles(self) -> tuple[tuple[str, str, Any, float | None], ...]:
+        """Each validation trial as (name, kind, slope [rad], the step's time [s] or None): every
+        step at every time (kind "step"), every start ("start"), then every further profile
+        ("scenario", with its spec in place of the slope)."""
         steps = tuple((f"validation-level-then-{d:g}-at-{t:g}s", "step", math.radians(d), t)
                       for d in self.steps_deg for t in self.step_times_s)
         starts = tuple((f"validation-start-on-{d:g}", "start", math.radians(d), None) for d in self.starts_deg)
-        return steps + starts
+        further = tuple((x["name"] if isinstance(x, Mapping) else str(x), "scenario", x, None) for x in self.scenarios)
+        return steps + starts + further
 
 
 def _number(v: Any) -> bool:

@@ -193,7 +193,7 @@ def fitness_claims(run: Path) -> list[Claim]:
     chosen = best.get("selected")
     ours = (f"{best['fitness_m']:.3f} m, first reached in generation {reached} (generations 0-{last})" if not chosen else
             f"{best['fitness_m']:.3f} m screened, {chosen['exudyn_fitness_m']:.3f} m in Exudyn: of the genomes "
-            f"confirmed, the one Exudyn scores highest ({chosen['source']}; generations 0-{last})")
+            f"confirmed, {_chosen_by(chosen)} ({chosen['source']}; generations 0-{last})")
     return [Claim(what, cited_floor(paper.PLATEAU, f"about {paper.PLATEAU.text(1)} in {paper.TRIAL_DURATION.text()}, "
                                               f"plateau after generation {paper.PLATEAU_GENERATION.value:g} "
                                               f"of {paper.GENERATIONS.value:g}"), ours, verdict)]
@@ -258,6 +258,14 @@ def paper_trial_claims(run: Path) -> list[Claim]:
             _on_segment(pt, last, "mean_velocity_mps", paper.SPEED_LAST_SLOPE, "mean speed", -1),
             first_steps,
             _on_segment(pt, last, "step_length_m", paper.STEP_END, "mean step length", -1)]
+
+
+def _chosen_by(chosen: dict) -> str:
+    """How a run confirmed each generation chose its genome (best.json's ``selected``)."""
+    if "validation_walked" in chosen:
+        return (f"of those that walk in Exudyn the one that walks the most validation profiles, "
+                f"{chosen['validation_walked']} of {chosen['validation_of']}")
+    return "the one Exudyn scores highest"
 
 
 #: the two constant-slope studies: (study, what it measures, the paper's steepest up and down slope)

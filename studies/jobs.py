@@ -2,14 +2,18 @@
 
 A :class:`Job` is a key and a call of a top-level (picklable) function. :func:`run_jobs` runs the
 jobs whose key is not yet in ``DIR/results.jsonl`` on a process pool (or serially for 1 worker),
-appends each result as it arrives, and returns all results in job order. Rerunning a study on an
-existing folder therefore redoes nothing that finished; an interrupted study loses only the jobs
+appends each result as it arrives, and returns all results in job order. Each result records a
+digest of its job's call (``inputs``: the function and its arguments, the genes and trial settings
+among them), and a held result counts only for a job with the same digest. Rerunning a study on an
+existing folder therefore redoes nothing that finished, and a folder whose controller or settings
+changed (a run that reports another genome) runs again; an interrupted study loses only the jobs
 that were running.
 """
 from __future__ import annotations
 
 import argparse
 import concurrent.futures as cf
+import hashlib
 import json
 import multiprocessing
 import sys
@@ -38,11 +42,18 @@ class Job:
     kwargs: dict[str, Any] = field(default_factory=dict)
 
 
+def inputs(job: Job) -> str:
+    """A digest of the job's call: its function's name and its arguments' reprs (dataclasses and
+    floats repr exactly), so equal digests mean the same simulation."""
+    call = f"{job.function.__module__}.{job.function.__qualname__}({sorted(job.kwargs.items())!r})"
+    return hashlib.sha256(call.encode()).hexdigest()[:16]
+
+
 def _call(job: Job) -> dict[str, Any]:
     try:
-        return {"key": job.key, **job.function(**job.kwargs)}
+        return {"key": job.key, "inputs": inputs(job), **job.function(**job.kwargs)}
     except Exception as exc:  # one broken job is a recorded result, not a crashed study
-        return {"key": job.key, "status": ERROR,
+        return {"key": job.key, "inputs": inputs(job), "status": ERROR,
                 "message": traceback.format_exception_only(type(exc), exc)[-1].strip()}
 
 
@@ -70,7 +81,8 @@ def run_jobs(jobs: list[Job], out: Path, workers: int = 1, label: str = "study",
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     say = progress or (lambda s: print(s, file=sys.stderr, flush=True))
-    done = load_results(out)
+    held = load_results(out)
+    done = {j.key: held[j.key] for j in jobs if j.key in held and held[j.key].get("inputs") == inputs(j)}
     todo = [j for j in jobs if j.key not in done]
     if len(jobs) - len(todo):
         say(f"{label}: {len(jobs) - len(todo)} of {len(jobs)} results already in {out / RESULTS}")

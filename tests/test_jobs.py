@@ -34,3 +34,20 @@ def test_parallel_equals_serial(tmp_path):
     b = run_jobs(jobs, tmp_path / "b", workers=2, progress=lambda s: None)
     assert a == b
     assert json.loads((tmp_path / "b" / "results.jsonl").read_text().splitlines()[0])["key"].startswith("x")
+
+
+def test_a_held_result_counts_only_for_the_same_call(tmp_path):
+    """A study folder whose controller changed (a run that reports another genome) runs its jobs
+    again; the same call is taken from the folder."""
+    from tailwalker.studies.jobs import Job, run_jobs
+
+    first = run_jobs([Job("a", _double, {"x": 2})], tmp_path, progress=lambda s: None)
+    assert first[0]["y"] == 4
+    again = run_jobs([Job("a", _double, {"x": 2})], tmp_path, progress=lambda s: None)
+    assert again == first
+    other = run_jobs([Job("a", _double, {"x": 3})], tmp_path, progress=lambda s: None)
+    assert other[0]["y"] == 6 and other[0]["inputs"] != first[0]["inputs"]
+
+
+def _double(x):
+    return {"y": 2 * x}

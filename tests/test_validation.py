@@ -16,6 +16,7 @@ from tailwalker.evolve.evaluate import SerialEvaluator
 from tailwalker.evolve.evolution import evolve
 from tailwalker.evolve.validation import scenario, select_validated, validate, validation_trial
 from tailwalker.evolve.validation_set import ValidationSet
+from tailwalker.model.scenarios import UNSEEN, get_scenario
 from tailwalker.studies.slopes import scenario_for, slope_trial
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -105,7 +106,7 @@ def test_only_walkers_are_validated_and_each_trial_is_kept_as_it_ends(tmp_path, 
     assert validate(tmp_path, cfg, confirmed_rows(), progress=lambda s: None) == out and ran == []
     other = from_mapping({"evolution": {"confirm": "each-generation", "validation": {**TABLE, "starts_deg": [-2]}}})
     validate(tmp_path, other, confirmed_rows(), progress=lambda s: None)
-    assert len(ran) == 10  # other profiles: the file's results are not theirs
+    assert ran == [(0.1, "validation-start-on--2"), (0.3, "validation-start-on--2")]  # the steps are kept
 
 
 def test_a_validation_trial_counts_walking_as_the_slope_studies_do():
@@ -129,7 +130,7 @@ def test_a_validation_trial_counts_walking_as_the_slope_studies_do():
 def test_training_validation_and_claims_profiles_are_apart():
     cfg = load_config(CONFIG)
     vs = cfg.ga.validation_set()
-    assert len(vs) == 14
+    assert len(vs) == 17
     def profile(s):
         return json.dumps([s.slope.times, s.slope.values])
 
@@ -137,7 +138,8 @@ def test_training_validation_and_claims_profiles_are_apart():
     training = {profile(s) for s in cfg.scenarios()}
     claims = {profile(scenario_for(study, d, 25.0, 5.0)) for study in ("slope-range", "initial-conditions")
               for d in range(-6, 15)}
-    assert len(validating) == 14 and not validating & training and not validating & claims
+    claims |= {profile(get_scenario(name)) for name in ("paper", "scenario-a", "scenario-b", *UNSEEN)}
+    assert len(validating) == 17 and not validating & training and not validating & claims
 
 
 def small(validation_table=None, generations=2):
@@ -184,3 +186,27 @@ def test_a_version_2_record_reports_its_walker_as_it_did():
     run = ROOT / "docs" / "figures" / "results" / "calibrated-foot" / "every-claim-jitter-seed3"
     assert json.loads((run / "config.json").read_text())[VERSION_KEY] == 2
     assert len(load_run_config(run).ga.validation_set()) == 0
+
+
+def test_further_profiles_are_recorded_as_tables_and_a_changed_set_keeps_the_trials_it_shares(tmp_path, monkeypatch):
+    (tmp_path / "up.toml").write_text("duration = 10\ntimes = [0, 5]\nslopes_deg = [0.5, 3.5]\n")
+    table = {**TABLE, "scenarios": ["up.toml"]}
+    cfg = from_mapping({"evolution": {"confirm": "each-generation", "validation": table}}, base=tmp_path)
+    (spec,) = cfg.to_dict()["evolution"]["validation"]["scenarios"]
+    assert spec["name"] == "up" and spec["slopes_deg"] == [0.5, 3.5]  # the file's content, not its path
+    assert cfg.ga.validation_set().profiles()[-1][:2] == ("up", "scenario")
+    with pytest.raises((ValueError, FileNotFoundError), match="nowhere.toml"):
+        from_mapping({"evolution": {"confirm": "each-generation",
+                                    "validation": {**TABLE, "scenarios": ["nowhere.toml"]}}}, base=tmp_path)
+    ran = []
+
+    def fake(genes, profile, duration, settings):
+        ran.append(profile[0])
+        return {"status": "ok", "message": "", "time_s": 1.0, "speed_mps": 0.1, "forward_m": 1.0, "walks": True}
+
+    monkeypatch.setattr(validation, "validation_trial", fake)
+    plain = from_mapping({"evolution": {"confirm": "each-generation", "validation": TABLE}})
+    validate(tmp_path, plain, confirmed_rows(), progress=lambda s: None)
+    ran.clear()
+    out = validate(tmp_path, cfg, confirmed_rows(), progress=lambda s: None)
+    assert ran == ["up", "up"] and out[0]["validation_of"] == 6
