@@ -263,7 +263,7 @@ def paper_trial_claims(run: Path) -> list[Claim]:
 def _chosen_by(chosen: dict) -> str:
     """How a run confirmed each generation chose its genome (best.json's ``selected``)."""
     if "validation_walked" in chosen:
-        return (f"of those that walk in Exudyn the one that walks the most validation profiles, "
+        return (f"the one that walks the most validation profiles among those that walk in Exudyn, "
                 f"{chosen['validation_walked']} of {chosen['validation_of']}")
     return "the one Exudyn scores highest"
 

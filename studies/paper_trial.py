@@ -23,6 +23,7 @@ from tailwalker.model.gait import steps
 from tailwalker.model.recording import json_ready, load_csv, save_series
 
 from . import controller_source
+from .jobs import Job, inputs
 from .paper_figures import (limit_cycle_figure, power_figure, segments, segments_figure,
                             velocity_steps_figure)
 from .tables import write_rows
@@ -65,17 +66,21 @@ def analyse(series: dict, out: Path, title: str, base: dict[str, Any]) -> dict[s
 
 
 def study(source: controller_source.ControllerSource, out: Path, scenario_name: str = "paper") -> dict[str, Any]:
-    """Run the trial once (a finished one is read back) and write the paper's figures and ``summary.json``."""
+    """Run the trial once (a finished one of the same controller, settings and scenario is read
+    back) and write the paper's figures and ``summary.json``."""
     out.mkdir(parents=True, exist_ok=True)
     scenario = get_scenario(scenario_name)
-    if (out / "series.csv").is_file() and (out / "summary.json").is_file():
-        base = json.loads((out / "summary.json").read_text())
+    call = inputs(Job("paper-trial", run_trial, {"genes": list(source.genes), "scenario": scenario,
+                                                 "settings": source.settings}))
+    held = json.loads((out / "summary.json").read_text()) if (out / "summary.json").is_file() else {}
+    if (out / "series.csv").is_file() and held.get("inputs") == call:
+        base = held
         series = load_csv(out / "series.csv")     # finished before: redo the analysis only
     else:
         r = run_trial(source.genes, scenario, source.settings)
         save_series(r.series, out / "series.csv")
         series = r.series
-        base = {"fitness_m": r.fitness, "status": r.status, "scenario": scenario.describe(),
+        base = {"inputs": call, "fitness_m": r.fitness, "status": r.status, "scenario": scenario.describe(),
                 "controller": source.origin, "genes": list(source.genes),
                 "realtime_factor": r.summary["realtime_factor"], "steady_speed_mps": r.summary["steady_speed_mps"],
                 "step_length_m": r.summary["step_length_m"]}

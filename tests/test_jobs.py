@@ -51,3 +51,19 @@ def test_a_held_result_counts_only_for_the_same_call(tmp_path):
 
 def _double(x):
     return {"y": 2 * x}
+
+
+def test_the_paper_trial_is_read_back_only_for_the_same_controller(tmp_path):
+    """A paper-trial folder holding another genome's trial (a run that now reports another genome)
+    runs the trial again; the same genome's is read back."""
+    from tailwalker.evolve.config import load_config, with_overrides
+    from tailwalker.studies import paper_trial
+    from tailwalker.studies.controller_source import ControllerSource
+
+    cfg = with_overrides(load_config(None), engine="mujoco")
+    a = ControllerSource(tuple([0.5] * 24), cfg, "a")
+    b = ControllerSource(tuple([0.5] * 23 + [0.6]), cfg, "b")
+    first = paper_trial.study(a, tmp_path)
+    assert paper_trial.study(a, tmp_path)["fitness_m"] == first["fitness_m"]
+    other = paper_trial.study(b, tmp_path)
+    assert other["genes"] == list(b.genes) and other["inputs"] != first["inputs"]
