@@ -1,5 +1,6 @@
 """Run records of every form read in today's: the upgrade of each recorded shape, every committed
 record, resuming a committed run, and the committed runs' replays."""
+import csv
 import json
 import shutil
 from pathlib import Path
@@ -164,10 +165,14 @@ def test_the_paper_study_screened_in_mujoco_replays_to_the_bit(seed, fitness, ex
                                                  ("every-claim-select-seed1", 3.2779555054946, 3.3597924530565657),
                                                  ("every-claim-select-seed2", 3.360395432291627, 3.384871111423035),
                                                  ("every-claim-select-seed3", 3.312992225452552, 3.2355027457497467),
+                                                 ("every-claim-jitter-seed1", 3.36872137204044, 3.5845188996693804),
                                                  ("every-claim-jitter-seed2", 3.3792237537734042, 3.5761127104714707),
-                                                 ("every-claim-jitter-seed3", 3.377482267075349, 3.521938343878243)])
+                                                 ("every-claim-jitter-seed3", 3.377482267075349, 3.521938343878243),
+                                                 ("every-claim-validated-seed1", 3.36872137204044, 3.5845188996693804),
+                                                 ("every-claim-validated-seed2", 3.445729847341073, 3.480739121426477),
+                                                 ("every-claim-validated-seed3", 3.303103089923455, 3.4999353168708174)])
 def test_the_every_claim_controllers_replay_to_the_bit(run, mujoco, exudyn, tmp_path):
-    """The every-claim-f65, -select and -jitter runs (docs/results.md leads with them), screened in
+    """The every-claim-f65, -select, -jitter and -validated runs (docs/results.md leads with them), screened in
     MuJoCo: each best.json replays on the paper trial in MuJoCo, the engine it records, to the bit; its
     paper-trial study, run in Exudyn, holds the distance an Exudyn replay gives (the slow test replays
     it)."""
@@ -187,7 +192,9 @@ def test_the_every_claim_controllers_replay_to_the_bit(run, mujoco, exudyn, tmp_
                                          ("every-claim-select-seed2", 3.384871111423035),
                                          ("every-claim-select-seed3", 3.2355027457497467),
                                          ("every-claim-jitter-seed2", 3.5761127104714707),
-                                         ("every-claim-jitter-seed3", 3.521938343878243)])
+                                         ("every-claim-jitter-seed3", 3.521938343878243),
+                                         ("every-claim-validated-seed2", 3.480739121426477),
+                                         ("every-claim-validated-seed3", 3.4999353168708174)])
 def test_the_every_claim_controllers_replay_in_exudyn_to_the_bit(run, exudyn, tmp_path):
     from tailwalker.studies.cli import main
 
@@ -254,3 +261,26 @@ def test_the_committed_slope_reader_is_what_its_command_makes_and_replays(folder
     assert made["genes"] == json.loads(committed.read_text())["genes"]
     assert main(["trial", "--genome", str(committed), "--scenario", "paper", "--out", str(tmp_path / "t")]) == 0
     assert json.loads((tmp_path / "t" / "summary.json").read_text())["fitness_m"] == fitness
+
+
+@pytest.mark.parametrize("run", ["every-claim-validated-seed1", "every-claim-validated-seed2",
+                                 "every-claim-validated-seed3"])
+def test_a_validated_run_reports_the_walker_its_validation_chooses(run):
+    """Each committed every-claim-validated run's best.json is, from its own record and with no
+    simulation, the walker that walks the most validation profiles (then the higher Exudyn score):
+    its confirm.json rows, validation.json trials and validation.csv agree."""
+    from tailwalker.evolve.validation import select_validated
+
+    folder = RESULTS / "calibrated-foot" / run
+    best = json.loads((folder / "best.json").read_text())
+    rows = json.loads((folder / "confirm.json").read_text())["rows"]
+    chosen = select_validated(rows)
+    assert chosen["genes"] == best["genes"] and chosen["selected"] and best["selected"]["source"] == chosen["source"]
+    trials = json.loads((folder / "validation.json").read_text())["results"]
+    for r in rows:
+        if "validation_walked" in r:
+            held = trials[json.dumps(r["genes"])]
+            assert r["validation_walked"] == sum(t["walks"] for t in held.values()) and r["validation_of"] == len(held)
+    with open(folder / "validation.csv", newline="") as fh:
+        walked = [row for row in csv.DictReader(fh) if row["source"] == chosen["source"] and row["walks"] == "true"]
+    assert len(walked) == best["selected"]["validation_walked"]
