@@ -109,4 +109,4 @@ def run_jobs(jobs: list[Job], out: Path, workers: int = 1, label: str = "study",
         else:
             with cf.ProcessPoolExecutor(workers, mp_context=multiprocessing.get_context("spawn")) as pool:
                 collect(pool)
-    return [done[j.key] for j in jobs]
+    return [{k: v for k, v in done[j.key].items() if k != "inputs"} for j in jobs]  # the digest stays in the file

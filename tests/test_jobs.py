@@ -46,7 +46,9 @@ def test_a_held_result_counts_only_for_the_same_call(tmp_path):
     again = run_jobs([Job("a", _double, {"x": 2})], tmp_path, progress=lambda s: None)
     assert again == first
     other = run_jobs([Job("a", _double, {"x": 3})], tmp_path, progress=lambda s: None)
-    assert other[0]["y"] == 6 and other[0]["inputs"] != first[0]["inputs"]
+    assert other[0]["y"] == 6 and "inputs" not in other[0]
+    held = [json.loads(line) for line in (tmp_path / "results.jsonl").read_text().splitlines()]
+    assert [r["y"] for r in held] == [4, 6] and held[0]["inputs"] != held[1]["inputs"]
 
 
 def _double(x):
