@@ -170,7 +170,8 @@ def test_the_paper_study_screened_in_mujoco_replays_to_the_bit(seed, fitness, ex
                                                  ("every-claim-jitter-seed3", 3.377482267075349, 3.521938343878243),
                                                  ("every-claim-validated-seed1", 3.36872137204044, 3.5845188996693804),
                                                  ("every-claim-validated-seed2", 3.445729847341073, 3.480739121426477),
-                                                 ("every-claim-validated-seed3", 3.303103089923455, 3.4999353168708174)])
+                                                 ("every-claim-validated-seed3", 3.303103089923455, 3.4999353168708174),
+                                                 ("levers/validated-seed2-g100", 3.5026603658626514, 3.706982106877317)])
 def test_the_every_claim_controllers_replay_to_the_bit(run, mujoco, exudyn, tmp_path):
     """The every-claim-f65, -select, -jitter and -validated runs (docs/results.md leads with them), screened in
     MuJoCo: each best.json replays on the paper trial in MuJoCo, the engine it records, to the bit; its
@@ -264,7 +265,7 @@ def test_the_committed_slope_reader_is_what_its_command_makes_and_replays(folder
 
 
 @pytest.mark.parametrize("run", ["every-claim-validated-seed1", "every-claim-validated-seed2",
-                                 "every-claim-validated-seed3"])
+                                 "every-claim-validated-seed3", "levers/validated-seed2-g100"])
 def test_a_validated_run_reports_the_walker_its_validation_chooses(run):
     """Each committed every-claim-validated run's best.json is, from its own record and with no
     simulation, the walker that walks the most validation profiles (then the higher Exudyn score):
