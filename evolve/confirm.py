@@ -111,8 +111,24 @@ def score_in_reference(cfg: EvolutionConfig, rows: list[dict], evaluator: Evalua
             alive = [i for i, s in zip(alive, got) if s.status == OK]
         scores = [_aggregate(scoring, ss) for ss in per]
         runs = [len(ss) for ss in per]
+        each = [{"exudyn_distances_m": [s.fitness for s in ss], "exudyn_statuses": [s.status for s in ss]}
+                for ss in per]
     return [{**r, "engine": cfg.model.solver.engine, "exudyn_fitness_m": s.fitness, "exudyn_status": s.status,
-             "exudyn_message": s.message, "exudyn_scenarios_run": n} for r, s, n in zip(rows, scores, runs)]
+             "exudyn_message": s.message, "exudyn_scenarios_run": n, **(each[i] if until_a_fall else {})}
+            for i, (r, s, n) in enumerate(zip(rows, scores, runs))]
+
+
+def reference_estimate(cfg: EvolutionConfig, row: dict, evaluator: Evaluator) -> float:
+    """A confirmed genome's fitness as Exudyn would give it on the run's (unmoved) profiles: Exudyn's
+    distance on each profile it ran (:func:`score_in_reference` with ``until_a_fall`` stops at the
+    first fall) and, on the profiles after that fall, the fast engine's, aggregated as the run's
+    fitness is. It is what a fall in Exudyn costs the genome, no more: the profiles it was not run on
+    are scored, not counted 0."""
+    scoring = cfg.scoring()
+    ran = [Score(d, st) for d, st in zip(row["exudyn_distances_m"], row["exudyn_statuses"])]
+    rest = scoring.scenarios[len(ran):]
+    fast = [evaluator.evaluate([row["genes"]], Scoring((s,)), cfg.settings)[0] for s in rest]
+    return scoring.fitness([*ran, *fast])
 
 
 def _aggregate(scoring: Scoring, scores: list[Score]) -> Score:

@@ -29,7 +29,8 @@ from tailwalker.controller.genome import GENES, decode
 from tailwalker.model.status import OK
 
 from . import checkpoint as ckpt
-from .confirm import REFERENCE, candidates, confirm, generation_candidates, score_in_reference, select, write_confirmed
+from .confirm import (REFERENCE, candidates, confirm, generation_candidates, reference_estimate, score_in_reference,
+                      select, write_confirmed)
 from .config import EvolutionConfig
 from .records import config_of_record
 from .evaluate import Evaluator, Score
@@ -144,8 +145,9 @@ def header(cfg: EvolutionConfig, run: Path, evaluator: Evaluator, generation: in
     moved = f" (each generation their slope changes moved by up to {jitter:g} s)" if jitter > 0 else ""
     checked = len(ga.validation_set())
     validated = f"; at the end its Exudyn walkers run {checked} validation profiles each" if checked else ""
+    told = "; CMA-ES is told the lower of each confirmed genome's two engines' scores" if ga.tell == "lower" else ""
     return (f"evolve {run}: generations 0-{ga.generations - 1} of {who}, each genome "
-            f"scored on {per_genome}{moved}{validated}; {start}: {left} trials to run on {where}")
+            f"scored on {per_genome}{moved}{told}{validated}; {start}: {left} trials to run on {where}")
 
 
 def _resume(cfg: EvolutionConfig, run: Path, force: bool, progress: Callable[[str], None]) -> RunState:
@@ -223,7 +225,6 @@ def _score(state: RunState, new: np.ndarray, cfg: EvolutionConfig, evaluator: Ev
                                 lambda n: trials(generation, n * per_genome, len(new) * per_genome))
     for i, s in zip(new, scores):
         state.fitness[i], state.status[i] = s.fitness, s.status
-    state.optimizer.tell(state.population, state.fitness, state.status)
     return scores
 
 
@@ -260,18 +261,28 @@ def confirms_each_generation(cfg: EvolutionConfig) -> bool:
 
 
 def _confirm_generation(state: RunState, new: np.ndarray, cfg: EvolutionConfig, evaluator: Evaluator,
-                        progress: Callable[[str], None]) -> None:
+                        progress: Callable[[str], None]) -> np.ndarray:
     """Score the generation's candidates (:func:`~.confirm.generation_candidates`) in the reference
-    and add them to the state's confirmed rows."""
+    and add them to the state's confirmed rows; the fitness the optimizer is told (``evolution.tell``):
+    the fast engine's, or (``"lower"``) for each genome confirmed now the lower of that and its
+    Exudyn estimate (:func:`~.confirm.reference_estimate`, kept in its row as ``told_m``)."""
     seen = {tuple(r["genes"]) for r in state.confirmed}
     rows = generation_candidates(state.generation, state.population, state.fitness, state.status, new, seen)
     scored = score_in_reference(cfg, rows, evaluator, until_a_fall=True)
+    told = state.fitness.copy()
+    if cfg.ga.tell == "lower":
+        index = {tuple(float(g) for g in x): i for i, x in enumerate(state.population)}
+        for r in scored:
+            i = index[tuple(r["genes"])]
+            r["told_m"] = min(float(state.fitness[i]), reference_estimate(cfg, r, evaluator))
+            told[i] = r["told_m"]
     state.confirmed += scored
     walkers = [r for r in state.confirmed if r["exudyn_status"] == OK]
     top = f", the best {max(r['exudyn_fitness_m'] for r in walkers):.3f} m" if walkers else ""
     progress(f"confirm: {len(scored)} genome(s) of generation {state.generation} in Exudyn, "
              f"{sum(r['exudyn_status'] == OK for r in scored)} walk every scenario; {len(walkers)} of "
              f"{len(state.confirmed)} so far{top}")
+    return told
 
 
 def _choose(run: Path, cfg: EvolutionConfig, confirmed: list[dict],
@@ -301,7 +312,7 @@ def _finish(run: Path, state: RunState, cfg: EvolutionConfig, evaluator: Evaluat
                      if "validation_walked" in chosen else "")
         progress(f"confirm: best.json is {chosen['source']}, {chosen['exudyn_fitness_m']:.3f} m in Exudyn "
                  f"({chosen['exudyn_status']}){validated}, {chosen['fitness_m']:.3f} m in {cfg.model.solver.engine}; "
-                 f"the fast engine's best {fitness:.3f} m; wrote {run / 'confirm.csv'}")
+                 f"the fast engine's best {max(h['best'] for h in state.history):.3f} m; wrote {run / 'confirm.csv'}")
         return chosen["genes"], chosen["fitness_m"]
     _write_best(run, genes, fitness, status, state.generation, cfg, version, export_best)
     if cfg.model.solver.engine != REFERENCE:  # screened in a fast engine: confirm in the reference
@@ -333,8 +344,9 @@ def evolve(cfg: EvolutionConfig, run: Path, evaluator: Evaluator, resume: bool =
         new = _next_generation(state)
         scores = _score(state, new, cfg, evaluator, trials)
         _log_failures(run, state.generation, state.population[new], scores)
-        if confirms_each_generation(cfg):
-            _confirm_generation(state, new, cfg, evaluator, progress)
+        told = _confirm_generation(state, new, cfg, evaluator, progress) if confirms_each_generation(cfg) \
+            else state.fitness
+        state.optimizer.tell(state.population, told, state.status)
         session_genomes += len(new)
         elapsed = time.perf_counter() - t_start
         state.history.append(_stats(state.generation, state.population, state.fitness, state.status, len(new),

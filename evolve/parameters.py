@@ -30,6 +30,11 @@ CMA_STARTS = ("draw", "centre")
 #: best, and the run's best.json is the genome the reference scores highest among those that walk
 #: every scenario in it (evolve/confirm.py)
 CONFIRM_MODES = ("end", "each-generation")
+#: what a run confirmed each generation tells its optimizer about a genome Exudyn scored (``tell``):
+#: "fast", its fast-engine fitness, so the search is the fast engine's alone; "lower", the lower of
+#: that and its Exudyn estimate (evolve/confirm.py, :func:`~.confirm.reference_estimate`), so the
+#: search moves away from genomes that walk in the fast engine only
+TELL_MODES = ("fast", "lower")
 
 
 @dataclass(frozen=True)
@@ -62,6 +67,8 @@ class GAParameters:
     #: a run confirmed each generation: the profiles its Exudyn walkers are validated on before one
     #: is reported (evolve/validation_set.py); empty, the walker Exudyn scores highest is reported
     validation: dict = field(default_factory=dict)
+    #: a run confirmed each generation: what its optimizer is told, one of :data:`TELL_MODES`
+    tell: str = "fast"
 
     def __post_init__(self) -> None:
         if self.algorithm not in ALGORITHMS:
@@ -73,6 +80,12 @@ class GAParameters:
         if len(self.validation_set()) and self.confirm != "each-generation":
             raise ValueError(f"evolution.validation chooses among the genomes confirmed each generation: "
                              f"expected evolution.confirm = \"each-generation\", not {self.confirm!r}")
+        if self.tell not in TELL_MODES:
+            raise ValueError(f"evolution.tell = {self.tell!r}: expected one of {', '.join(TELL_MODES)}")
+        if self.tell != "fast" and (self.confirm != "each-generation" or self.algorithm != "cmaes"):
+            raise ValueError(f"evolution.tell = {self.tell!r} tells CMA-ES the Exudyn scores of the genomes "
+                             f"confirmed each generation: expected algorithm = \"cmaes\" and confirm = "
+                             f"\"each-generation\", not {self.algorithm!r} and {self.confirm!r}")
         ints = {"population": (2, 10_000), "elites": (0, self.population - 1), "generations": (1, 100_000),
                 "mutation_genes": (1, 24), "seed": (0, 2**63 - 1)}
         for name, (lo, hi) in ints.items():

@@ -81,8 +81,16 @@ def _v2_to_v3(record: dict[str, Any]) -> dict[str, Any]:
     return record
 
 
+def _v3_to_v4(record: dict[str, Any]) -> dict[str, Any]:
+    """Version 4 adds [evolution] ``tell``, what a run confirmed each generation tells its optimizer.
+    Every run of version 3 told it the fast engine's fitness alone: the record gets ``tell =
+    "fast"`` and replays, resumes and reuses its scores as it did."""
+    _fill(record, {"evolution": {"tell": "fast"}})
+    return record
+
+
 #: ``UPGRADES[v]`` brings a config of version ``v`` to version ``v + 1``: one step per version
-UPGRADES: tuple[Callable[[dict[str, Any]], dict[str, Any]], ...] = (_v0_to_v1, _v1_to_v2, _v2_to_v3)
+UPGRADES: tuple[Callable[[dict[str, Any]], dict[str, Any]], ...] = (_v0_to_v1, _v1_to_v2, _v2_to_v3, _v3_to_v4)
 
 
 def version_of(record: Mapping[str, Any]) -> int:
