@@ -118,20 +118,23 @@ def test_a_resumed_run_keeps_its_confirmations_and_scores_only_the_new_generatio
 
 class Scripted:
     """A stand-in evaluator: genome ``g`` walks scenario ``s`` ``distance[g][s]`` metres, or falls
-    there when that is negative (then it scores the absolute value); it records what it was asked."""
+    there when that is negative (then it scores the absolute value); in a fast engine the ``fast``
+    table, if given; it records what it was asked."""
 
     description = "scripted"
 
-    def __init__(self, distance):
-        self.distance, self.asked = distance, []
+    def __init__(self, distance, fast=None):
+        self.distance, self.fast, self.asked = distance, fast, []
 
     def evaluate(self, genomes, scoring, settings, done=None):
         from tailwalker.evolve.evaluate import Score
 
         (scenario,) = scoring.scenarios
-        self.asked.append((scenario.name, [g[0] for g in genomes], settings.model.solver.engine))
+        engine = settings.model.solver.engine
+        table = self.fast if self.fast is not None and engine != "exudyn" else self.distance
+        self.asked.append((scenario.name, [g[0] for g in genomes], engine))
         return [Score(abs(d), "ok" if d >= 0 else "fell", "" if d >= 0 else f"fell at {abs(d)} s")
-                for d in (self.distance[g[0]][scenario.name] for g in genomes)]
+                for d in (table[g[0]][scenario.name] for g in genomes)]
 
 
 def test_a_genome_is_confirmed_until_its_first_fall():
