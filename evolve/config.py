@@ -26,7 +26,7 @@ from tailwalker.model.config import read_toml
 from tailwalker.model.parameters import EVOLUTION_VARIANT, ModelParameters, dataclass_from_table, to_dict, with_tables
 
 from .evaluate import Scoring
-from .jitter import check_jitter, jittered
+from .jitter import check_draws, check_jitter, jittered
 from .parameters import GAParameters
 from tailwalker.model.scenarios import Scenario, get_scenario, recorded_spec
 from tailwalker.trial.trial import TrialSettings
@@ -39,7 +39,7 @@ LOOP_KEYS = ("controller", "fmi_version", "communication_step")
 CONTROLLER_KEYS = ("internal_step", "integrator", "slope_unit", "tau_map")
 #: the form of the record :meth:`EvolutionConfig.to_dict` writes (its ``record_version``); a record
 #: of an earlier form is read through :mod:`.records`, which upgrades it to this one
-RECORD_VERSION = 4
+RECORD_VERSION = 5
 VERSION_KEY = "record_version"
 
 
@@ -58,6 +58,8 @@ class TrialConfig:
     aggregate: str = "mean"
     #: each generation moves every slope change of the scenarios by up to this much [s] (evolve/jitter.py)
     timing_jitter: float = 0.0
+    #: each generation scores every genome on this many draws of the moved scenarios (evolve/jitter.py)
+    timing_draws: int = 1
 
     def __post_init__(self) -> None:
         d = self.duration
@@ -69,6 +71,7 @@ class TrialConfig:
             raise ValueError(f"trial.extra_scenarios = {self.extra_scenarios!r}: expected a list of scenario names or files")
         Scoring((), self.aggregate)  # names a bad aggregate
         check_jitter(self.timing_jitter, ())  # names a bad number; the scenarios' bound is checked by the config
+        check_draws(self.timing_draws, self.timing_jitter)
 
 
 def evolution_model() -> ModelParameters:
@@ -120,15 +123,19 @@ class EvolutionConfig:
         of the search, the scenarios with that generation's ``trial.timing_jitter`` (evolve/jitter.py)."""
         scenarios = self.scenarios()
         if generation is not None:
-            scenarios = jittered(scenarios, self.trial.timing_jitter, self.ga.seed, generation)
+            scenarios = jittered(scenarios, self.trial.timing_jitter, self.ga.seed, generation, self.trial.timing_draws)
         return Scoring(scenarios, self.trial.aggregate)
+
+    def trials_per_genome(self) -> int:
+        """How many trials the search gives each genome: every scenario, once per draw."""
+        return len(self.scenarios()) * (self.trial.timing_draws if self.trial.timing_jitter > 0 else 1)
 
     def trial_table(self) -> dict[str, Any]:
         """The ``[trial]`` table as a config file and a run's record hold it: every key."""
         cs, loop = self.settings.controller_settings, self.settings
         return {"scenario": self.trial.scenario, "extra_scenarios": list(self.trial.extra_scenarios),
                 "duration": self.trial.duration, "aggregate": self.trial.aggregate,
-                "timing_jitter": self.trial.timing_jitter,
+                "timing_jitter": self.trial.timing_jitter, "timing_draws": self.trial.timing_draws,
                 **{k: getattr(loop, k) for k in LOOP_KEYS},
                 "internal_step": cs.internal_step, "integrator": cs.integrator.name.lower(),
                 "slope_unit": cs.slope_unit, "tau_map": cs.tau_map}

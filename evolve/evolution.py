@@ -134,7 +134,7 @@ def header(cfg: EvolutionConfig, run: Path, evaluator: Evaluator, generation: in
     many trials are left, where they run."""
     scenarios, ga = cfg.scenarios(), cfg.ga
     per_genome = ", ".join(f"{s.name} ({s.duration:g} s)" for s in scenarios)
-    left = ga.trials_after(generation) * len(scenarios)
+    left = ga.trials_after(generation) * cfg.trials_per_genome()
     where = getattr(evaluator, "description", type(evaluator).__name__)
     start = "from generation 0" if generation < 0 else f"continuing with generation {generation + 1}"
     if ga.algorithm == "cmaes":
@@ -142,7 +142,9 @@ def header(cfg: EvolutionConfig, run: Path, evaluator: Evaluator, generation: in
     else:
         who = f"{ga.population} genomes ({ga.elites} elite{'' if ga.elites == 1 else 's'} kept, not scored again)"
     jitter = cfg.trial.timing_jitter
-    moved = f" (each generation their slope changes moved by up to {jitter:g} s)" if jitter > 0 else ""
+    draws = cfg.trial.timing_draws
+    moved = (f" (each generation their slope changes moved by up to {jitter:g} s"
+             + (f", in {draws} draws" if draws > 1 else "") + ")") if jitter > 0 else ""
     checked = len(ga.validation_set())
     validated = f"; at the end its Exudyn walkers run {checked} validation profiles each" if checked else ""
     told = "; CMA-ES is told the lower of each confirmed genome's two engines' scores" if ga.tell == "lower" else ""
@@ -336,7 +338,7 @@ def evolve(cfg: EvolutionConfig, run: Path, evaluator: Evaluator, resume: bool =
     version = ckpt.code_version()
     if state.generation < 0:  # generation 0, drawn and not yet evaluated: resumable from the first trial on
         _checkpoint(run, state, cfg, version)
-    total, per_genome = cfg.ga.generations, len(cfg.scenarios())
+    total, per_genome = cfg.ga.generations, cfg.trials_per_genome()
     progress(header(cfg, run, evaluator, state.generation))
     session_genomes, t_start, before = 0, time.perf_counter(), state.elapsed()
 

@@ -89,8 +89,17 @@ def _v3_to_v4(record: dict[str, Any]) -> dict[str, Any]:
     return record
 
 
+def _v4_to_v5(record: dict[str, Any]) -> dict[str, Any]:
+    """Version 5 adds [trial] ``timing_draws``, how many draws of the moved training profiles each
+    generation scores every genome on. Every run of version 4 scored one draw (or the profiles as
+    given, without a jitter): the record gets ``timing_draws = 1`` and replays, resumes and reuses
+    its scores as it did."""
+    _fill(record, {"trial": {"timing_draws": 1}})
+    return record
+
+
 #: ``UPGRADES[v]`` brings a config of version ``v`` to version ``v + 1``: one step per version
-UPGRADES: tuple[Callable[[dict[str, Any]], dict[str, Any]], ...] = (_v0_to_v1, _v1_to_v2, _v2_to_v3, _v3_to_v4)
+UPGRADES: tuple[Callable[[dict[str, Any]], dict[str, Any]], ...] = (_v0_to_v1, _v1_to_v2, _v2_to_v3, _v3_to_v4, _v4_to_v5)
 
 
 def version_of(record: Mapping[str, Any]) -> int:

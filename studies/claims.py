@@ -178,7 +178,9 @@ def fitness_claims(run: Path) -> list[Claim]:
     duration = trial.get("duration") or get_scenario(trial.get("scenario", "paper")).duration
     if len(names) > 1:
         jitter = trial.get("timing_jitter", 0.0)
-        moved = f", their slope changes moved by up to {jitter:g} s each generation" if jitter else ""
+        draws = trial.get("timing_draws", 1)
+        moved = (f", their slope changes moved by up to {jitter:g} s each generation"
+                 + (f" in {draws} draws" if draws > 1 else "")) if jitter else ""
         what = (f"best fitness: {AGGREGATE_WORDS[trial.get('aggregate', 'mean')]} eq. 15 distance over {len(names)} "
                 f"profiles ({', '.join(names)}), {duration:g} s each{moved}")
         verdict = Verdict("not comparable", "the paper scores one profile")

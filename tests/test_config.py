@@ -182,7 +182,8 @@ def test_one_settings_type_per_concern_and_the_record_unchanged():
     root = Path(__file__).resolve().parents[1]
     best = json.loads((root / "docs" / "figures" / "results" / "three-profiles-deg-fast" / "best.json").read_text())
     assert config_of_record(best["config"]).to_dict()["trial"] == {**V0_LEFT_OUT["trial"], "timing_jitter": 0.0,
-                                                                   **best["config"]["trial"]}  # version 2's key
+                                                                   "timing_draws": 1,  # versions 2 and 5's keys
+                                                                   **best["config"]["trial"]}
     with pytest.raises(ValueError, match="trial.integrator = 'rk5'"):
         from_mapping({"trial": {"integrator": "rk5"}})
     with pytest.raises(ValueError, match=r"\[trial\] has unknown key\(s\) step"):

@@ -83,9 +83,9 @@ class Recording(SerialEvaluator):
         return super().evaluate(genomes, scenario, settings, done)
 
 
-def jittery(generations=3):
+def jittery(generations=3, draws=1):
     cfg = from_mapping({"evolution": {"algorithm": "cmaes", "population": 4, "elites": 1, "seed": 2},
-                        "trial": {"timing_jitter": 0.05, "extra_scenarios": [
+                        "trial": {"timing_jitter": 0.05, "timing_draws": draws, "extra_scenarios": [
                             {"name": "early", "duration": 0.3, "times": [0.0, 0.15], "slopes_deg": [0.0, 10.0]}]}})
     return with_overrides(cfg, generations=generations, duration=0.3)
 
@@ -122,3 +122,34 @@ def test_a_run_with_a_jitter_takes_no_recorded_score():
     reusing = ReusingEvaluator(inner, {genes: ev.Score(1.0, "ok", "")}, cfg)
     assert reusing.evaluate([genes], cfg.scoring(), cfg.settings)[0].fitness == 1.0 and not inner.seen
     assert reusing.evaluate([genes], cfg.scoring(0), cfg.settings)[0].fitness != 1.0 and len(inner.seen) == 1
+
+
+def test_more_draws_are_the_first_draw_and_others_of_their_own():
+    profiles = (get_scenario("paper"), get_scenario("scenario-b"))
+    one, two = (jittered(profiles, 0.75, seed=3, generation=7, draws=n) for n in (1, 2))
+    assert len(two) == 4 and two[:2] == one and two[2:] != one
+    for nominal, drawn in zip(profiles * 2, two):
+        shift = np.subtract(drawn.slope.times, nominal.slope.times)
+        assert drawn.name == nominal.name and shift[0] == 0.0 and np.all(np.abs(shift) <= 0.75)
+    assert jittered(profiles, 0.75, seed=3, generation=7, draws=2) == two
+
+
+@pytest.mark.parametrize("table, words", [
+    ({"timing_jitter": 0.5, "timing_draws": 0}, "timing_draws = 0: expected a whole number of draws from 1 to 100"),
+    ({"timing_jitter": 0.5, "timing_draws": 1.5}, "timing_draws = 1.5"),
+    ({"timing_draws": 2}, r"timing_draws = 2: more than one draw .* only with a trial.timing_jitter above 0"),
+])
+def test_a_bad_number_of_draws_is_named(table, words):
+    with pytest.raises(ValueError, match=words):
+        from_mapping({"trial": table})
+
+
+def test_a_run_of_two_draws_scores_each_genome_on_both(tmp_path):
+    base, cfg = jittery(2), jittery(2, draws=2)
+    seen, lines = Recording(), []
+    evolve(cfg, tmp_path, seen, progress=lines.append, export_best=False)
+    assert "moved by up to 0.05 s, in 2 draws)" in lines[0] and "(4 per genome)" in lines[-2]
+    assert seen.seen == [tuple(s.slope.times for s in cfg.scoring(g).scenarios) for g in range(2)]
+    assert all(len(times) == 4 for times in seen.seen) and cfg.trials_per_genome() == 4
+    # the first draw is the one-draw run's; the fitness the mean over both
+    assert seen.seen[0][:2] == tuple(s.slope.times for s in base.scoring(0).scenarios)
