@@ -11,7 +11,8 @@ uncertain parameter moved at a time (contact friction, stiffness and damping, th
 damping, a roll damping, the tail servo's gain). A parameter whose change makes the fallers fall
 and leaves the walkers walking would be the engines' difference, and training over its range would
 carry MuJoCo's walkers to Exudyn. Writes ``agreement.csv`` (per change and group: how many walk
-both profiles), ``agreement.json`` (per genome and trial) and ``agreement.png``. Not a test: it reads
+both profiles), ``agreement.json`` (per genome and trial) and ``agreement.png`` (``--replot``
+draws it again from the csv). Not a test: it reads
 run folders and takes about 15 min of one core for 44 genomes.
 """
 from __future__ import annotations
@@ -62,7 +63,12 @@ def main() -> None:
     p.add_argument("--out", type=Path, required=True)
     p.add_argument("--fallers", type=int, default=24, help="how many Exudyn fallers to sample (default 24)")
     p.add_argument("--seed", type=int, default=1, help="the sample's seed (default 1)")
+    p.add_argument("--replot", action="store_true", help="draw agreement.png again from DIR's agreement.csv")
     a = p.parse_args()
+    if a.replot:
+        with open(a.out / "agreement.csv", newline="") as fh:
+            figure(list(csv.DictReader(fh)), a.out / "agreement.png")
+        return
     cfg = config_of_record(json.loads((a.runs[0] / "config.json").read_text()))
     scenarios = {s.name: s for s in cfg.scenarios()}
     missing = [n for n in PROFILES if n not in scenarios]
@@ -88,26 +94,29 @@ def main() -> None:
         w.writerows(table)
     (a.out / "agreement.json").write_text(json.dumps({"runs": [r.name for r in a.runs], "profiles": PROFILES,
                                                       "trials": trials}, indent=1) + "\n")
+    figure(table, a.out / "agreement.png")
+
+
+def figure(table: list[dict], path: Path) -> None:
+    """Per change, the share of each group that walks both profiles."""
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    fig, ax = plt.subplots(figsize=(8, 4.5), constrained_layout=True)
-    labels = list(CHANGES)
+    fig, ax = plt.subplots(figsize=(8, 5), constrained_layout=True)
+    labels = list(dict.fromkeys(t["change"] for t in table))
     for k, (group, colour) in enumerate((("exudyn walkers", "tab:green"), ("exudyn fallers", "tab:red"))):
-        share = [next(t["walk_both"] / t["genomes"] for t in table if t["change"] == c and t["group"] == group)
-                 for c in labels]
-        ax.barh([i + 0.4 * k for i in range(len(labels))], share, height=0.4, color=colour,
-                label=f"{group} ({len(walkers) if k == 0 else len(fallers)})")
+        rows = [next(t for t in table if t["change"] == c and t["group"] == group) for c in labels]
+        ax.barh([i + 0.4 * k for i in range(len(labels))], [int(t["walk_both"]) / int(t["genomes"]) for t in rows],
+                height=0.4, color=colour, label=f"{'walk' if k == 0 else 'fall'} in Exudyn: {rows[0]['genomes']} genomes")
     ax.set_yticks([i + 0.2 for i in range(len(labels))], labels)
     ax.invert_yaxis()
     ax.set_xlim(0, 1)
     ax.set_xlabel(f"share that walks {' and '.join(PROFILES)} in MuJoCo")
-    ax.set_title("MuJoCo walkers: does MuJoCo, changed, tell those that walk in Exudyn?")
-    ax.legend(loc="lower right")
-    fig.savefig(a.out / "agreement.png", dpi=100)
-
+    ax.set_title("A search's MuJoCo walkers, in MuJoCo with one parameter changed")
+    ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.12), ncol=2, frameon=False)
+    fig.savefig(path, dpi=100)
 
 if __name__ == "__main__":
     main()
