@@ -172,6 +172,7 @@ def test_the_paper_study_screened_in_mujoco_replays_to_the_bit(seed, fitness, ex
                                                  ("every-claim-validated-seed2", 3.445729847341073, 3.480739121426477),
                                                  ("every-claim-validated-seed3", 3.303103089923455, 3.4999353168708174),
                                                  ("every-claim-validated-seed4", 3.279512702869124, 3.3611962085752887),
+                                                 ("every-claim-validated-seed5", 3.244427561754501, 3.4357197033523894),
                                                  ("levers/validated-seed2-g100", 3.5026603658626514, 3.706982106877317)])
 def test_the_every_claim_controllers_replay_to_the_bit(run, mujoco, exudyn, tmp_path):
     """The every-claim-f65, -select, -jitter and -validated runs (docs/results.md leads with them), screened in
