@@ -127,8 +127,9 @@ class EvolutionConfig:
         return Scoring(scenarios, self.trial.aggregate)
 
     def trials_per_genome(self) -> int:
-        """How many trials the search gives each genome: every scenario, once per draw."""
-        return len(self.scenarios()) * (self.trial.timing_draws if self.trial.timing_jitter > 0 else 1)
+        """How many trials the search gives each genome: every scenario, once per draw (more than one
+        draw needs a jitter, :func:`~.jitter.check_draws`)."""
+        return len(self.scenarios()) * self.trial.timing_draws
 
     def trial_table(self) -> dict[str, Any]:
         """The ``[trial]`` table as a config file and a run's record hold it: every key."""

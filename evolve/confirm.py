@@ -111,11 +111,11 @@ def score_in_reference(cfg: EvolutionConfig, rows: list[dict], evaluator: Evalua
             alive = [i for i, s in zip(alive, got) if s.status == OK]
         scores = [_aggregate(scoring, ss) for ss in per]
         runs = [len(ss) for ss in per]
-        each = [{"exudyn_distances_m": [s.fitness for s in ss], "exudyn_statuses": [s.status for s in ss]}
-                for ss in per]
+    # until a fall, each profile's distance and status, which reference_estimate reads
+    each = ([{"exudyn_distances_m": [s.fitness for s in ss], "exudyn_statuses": [s.status for s in ss]}
+             for ss in per] if until_a_fall else [{}] * len(rows))
     return [{**r, "engine": cfg.model.solver.engine, "exudyn_fitness_m": s.fitness, "exudyn_status": s.status,
-             "exudyn_message": s.message, "exudyn_scenarios_run": n, **(each[i] if until_a_fall else {})}
-            for i, (r, s, n) in enumerate(zip(rows, scores, runs))]
+             "exudyn_message": s.message, "exudyn_scenarios_run": n, **e} for r, s, n, e in zip(rows, scores, runs, each)]
 
 
 def reference_estimate(cfg: EvolutionConfig, row: dict, evaluator: Evaluator) -> float:

@@ -50,10 +50,10 @@ def test_a_bad_confirm_mode_is_named():
         from_mapping({"evolution": {"confirm": "always"}})
 
 
-def small(confirm, generations=3):
-    """CMA-ES, 4 genomes, 1 s trials in MuJoCo."""
+def small(confirm, generations=3, **evolution):
+    """CMA-ES, 4 genomes, 1 s trials in MuJoCo (``evolution``: more [evolution] keys)."""
     cfg = from_mapping({"evolution": {"algorithm": "cmaes", "population": 4, "elites": 1, "generations": generations, "seed": 4,
-                                      "confirm": confirm}, "trial": {"duration": 1.0}})
+                                      "confirm": confirm, **evolution}, "trial": {"duration": 1.0}})
     return with_overrides(cfg, engine="mujoco")
 
 

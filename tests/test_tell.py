@@ -44,11 +44,8 @@ def test_the_estimate_is_exudyns_distances_to_its_fall_and_the_fast_engines_afte
 
 
 def told(generations=3):
-    """test_confirm's small run (CMA-ES, 4 genomes, 1 s trials in MuJoCo) with ``tell = "lower"``."""
-    cfg = from_mapping({"evolution": {"algorithm": "cmaes", "population": 4, "elites": 1, "generations": generations,
-                                      "seed": 4,
-                                      "confirm": "each-generation", "tell": "lower"}, "trial": {"duration": 1.0}})
-    return with_overrides(cfg, engine="mujoco")
+    """test_confirm's small run with ``tell = "lower"``."""
+    return small("each-generation", generations, tell="lower")
 
 
 @pytest.fixture(scope="module")
