@@ -197,8 +197,12 @@ def test_the_every_claim_controllers_replay_to_the_bit(run, mujoco, exudyn, tmp_
                                          ("every-claim-select-seed3", 3.2355027457497467),
                                          ("every-claim-jitter-seed2", 3.5761127104714707),
                                          ("every-claim-jitter-seed3", 3.521938343878243),
+                                         ("every-claim-validated-seed1", 3.5845188996693804),
                                          ("every-claim-validated-seed2", 3.480739121426477),
-                                         ("every-claim-validated-seed3", 3.4999353168708174)])
+                                         ("every-claim-validated-seed3", 3.4999353168708174),
+                                         ("every-claim-validated-seed4", 3.3611962085752887),
+                                         ("every-claim-validated-seed5", 3.4357197033523894),
+                                         ("every-claim-validated-seed6", 3.578208945103823)])
 def test_the_every_claim_controllers_replay_in_exudyn_to_the_bit(run, exudyn, tmp_path):
     from tailwalker.studies.cli import main
 
