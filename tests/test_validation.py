@@ -127,10 +127,11 @@ def test_a_validation_trial_counts_walking_as_the_slope_studies_do():
     assert (v["status"], v["speed_mps"], v["forward_m"]) == (s["status"], s["speed_on_slope_mps"], s["forward_m"])
 
 
-def test_training_validation_and_claims_profiles_are_apart():
-    cfg = load_config(CONFIG)
+@pytest.mark.parametrize("config, count", [(CONFIG, 17), (CONFIG.with_name("every-claim-dense.toml"), 38)])
+def test_training_validation_and_claims_profiles_are_apart(config, count):
+    cfg = load_config(config)
     vs = cfg.ga.validation_set()
-    assert len(vs) == 17
+    assert len(vs) == count
     def profile(s):
         return json.dumps([s.slope.times, s.slope.values])
 
@@ -139,7 +140,7 @@ def test_training_validation_and_claims_profiles_are_apart():
     claims = {profile(scenario_for(study, d, 25.0, 5.0)) for study in ("slope-range", "initial-conditions")
               for d in range(-6, 15)}
     claims |= {profile(get_scenario(name)) for name in ("paper", "scenario-a", "scenario-b", *UNSEEN)}
-    assert len(validating) == 17 and not validating & training and not validating & claims
+    assert len(validating) == count and not validating & training and not validating & claims
 
 
 def small(validation_table=None, generations=2):
