@@ -179,8 +179,8 @@ def test_the_paper_study_screened_in_mujoco_replays_to_the_bit(seed, fitness, ex
                                                  ("every-claim-draws-seed2", 3.4930142269329667, 3.5706303727449678),
                                                  ("every-claim-dense-seed1", 3.4662819263121434, 3.5862304995477627)])
 def test_the_every_claim_controllers_replay_to_the_bit(run, mujoco, exudyn, tmp_path):
-    """The every-claim-f65, -select, -jitter and -validated runs (docs/results.md leads with them), screened in
-    MuJoCo: each best.json replays on the paper trial in MuJoCo, the engine it records, to the bit; its
+    """The every-claim-f65, -select, -jitter, -validated, -draws and -dense runs (docs/results.md leads with
+    them), screened in MuJoCo: each best.json replays on the paper trial in MuJoCo, the engine it records, to the bit; its
     paper-trial study, run in Exudyn, holds the distance an Exudyn replay gives (the slow test replays
     it)."""
     from tailwalker.studies.cli import main
@@ -282,7 +282,7 @@ def test_the_committed_slope_reader_is_what_its_command_makes_and_replays(folder
                                  "levers/validated-seed2-g100", "every-claim-draws-seed1",
                                  "every-claim-draws-seed2", "every-claim-dense-seed1"])
 def test_a_validated_run_reports_the_walker_its_validation_chooses(run):
-    """Each committed every-claim-validated run's best.json is, from its own record and with no
+    """Each committed validated run's best.json (every-claim-validated, -draws, -dense) is, from its own record and with no
     simulation, the walker that walks the most validation profiles (then the higher Exudyn score):
     its confirm.json rows, validation.json trials and validation.csv agree."""
     from tailwalker.evolve.validation import select_validated

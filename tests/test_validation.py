@@ -143,6 +143,15 @@ def test_training_validation_and_claims_profiles_are_apart(config, count):
     assert len(validating) == count and not validating & training and not validating & claims
 
 
+def test_every_claim_dense_is_every_claim_draws_but_its_validation():
+    """every-claim-dense.toml re-validates a finished every-claim-draws run (``evolve --resume --force``),
+    which is only the same search if nothing but the validation differs."""
+    dense, draws = (load_config(CONFIG.with_name(n)).to_dict() for n in ("every-claim-dense.toml",
+                                                                          "every-claim-draws.toml"))
+    assert dense["evolution"].pop("validation") != draws["evolution"].pop("validation")
+    assert dense == draws
+
+
 def small(validation_table=None, generations=2):
     """CMA-ES, 4 genomes, 1 s trials in MuJoCo, confirmed each generation."""
     evo = {"algorithm": "cmaes", "population": 4, "elites": 1, "generations": generations, "seed": 4,
