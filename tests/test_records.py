@@ -177,7 +177,8 @@ def test_the_paper_study_screened_in_mujoco_replays_to_the_bit(seed, fitness, ex
                                                  ("levers/validated-seed2-g100", 3.5026603658626514, 3.706982106877317),
                                                  ("every-claim-draws-seed1", 3.5517556655073648, 3.6170512645808675),
                                                  ("every-claim-draws-seed2", 3.4930142269329667, 3.5706303727449678),
-                                                 ("every-claim-dense-seed1", 3.4662819263121434, 3.5862304995477627)])
+                                                 ("every-claim-dense-seed1", 3.4662819263121434, 3.5862304995477627),
+                                                 ("every-claim-dense-seed2", 3.4930142269329667, 3.5706303727449678)])
 def test_the_every_claim_controllers_replay_to_the_bit(run, mujoco, exudyn, tmp_path):
     """The every-claim-f65, -select, -jitter, -validated, -draws and -dense runs (docs/results.md leads with
     them), screened in MuJoCo: each best.json replays on the paper trial in MuJoCo, the engine it records, to the bit; its
@@ -208,7 +209,8 @@ def test_the_every_claim_controllers_replay_to_the_bit(run, mujoco, exudyn, tmp_
                                          ("every-claim-validated-seed6", 3.578208945103823),
                                          ("every-claim-draws-seed1", 3.6170512645808675),
                                          ("every-claim-draws-seed2", 3.5706303727449678),
-                                         ("every-claim-dense-seed1", 3.5862304995477627)])
+                                         ("every-claim-dense-seed1", 3.5862304995477627),
+                                         ("every-claim-dense-seed2", 3.5706303727449678)])
 def test_the_every_claim_controllers_replay_in_exudyn_to_the_bit(run, exudyn, tmp_path):
     from tailwalker.studies.cli import main
 
@@ -280,7 +282,8 @@ def test_the_committed_slope_reader_is_what_its_command_makes_and_replays(folder
 @pytest.mark.parametrize("run", ["every-claim-validated-seed1", "every-claim-validated-seed2",
                                  "every-claim-validated-seed3", "every-claim-validated-seed6",
                                  "levers/validated-seed2-g100", "every-claim-draws-seed1",
-                                 "every-claim-draws-seed2", "every-claim-dense-seed1"])
+                                 "every-claim-draws-seed2", "every-claim-dense-seed1",
+                                 "every-claim-dense-seed2"])
 def test_a_validated_run_reports_the_walker_its_validation_chooses(run):
     """Each committed validated run's best.json (every-claim-validated, -draws, -dense) is, from its own record and with no
     simulation, the walker that walks the most validation profiles (then the higher Exudyn score):
