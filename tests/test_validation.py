@@ -127,7 +127,8 @@ def test_a_validation_trial_counts_walking_as_the_slope_studies_do():
     assert (v["status"], v["speed_mps"], v["forward_m"]) == (s["status"], s["speed_on_slope_mps"], s["forward_m"])
 
 
-@pytest.mark.parametrize("config, count", [(CONFIG, 17), (CONFIG.with_name("every-claim-dense.toml"), 38)])
+@pytest.mark.parametrize("config, count", [(CONFIG, 17), (CONFIG.with_name("every-claim-dense.toml"), 38),
+                                           (CONFIG.with_name("every-claim-phase.toml"), 58)])
 def test_training_validation_and_claims_profiles_are_apart(config, count):
     cfg = load_config(config)
     vs = cfg.ga.validation_set()
@@ -143,13 +144,13 @@ def test_training_validation_and_claims_profiles_are_apart(config, count):
     assert len(validating) == count and not validating & training and not validating & claims
 
 
-def test_every_claim_dense_is_every_claim_draws_but_its_validation():
-    """every-claim-dense.toml re-validates a finished every-claim-draws run (``evolve --resume --force``),
-    which is only the same search if nothing but the validation differs."""
-    dense, draws = (load_config(CONFIG.with_name(n)).to_dict() for n in ("every-claim-dense.toml",
-                                                                          "every-claim-draws.toml"))
-    assert dense["evolution"].pop("validation") != draws["evolution"].pop("validation")
-    assert dense == draws
+@pytest.mark.parametrize("name", ["every-claim-dense.toml", "every-claim-phase.toml"])
+def test_a_revalidating_config_is_every_claim_draws_but_its_validation(name):
+    """every-claim-dense.toml and -phase.toml re-validate a finished every-claim-draws run (``evolve
+    --resume --force``), which is only the same search if nothing but the validation differs."""
+    other, draws = (load_config(CONFIG.with_name(n)).to_dict() for n in (name, "every-claim-draws.toml"))
+    assert other["evolution"].pop("validation") != draws["evolution"].pop("validation")
+    assert other == draws
 
 
 def small(validation_table=None, generations=2):
