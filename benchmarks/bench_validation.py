@@ -4,7 +4,7 @@ Run: python benchmarks/bench_validation.py RUN [--genome FILE]
 
 Runs each validation profile of the run's config (``[evolution] validation``, the trials
 evolve/validation.py runs per confirmed walker: 17 in every-claim-validated.toml, 38 in
-every-claim-dense.toml) for the run's ``best.json`` (or ``--genome``), one
+every-claim-dense.toml, 58 in every-claim-phase.toml) for the run's ``best.json`` (or ``--genome``), one
 after another in one process, as the validation does, and prints per profile the simulated time, the
 wall and CPU seconds and the simulated seconds per CPU second, then the total. A walker that falls
 early costs less than one that walks every profile; the run's best.json is its most-walking walker,
