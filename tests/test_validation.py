@@ -128,7 +128,8 @@ def test_a_validation_trial_counts_walking_as_the_slope_studies_do():
 
 
 @pytest.mark.parametrize("config, count", [(CONFIG, 17), (CONFIG.with_name("every-claim-dense.toml"), 38),
-                                           (CONFIG.with_name("every-claim-phase.toml"), 58)])
+                                           (CONFIG.with_name("every-claim-phase.toml"), 58),
+                                           (CONFIG.with_name("every-claim-drops.toml"), 68)])
 def test_training_validation_and_claims_profiles_are_apart(config, count):
     cfg = load_config(config)
     vs = cfg.ga.validation_set()
@@ -144,9 +145,9 @@ def test_training_validation_and_claims_profiles_are_apart(config, count):
     assert len(validating) == count and not validating & training and not validating & claims
 
 
-@pytest.mark.parametrize("name", ["every-claim-dense.toml", "every-claim-phase.toml"])
+@pytest.mark.parametrize("name", ["every-claim-dense.toml", "every-claim-phase.toml", "every-claim-drops.toml"])
 def test_a_revalidating_config_is_every_claim_draws_but_its_validation(name):
-    """every-claim-dense.toml and -phase.toml re-validate a finished every-claim-draws run (``evolve
+    """every-claim-dense.toml, -phase.toml and -drops.toml re-validate a finished every-claim-draws run (``evolve
     --resume --force``), which is only the same search if nothing but the validation differs."""
     other, draws = (load_config(CONFIG.with_name(n)).to_dict() for n in (name, "every-claim-draws.toml"))
     assert other["evolution"].pop("validation") != draws["evolution"].pop("validation")
