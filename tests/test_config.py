@@ -75,8 +75,7 @@ def test_shipped_study_configs_load(monkeypatch):
     repository root (where docs/results.md runs them), and each config's scenarios resolve."""
     from pathlib import Path
 
-    import tomllib
-
+    from tailwalker.model.config import read_toml
     from tailwalker.model.scenarios import get_scenario
 
     root = Path(__file__).resolve().parents[1]
@@ -86,7 +85,7 @@ def test_shipped_study_configs_load(monkeypatch):
     profiles = configs = 0
     for path in files:
         rel = str(path.relative_to(root))
-        if "slopes_deg" in tomllib.loads(path.read_text()):  # a profile's own key, not one inside a config's table
+        if "slopes_deg" in read_toml(path):  # a profile's own key, not one inside a config's table
             scenario = get_scenario(rel)
             assert scenario.duration > 0 and len(scenario.slope.values) > 0
             profiles += 1
