@@ -92,24 +92,48 @@ def fitness_figure(generations: Sequence[int], best: Sequence[float], mean: Sequ
     save(fig, path)
 
 
+def _column_groups(profiles: Sequence[tuple]) -> list[tuple[str, list[str]]]:
+    """The validation's columns in groups, each a label and its columns' tick labels: the steps
+    from level ground to one slope (ticked with the step's time), the starts at rest (ticked with the
+    slope), then the further profiles (ticked with their names)."""
+    groups: list[tuple[str, list[str]]] = []
+    for name, kind, slope, at in profiles:
+        label, tick = (f"{np.degrees(slope):g} deg\nat [s]", f"{at:g}") if kind == "step" else \
+            ("start on\n[deg]", f"{np.degrees(slope):g}") if kind == "start" else ("profiles", name)
+        if groups and groups[-1][0] == label:
+            groups[-1][1].append(tick)
+        else:
+            groups.append((label, [tick]))
+    return groups
+
+
 def validation_figure(path: Path, walkers: Sequence[dict], vs, selected: dict | None, seed: int) -> None:
     """The validation grid (evolve/validation.py): one row per confirmed walker, one column per
     validation profile, green where it walks and red where it does not; the reported walker's row
-    is marked."""
+    is marked. Columns come in groups (a slope's steps at their times, the starts, the further
+    profiles), labelled along the top, so that many step times stay narrow columns."""
     profiles = vs.profiles()
     grid = np.array([[name not in r["validation_fails"] for name, *_ in profiles] for r in walkers], dtype=float)
-    fig, ax = plt.subplots(figsize=(max(6.0, 0.45 * len(profiles) + 3.5), max(2.2, 0.4 * len(walkers) + 1.8)))
+    groups = _column_groups(profiles)
+    named = sum(len(ticks) for label, ticks in groups if label == "profiles")
+    width = 0.24 * (len(profiles) - named) + 0.45 * named + 3.5
+    fig, ax = plt.subplots(figsize=(max(6.0, width), max(2.6, 0.4 * len(walkers) + 2.4)))
     ax.imshow(grid.reshape(len(walkers), len(profiles)), cmap="RdYlGn", vmin=0, vmax=1, aspect="auto")
     ax.set_xticks(range(len(profiles)))
-    ax.set_xticklabels([f"{np.degrees(s):g} deg at {at:g} s" if kind == "step" else
-                        f"start on {np.degrees(s):g} deg" if kind == "start" else name
-                        for name, kind, s, at in profiles], rotation=60, ha="right", fontsize=8)
+    ax.set_xticklabels([t for _, ticks in groups for t in ticks], rotation=90, fontsize=7)
     ax.set_yticks(range(len(walkers)))
     ax.set_yticklabels([f"{'> ' if r is selected else ''}{r['source']} ({r['validation_walked']}/"
                         f"{r['validation_of']}, {r['exudyn_fitness_m']:.3f} m)" for r in walkers], fontsize=8)
     ax.set_xticks(np.arange(len(profiles) + 1) - 0.5, minor=True)
     ax.set_yticks(np.arange(len(walkers) + 1) - 0.5, minor=True)
-    ax.grid(which="minor", color="white", lw=1.5)
+    ax.grid(which="minor", color="white", lw=1.0)
     ax.tick_params(which="minor", length=0)
-    finish(fig, path, f"seed {seed}: the confirmed walkers on the validation profiles in Exudyn "
-                      f"(green walks; > the one reported)")
+    edges = np.cumsum([0] + [len(ticks) for _, ticks in groups])
+    for x in edges[1:-1]:
+        ax.axvline(x - 0.5, color="white", lw=4)
+    top = ax.secondary_xaxis("top")
+    top.set_xticks((edges[:-1] + edges[1:]) / 2 - 0.5, [label for label, _ in groups], fontsize=8)
+    top.tick_params(length=0)
+    finish(fig, path, f"seed {seed}: the confirmed walkers on the validation profiles in Exudyn: steps from level "
+                      f"ground to each slope at the times ticked, starts at rest, further profiles (green walks; "
+                      f"> the one reported)")

@@ -43,6 +43,8 @@ def test_simulate_writes_its_outputs(tmp_path):
     (["study", "slope-range", "--genome", "GENOME", "--from", "5", "--to", "1"], "--from"),
     (["study", "step-timing", "--genome", "GENOME", "--from", "6", "--to", "5"], "--from <= --to"),
     (["study", "step-timing", "--genome", "GENOME", "--to", "30"], "--to < --duration"),
+    (["study", "step-timing", "--genome", "GENOME", "--profile", "shuffled-staircase", "--change", "9"], "--change 9"),
+    (["study", "step-timing", "--genome", "GENOME", "--profile", "cliff"], "cliff"),
     (["study", "paper-trial", "--run", "no-such-run"], "no-such-run"),
     (["evolve", "--generations", "0"], "generations"),
     (["simulate", "--slopes", "0,2", "--theta0", "0.06,0.06,0.07"], "--theta0 0.06,0.06,0.07: 3 values for 2 slopes"),

@@ -129,7 +129,8 @@ def test_a_validation_trial_counts_walking_as_the_slope_studies_do():
 
 @pytest.mark.parametrize("config, count", [(CONFIG, 17), (CONFIG.with_name("every-claim-dense.toml"), 38),
                                            (CONFIG.with_name("every-claim-phase.toml"), 58),
-                                           (CONFIG.with_name("every-claim-drops.toml"), 68)])
+                                           (CONFIG.with_name("every-claim-drops.toml"), 68),
+                                           (CONFIG.with_name("every-claim-updown.toml"), 58)])
 def test_training_validation_and_claims_profiles_are_apart(config, count):
     cfg = load_config(config)
     vs = cfg.ga.validation_set()
@@ -222,3 +223,13 @@ def test_further_profiles_are_recorded_as_tables_and_a_changed_set_keeps_the_tri
     ran.clear()
     out = validate(tmp_path, cfg, confirmed_rows(), progress=lambda s: None)
     assert ran == ["up", "up"] and out[0]["validation_of"] == 6
+
+
+def test_the_validation_figure_groups_its_columns_by_kind_and_slope():
+    from tailwalker.evolve.figures import _column_groups
+    groups = _column_groups(load_config(CONFIG.with_name("every-claim-phase.toml")).ga.validation_set().profiles())
+    assert [label.split("\n")[0] for label, _ in groups] == ["-2.5 deg", "3.5 deg", "7.5 deg", "9.5 deg", "11.5 deg",
+                                                             "start on", "profiles"]
+    assert groups[0][1] == ["4.1", "4.3", "4.5", "4.7", "4.9", "5.1", "5.3", "5.5", "5.7", "5.9"]
+    assert groups[5][1] == ["-2.5", "0.5", "3.5", "6.5", "10.5"]
+    assert groups[6][1] == ["validation-up", "validation-down", "validation-shuffled"]
