@@ -160,9 +160,11 @@ class EvolutionConfig:
         """Build the scenarios once, so a bad one (or a jitter that would reorder their slope changes)
         fails before any trial (the settings check themselves)."""
         check_jitter(self.trial.timing_jitter, self.scenarios())
-        for name, kind, spec, _ in self.ga.validation_set().profiles():
+        for name, kind, spec, at in self.ga.validation_set().profiles():
             if kind == "scenario":
                 get_scenario(spec)
+            elif kind == "moved":
+                get_scenario(spec["scenario"]).with_change_at(spec["change"], at)
         return self
 
 
@@ -243,13 +245,25 @@ def from_mapping(data: dict[str, Any], base: Path | None = None) -> EvolutionCon
     model = with_tables(evolution_model(), data.get("model", {}))
     ranges = dataclass_from_table(OutputRanges, data.get("ranges", {}), "ranges")
     evolution = dict(data.get("evolution", {}))
-    if isinstance(evolution.get("validation"), dict) and isinstance(evolution["validation"].get("scenarios"), list):
-        evolution["validation"] = {**evolution["validation"], "scenarios": [
-            recorded_spec(x, base) for x in evolution["validation"]["scenarios"]]}  # a profile file: its table
+    if isinstance(evolution.get("validation"), dict):
+        evolution["validation"] = _recorded_validation(evolution["validation"], base)
     cfg = EvolutionConfig(ga=dataclass_from_table(GAParameters, evolution, "evolution"),
                           trial=_trial_config(scoring, base),
                           settings=_trial_settings(loop, model, _controller_settings(controller, ranges)))
     return cfg.validate()
+
+
+def _recorded_validation(table: dict[str, Any], base: Path | None) -> dict[str, Any]:
+    """The validation table with each profile file it names (in ``scenarios`` and ``moved``) as its
+    table, as the run records it; anything malformed is left for the validation set to name."""
+    table = dict(table)
+    if isinstance(table.get("scenarios"), list):
+        table["scenarios"] = [recorded_spec(x, base) for x in table["scenarios"]]
+    if isinstance(table.get("moved"), list):
+        table["moved"] = [{**m, "scenario": recorded_spec(m["scenario"], base)}
+                          if isinstance(m, dict) and isinstance(m.get("scenario"), (str, dict)) else m
+                          for m in table["moved"]]
+    return table
 
 
 def load_config(path: Path | None) -> EvolutionConfig:

@@ -7,6 +7,7 @@ from typing import Sequence
 
 import numpy as np
 
+from tailwalker.model.scenarios import spec_name
 from tailwalker.model.plotting import finish, legend_outside, plt, save, span_axis, wrapped_ylabel
 
 from .paper_numbers import TABLE_2
@@ -95,11 +96,18 @@ def fitness_figure(generations: Sequence[int], best: Sequence[float], mean: Sequ
 def _column_groups(profiles: Sequence[tuple]) -> list[tuple[str, list[str]]]:
     """The validation's columns in groups, each a label and its columns' tick labels: the steps
     from level ground to one slope (ticked with the step's time), the starts at rest (ticked with the
-    slope), then the further profiles (ticked with their names)."""
+    slope), the further profiles (ticked with their names), then each moved change of a profile
+    (ticked with the change's time)."""
     groups: list[tuple[str, list[str]]] = []
     for name, kind, slope, at in profiles:
-        label, tick = (f"{np.degrees(slope):g} deg\nat [s]", f"{at:g}") if kind == "step" else \
-            ("start on\n[deg]", f"{np.degrees(slope):g}") if kind == "start" else ("profiles", name)
+        if kind == "step":
+            label, tick = f"{np.degrees(slope):g} deg\nat [s]", f"{at:g}"
+        elif kind == "start":
+            label, tick = "start on\n[deg]", f"{np.degrees(slope):g}"
+        elif kind == "moved":
+            label, tick = f"{spec_name(slope['scenario'])}\nchange {slope['change']} at [s]", f"{at:g}"
+        else:
+            label, tick = "profiles", name
         if groups and groups[-1][0] == label:
             groups[-1][1].append(tick)
         else:

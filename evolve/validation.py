@@ -43,6 +43,8 @@ def scenario(profile: tuple[str, str, Any, float | None], duration: float) -> Sc
     name, kind, slope, at = profile
     if kind == "scenario":
         return get_scenario(slope)
+    if kind == "moved":
+        return get_scenario(slope["scenario"]).with_change_at(slope["change"], at)
     return level_then(name, slope, at, duration) if kind == "step" else constant(name, slope, duration)
 
 
@@ -57,7 +59,7 @@ def validation_trial(genes: Sequence[float], profile: tuple[str, str, float, flo
     except Exception as exc:  # a diverging solver is a result, not a crash
         return {"status": ERROR, "message": traceback.format_exception_only(type(exc), exc)[-1].strip(),
                 "time_s": math.nan, "speed_mps": math.nan, "forward_m": math.nan, "walks": False}
-    speed = speed_after(r.series, at if kind == "step" else start_speed_from(trial_scenario.duration))
+    speed = speed_after(r.series, at if kind in ("step", "moved") else start_speed_from(trial_scenario.duration))
     forward = Progress.of(r.series).forward
     return {"status": r.status, "message": r.message, "time_s": float(r.series["t"][-1]), "speed_mps": speed,
             "forward_m": forward, "walks": walks_on(r.status, speed, forward)}
@@ -131,7 +133,8 @@ def write_validation(run: Path, cfg: EvolutionConfig, rows: Sequence[dict], sele
             for name, kind, slope, at in vs.profiles():
                 t = results[_key(r["genes"])][name]
                 w.writerow([r["source"], str(r is selected).lower(), f"{r['exudyn_fitness_m']:.6f}", name, kind,
-                            "" if kind == "scenario" else f"{math.degrees(slope):g}", "" if at is None else f"{at:g}",
+                            "" if kind in ("scenario", "moved") else f"{math.degrees(slope):g}",
+                            "" if at is None else f"{at:g}",
                             str(t["walks"]).lower(),
                             t["status"], f"{t['time_s']:.3f}", f"{t['speed_mps']:.4f}", f"{t['forward_m']:.4f}"])
     from .figures import validation_figure

@@ -6,9 +6,12 @@ training profiles alone, a matter of luck: a step of the slope is walked through
 on where in its stride it comes (docs/results.md). The validation is a third set of profiles, apart
 from the training profiles and from the profiles the claims are measured on: level ground then a
 constant slope from a given time (``steps_deg`` at each of ``step_times_s``), and starts at rest on
-constant slopes (``starts_deg``), each ``duration_s`` long, and any further profiles (``scenarios``:
-built-in names or profile files, recorded as tables like the training profiles). The run reports the walker that walks
-the most of them in Exudyn (evolve/validation.py).
+constant slopes (``starts_deg``), each ``duration_s`` long, any further profiles (``scenarios``:
+built-in names or profile files, recorded as tables like the training profiles), and profiles with
+one slope change moved to several times (``moved``: a list of tables ``{scenario = ..., change = K,
+times_s = [...]}``, the K-th change of that profile at each time, the rest of it as it is; a step
+that comes after other steps, met at several phases of the stride). The run reports the walker that
+walks the most of them in Exudyn (evolve/validation.py).
 
 Degrees and seconds at the user's edge, as the table is written; the trials run in radians. This
 module only reads and checks the table (no physics), so the ``[evolution]`` table can hold it.
@@ -19,12 +22,19 @@ import math
 from dataclasses import dataclass
 from typing import Any, Mapping
 
+from tailwalker.model.scenarios import spec_name
+
 #: the keys of the table, and what each holds
 KEYS = {"steps_deg": "slopes met after level ground [deg]",
         "step_times_s": "when each of those slopes begins [s]",
         "starts_deg": "slopes started on at rest [deg]",
         "scenarios": "further profiles: built-in names or profile files, as [trial] extra_scenarios",
+        "moved": "profiles with one slope change moved: tables {scenario, change, times_s}",
         "duration_s": "each trial's length [s]"}
+#: the keys of a ``moved`` table, and what each holds
+MOVED_KEYS = {"scenario": "the profile: a built-in name or a profile file",
+              "change": "which of its slope changes moves, counted from 1",
+              "times_s": "the times it moves to [s]"}
 #: the steepest slope a validation trial may ask, either way [deg]
 STEEPEST_DEG = 30.0
 DEFAULT_DURATION = 25.0
@@ -40,6 +50,8 @@ class ValidationSet:
     duration_s: float = DEFAULT_DURATION
     #: further profiles, each a built-in scenario's name or a scenario table (a profile file, read)
     scenarios: tuple[Any, ...] = ()
+    #: moved changes, each ``{"scenario": spec, "change": K, "times_s": [...]}`` (spec as in ``scenarios``)
+    moved: tuple[Mapping[str, Any], ...] = ()
 
     @classmethod
     def from_table(cls, table: Any) -> "ValidationSet":
@@ -77,7 +89,11 @@ class ValidationSet:
         scenarios = table.get("scenarios", [])
         if not isinstance(scenarios, (list, tuple)) or not all(isinstance(x, (str, Mapping)) for x in scenarios):
             raise ValueError(f"{where}.scenarios = {scenarios!r}: expected a list of scenario names or profile files")
-        return cls(lists["steps_deg"], lists["step_times_s"], lists["starts_deg"], float(duration), tuple(scenarios))
+        moved = table.get("moved", [])
+        if not isinstance(moved, (list, tuple)):
+            raise ValueError(f"{where}.moved = {moved!r}: expected a list of tables with {', '.join(MOVED_KEYS)}")
+        return cls(lists["steps_deg"], lists["step_times_s"], lists["starts_deg"], float(duration), tuple(scenarios),
+                   tuple(_moved(m, f"{where}.moved[{i}]") for i, m in enumerate(moved)))
 
     def table(self) -> dict[str, Any]:
         """The set as a run records it: every key, numbers as floats; an empty set as an empty
@@ -87,21 +103,45 @@ class ValidationSet:
         return {"steps_deg": list(self.steps_deg), "step_times_s": list(self.step_times_s),
                 "starts_deg": list(self.starts_deg), "duration_s": self.duration_s,
                 **({"scenarios": [dict(x) if isinstance(x, Mapping) else x for x in self.scenarios]}
-                   if self.scenarios else {})}
+                   if self.scenarios else {}),
+                **({"moved": [{**m, "scenario": dict(m["scenario"]) if isinstance(m["scenario"], Mapping)
+                               else m["scenario"], "times_s": list(m["times_s"])} for m in self.moved]}
+                   if self.moved else {})}
 
     def __len__(self) -> int:
         """How many trials a genome's validation runs."""
-        return len(self.steps_deg) * len(self.step_times_s) + len(self.starts_deg) + len(self.scenarios)
+        return (len(self.steps_deg) * len(self.step_times_s) + len(self.starts_deg) + len(self.scenarios)
+                + sum(len(m["times_s"]) for m in self.moved))
 
     def profiles(self) -> tuple[tuple[str, str, Any, float | None], ...]:
         """Each validation trial as (name, kind, slope [rad], the step's time [s] or None): every
-        step at every time (kind "step"), every start ("start"), then every further profile
-        ("scenario", with its spec in place of the slope)."""
+        step at every time (kind "step"), every start ("start"), every further profile ("scenario",
+        with its spec in place of the slope), then every moved change at every time ("moved", with
+        its table in place of the slope and the change's time)."""
         steps = tuple((f"validation-level-then-{d:g}-at-{t:g}s", "step", math.radians(d), t)
                       for d in self.steps_deg for t in self.step_times_s)
         starts = tuple((f"validation-start-on-{d:g}", "start", math.radians(d), None) for d in self.starts_deg)
         further = tuple((x["name"] if isinstance(x, Mapping) else str(x), "scenario", x, None) for x in self.scenarios)
-        return steps + starts + further
+        moved = tuple((f"{spec_name(m['scenario'])}-change-{m['change']}-at-{t:g}s", "moved", m, t)
+                      for m in self.moved for t in m["times_s"])
+        return steps + starts + further + moved
+
+
+def _moved(table: Any, where: str) -> dict[str, Any]:
+    """One ``moved`` table, checked: its keys, a change counted from 1 and a list of times [s]
+    (whether the profile has that change, and the times keep it between its neighbours, is checked
+    when the config builds its scenarios)."""
+    if not isinstance(table, Mapping) or set(table) != set(MOVED_KEYS):
+        raise ValueError(f"{where} = {table!r}: expected a table with exactly "
+                         + "; ".join(f"{k} ({what})" for k, what in MOVED_KEYS.items()))
+    spec, change, times = table["scenario"], table["change"], table["times_s"]
+    if not isinstance(spec, (str, Mapping)):
+        raise ValueError(f"{where}.scenario = {spec!r}: expected {MOVED_KEYS['scenario']}")
+    if not (isinstance(change, int) and not isinstance(change, bool) and change >= 1):
+        raise ValueError(f"{where}.change = {change!r}: expected {MOVED_KEYS['change']}")
+    if not (isinstance(times, (list, tuple)) and times and all(_number(t) and t > 0 for t in times)):
+        raise ValueError(f"{where}.times_s = {times!r}: expected a list of times after 0 s")
+    return {"scenario": spec, "change": change, "times_s": tuple(float(t) for t in times)}
 
 
 def _number(v: Any) -> bool:

@@ -64,6 +64,17 @@ class Scenario:
         return Scenario(self.name, SlopeProfile(tuple(times), self.slope.values, self.slope.interpolation),
                         self.duration)
 
+    def with_change_at(self, change: int, at: float) -> "Scenario":
+        """The same slopes with the ``change``'th slope change (counted from 1, the first after the
+        start) at ``at`` s and every other change where it was: one step of a profile met at another
+        phase of the stride. A change it does not have, or a time past its neighbours, is an error
+        naming it."""
+        changes = self.changes()
+        if not (isinstance(change, int) and 1 <= change <= len(changes)):
+            raise ValueError(f"scenario {self.name!r}: change {change!r}, expected 1 to {len(changes)} (its slope "
+                             f"changes at {', '.join(f'{t:g}' for t in changes) or 'none'} s)")
+        return self.with_changes_moved(tuple(at - t if k == change else 0.0 for k, t in enumerate(changes, start=1)))
+
     def changes(self) -> tuple[float, ...]:
         """The times [s] after the start at which the slope changes (or a ramp bends)."""
         return tuple(t for t in self.slope.times if t > 0)

@@ -93,19 +93,11 @@ def moved_change(slope_deg: float | None, spec: str | None, change: int) -> Move
     return MovedChange(scenario=scenario, spec=spec, change=change)
 
 
-def moved_to(spec: str, change: int, at: float, duration: float) -> Scenario:
-    """``spec``'s scenario for ``duration`` s with its ``change``'th slope change at ``at`` s."""
-    scenario = get_scenario(spec)
-    changes = scenario.changes()
-    offsets = tuple(at - t if k == change else 0.0 for k, t in enumerate(changes, start=1))
-    return scenario.with_changes_moved(offsets).with_duration(duration)
-
-
 def profile_trial(genes: list[float], settings: TrialSettings, spec: str, change: int, at: float,
                   duration: float) -> dict[str, Any]:
     """One trial of the profile with its change at ``at`` s; the speed is measured after that change,
     as slope-range measures it after its step."""
-    r = run_trial(genes, moved_to(spec, change, at, duration), settings)
+    r = run_trial(genes, get_scenario(spec).with_change_at(change, at).with_duration(duration), settings)
     moved = Progress.of(r.series)
     return {"status": r.status, "fitness_m": r.fitness, "forward_m": moved.forward, "lateral_m": moved.lateral,
             "duration_s": duration, "time_s": float(r.series["t"][-1]),

@@ -60,8 +60,8 @@ def test_a_profiles_change_moved_to_its_own_time_is_that_profiles_trial(tmp_path
 
 def test_a_moved_scenario_keeps_every_other_change(tmp_path):
     from tailwalker.model.scenarios import get_scenario
-    from tailwalker.studies.step_timing import moved_change, moved_to, step_times
-    moved = moved_to("shuffled-staircase", 3, 14.6, 25.0)
+    from tailwalker.studies.step_timing import moved_change, step_times
+    moved = get_scenario("shuffled-staircase").with_change_at(3, 14.6)
     assert moved.slope.times == (0.0, 5.0, 10.0, 14.6, 20.0)
     assert moved.slope.values == get_scenario("shuffled-staircase").slope.values
     step = moved_change(None, "shuffled-staircase", 3)
@@ -76,3 +76,7 @@ def test_a_moved_scenario_keeps_every_other_change(tmp_path):
         moved_change(7.0, "shuffled-staircase", 1)
     with pytest.raises(ValueError, match="no slope change"):
         moved_change(None, "constant:3", 1)
+    with pytest.raises(ValueError, match="change 0, expected 1 to 4"):
+        get_scenario("shuffled-staircase").with_change_at(0, 3.0)
+    with pytest.raises(ValueError, match="expected changes after 0 s, in their order"):
+        get_scenario("shuffled-staircase").with_change_at(2, 16.0)

@@ -55,6 +55,12 @@ def test_the_record_holds_every_key_as_floats_so_equal_sets_hash_alike():
     ({"steps_deg": [5]}, r"steps_deg = \[5.0\] with step_times_s = \[\]: expected both or neither"),
     ({"duration_s": 0}, r"validation.duration_s = 0: expected a positive number of seconds"),
     ("steep", r"validation = 'steep': expected a dict"),
+    ({"moved": {"scenario": "paper"}}, r"validation.moved = .*: expected a list of tables"),
+    ({"moved": [{"scenario": "paper", "change": 1}]}, r"validation.moved\[0\] = .*: expected a table with exactly scenario"),
+    ({"moved": [{"scenario": "paper", "change": 0, "times_s": [4]}]}, r"validation.moved\[0\].change = 0: expected which"),
+    ({"moved": [{"scenario": "paper", "change": 1, "times_s": []}]}, r"validation.moved\[0\].times_s = \[\]: expected a list"),
+    ({"moved": [{"scenario": "paper", "change": 5, "times_s": [4]}]}, r"scenario 'paper': change 5, expected 1 to 4"),
+    ({"moved": [{"scenario": "paper", "change": 2, "times_s": [4]}]}, r"expected changes after 0 s, in their order"),
 ])
 def test_a_bad_table_is_named(table, message):
     with pytest.raises(ValueError, match=message):
@@ -129,6 +135,7 @@ def test_a_validation_trial_counts_walking_as_the_slope_studies_do():
 
 @pytest.mark.parametrize("config, count", [(CONFIG, 17), (CONFIG.with_name("every-claim-dense.toml"), 38),
                                            (CONFIG.with_name("every-claim-phase.toml"), 58),
+                                           (CONFIG.with_name("every-claim-phase-down.toml"), 68),
                                            (CONFIG.with_name("every-claim-drops.toml"), 68),
                                            (CONFIG.with_name("every-claim-updown.toml"), 58)])
 def test_training_validation_and_claims_profiles_are_apart(config, count):
@@ -146,7 +153,8 @@ def test_training_validation_and_claims_profiles_are_apart(config, count):
     assert len(validating) == count and not validating & training and not validating & claims
 
 
-@pytest.mark.parametrize("name", ["every-claim-dense.toml", "every-claim-phase.toml", "every-claim-drops.toml"])
+@pytest.mark.parametrize("name", ["every-claim-dense.toml", "every-claim-phase.toml", "every-claim-drops.toml",
+                                  "every-claim-phase-down.toml"])
 def test_a_revalidating_config_is_every_claim_draws_but_its_validation(name):
     """every-claim-dense.toml, -phase.toml and -drops.toml re-validate a finished every-claim-draws run (``evolve
     --resume --force``), which is only the same search if nothing but the validation differs."""
@@ -233,3 +241,23 @@ def test_the_validation_figure_groups_its_columns_by_kind_and_slope():
     assert groups[0][1] == ["4.1", "4.3", "4.5", "4.7", "4.9", "5.1", "5.3", "5.5", "5.7", "5.9"]
     assert groups[5][1] == ["-2.5", "0.5", "3.5", "6.5", "10.5"]
     assert groups[6][1] == ["validation-up", "validation-down", "validation-shuffled"]
+
+
+def test_a_moved_change_is_the_step_timing_studys_trial_and_keeps_the_rest_of_its_profile(tmp_path):
+    """The K-th change of a profile moved to a time, through the validation and through ``study
+    step-timing --profile``: the same trial to the bit; the record holds the profile file's table."""
+    from tailwalker.studies.step_timing import profile_trial
+    (tmp_path / "hop.toml").write_text("duration = 1.2\ntimes = [0, 0.3, 0.6]\nslopes_deg = [0, 20, 2]\n")
+    table = {"moved": [{"scenario": "hop.toml", "change": 2, "times_s": [0.5, 0.7]}]}
+    cfg = from_mapping({"evolution": {"confirm": "each-generation", "validation": table}}, base=tmp_path)
+    (moved,) = cfg.to_dict()["evolution"]["validation"]["moved"]
+    assert moved["scenario"]["slopes_deg"] == [0, 20, 2] and moved["times_s"] == [0.5, 0.7]
+    vs = cfg.ga.validation_set()
+    assert [p[0] for p in vs.profiles()] == ["hop-change-2-at-0.5s", "hop-change-2-at-0.7s"] and len(vs) == 2
+    profile = vs.profiles()[1]
+    assert scenario(profile, vs.duration_s).slope.times == (0.0, 0.3, 0.7)
+    settings = with_overrides(cfg, engine="mujoco").settings
+    genes = [0.5] * 24
+    v = validation_trial(genes, profile, vs.duration_s, settings)
+    s = profile_trial(genes, settings, str(tmp_path / "hop.toml"), 2, 0.7, 1.2)
+    assert (v["status"], v["speed_mps"], v["forward_m"]) == (s["status"], s["speed_on_slope_mps"], s["forward_m"])
