@@ -142,6 +142,6 @@ def validation_figure(path: Path, walkers: Sequence[dict], vs, selected: dict | 
     top = ax.secondary_xaxis("top")
     top.set_xticks((edges[:-1] + edges[1:]) / 2 - 0.5, [label for label, _ in groups], fontsize=8)
     top.tick_params(length=0)
-    finish(fig, path, f"seed {seed}: the confirmed walkers on the validation profiles in Exudyn: steps from level "
-                      f"ground to each slope at the times ticked, starts at rest, further profiles (green walks; "
-                      f"> the one reported)")
+    finish(fig, path, f"seed {seed}: the confirmed walkers on the validation profiles in Exudyn: a step from level "
+                      f"ground to each slope, or a profile's slope change, at the times ticked; starts at rest; "
+                      f"further profiles (green walks; > the one reported)")

@@ -43,8 +43,9 @@ def scenario(profile: tuple[str, str, Any, float | None], duration: float) -> Sc
     name, kind, slope, at = profile
     if kind == "scenario":
         return get_scenario(slope)
-    if kind == "moved":
-        return get_scenario(slope["scenario"]).with_change_at(slope["change"], at)
+    if kind == "moved":  # named as the profile, so that each time is a profile of its own in validation.json
+        moved = get_scenario(slope["scenario"]).with_change_at(slope["change"], at)
+        return Scenario(name, moved.slope, moved.duration)
     return level_then(name, slope, at, duration) if kind == "step" else constant(name, slope, duration)
 
 

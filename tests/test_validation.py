@@ -226,6 +226,14 @@ def test_further_profiles_are_recorded_as_tables_and_a_changed_set_keeps_the_tri
         return {"status": "ok", "message": "", "time_s": 1.0, "speed_mps": 0.1, "forward_m": 1.0, "walks": True}
 
     monkeypatch.setattr(validation, "validation_trial", fake)
+    moving = from_mapping({"evolution": {"confirm": "each-generation", "validation": {
+        **table, "moved": [{"scenario": "up.toml", "change": 1, "times_s": [4.0, 6.0]}]}}}, base=tmp_path)
+    (tmp_path / "m").mkdir()
+    validate(tmp_path / "m", moving, confirmed_rows(), progress=lambda s: None)
+    assert ran.count("up-change-1-at-4s") == 2 and len(ran) == 2 * len(moving.ga.validation_set())
+    ran.clear()
+    validate(tmp_path / "m", moving, confirmed_rows(), progress=lambda s: None)
+    assert ran == []  # each moved time is a profile of its own in validation.json: held, not rerun
     plain = from_mapping({"evolution": {"confirm": "each-generation", "validation": TABLE}})
     validate(tmp_path, plain, confirmed_rows(), progress=lambda s: None)
     ran.clear()
