@@ -118,8 +118,8 @@ def _column_groups(profiles: Sequence[tuple]) -> list[tuple[str, list[str]]]:
 def validation_figure(path: Path, walkers: Sequence[dict], vs, selected: dict | None, seed: int) -> None:
     """The validation grid (evolve/validation.py): one row per confirmed walker, one column per
     validation profile, green where it walks and red where it does not; the reported walker's row
-    is marked. Columns come in groups (a slope's steps at their times, the starts, the further
-    profiles), labelled along the top, so that many step times stay narrow columns."""
+    is marked. Columns come in groups (:func:`_column_groups`), labelled along the top, so that many
+    step times stay narrow columns."""
     profiles = vs.profiles()
     grid = np.array([[name not in r["validation_fails"] for name, *_ in profiles] for r in walkers], dtype=float)
     groups = _column_groups(profiles)

@@ -52,16 +52,22 @@ def scenario_for(study: str, slope_deg: float, duration: float, settle: float) -
     return constant(f"start-on-{slope_deg:g}", gamma, duration)
 
 
+def trial_row(genes: list[float], scenario: Scenario, settings: TrialSettings, speed_from: float) -> dict[str, Any]:
+    """One trial of ``scenario`` as a slope study's row: how it ended, eq. 15's distance, the signed
+    forward progress and lateral drift, the forward speed from ``speed_from`` s on (the part on the
+    test slope), when it ended and the step length."""
+    r = run_trial(genes, scenario, settings)
+    moved = Progress.of(r.series)
+    return {"status": r.status, "fitness_m": r.fitness, "forward_m": moved.forward, "lateral_m": moved.lateral,
+            "duration_s": scenario.duration, "time_s": float(r.series["t"][-1]),
+            "speed_on_slope_mps": speed_after(r.series, speed_from), "step_length_m": r.summary["step_length_m"]}
+
+
 def slope_trial(genes: list[float], settings: TrialSettings, study: str, slope_deg: float, duration: float,
                 settle: float) -> dict[str, Any]:
     """One trial; the forward speed is measured over the part of the trial on the test slope."""
-    scenario = scenario_for(study, slope_deg, duration, settle)
-    r = run_trial(genes, scenario, settings)
-    on_slope = speed_after(r.series, settle if study == "slope-range" else start_speed_from(duration))
-    moved = Progress.of(r.series)
-    return {"status": r.status, "fitness_m": r.fitness, "forward_m": moved.forward, "lateral_m": moved.lateral,
-            "duration_s": duration, "time_s": float(r.series["t"][-1]), "speed_on_slope_mps": on_slope,
-            "step_length_m": r.summary["step_length_m"]}
+    return trial_row(genes, scenario_for(study, slope_deg, duration, settle), settings,
+                     settle if study == "slope-range" else start_speed_from(duration))
 
 
 def walked(row: dict[str, Any]) -> bool:

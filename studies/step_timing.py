@@ -26,12 +26,11 @@ import numpy as np
 
 from tailwalker.model.plotting import plt, save
 from tailwalker.model.scenarios import Scenario, get_scenario
-from tailwalker.trial.trial import TrialSettings, run_trial
-from tailwalker.trial.walking import Progress, speed_after
+from tailwalker.trial.trial import TrialSettings
 
 from . import controller_source
 from .jobs import Job, run_jobs
-from .slopes import inclusive_range, slope_trial, walked
+from .slopes import inclusive_range, slope_trial, trial_row, walked
 
 FIELDS = ["step_s", "walks", "status", "fitness_m", "forward_m", "lateral_m", "speed_on_slope_mps", "time_s"]
 
@@ -97,11 +96,7 @@ def profile_trial(genes: list[float], settings: TrialSettings, spec: str, change
                   duration: float) -> dict[str, Any]:
     """One trial of the profile with its change at ``at`` s; the speed is measured after that change,
     as slope-range measures it after its step."""
-    r = run_trial(genes, get_scenario(spec).with_change_at(change, at).with_duration(duration), settings)
-    moved = Progress.of(r.series)
-    return {"status": r.status, "fitness_m": r.fitness, "forward_m": moved.forward, "lateral_m": moved.lateral,
-            "duration_s": duration, "time_s": float(r.series["t"][-1]),
-            "speed_on_slope_mps": speed_after(r.series, at), "step_length_m": r.summary["step_length_m"]}
+    return trial_row(genes, get_scenario(spec).with_change_at(change, at).with_duration(duration), settings, at)
 
 
 def step_times(lo: float, hi: float, every: float, duration: float,
