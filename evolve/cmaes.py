@@ -5,7 +5,8 @@ Genes live in [0, 1]; ``cma``'s bound handling keeps every sample inside. With `
 for one genome, so ``initial_ranges`` applies to it) and every gene's step at ``sigma0``; with
 ``"centre"`` the mean starts at the centre of each gene's generation-0 span and each gene's step at
 ``sigma0`` times that span's width (``cma``'s ``CMA_stds``), so a gene that ``initial_ranges``
-narrows starts narrow, not only centred. The offspring number is the run's ``population``. ``cma``
+narrows starts narrow, not only centred; with ``"first-stage"`` the mean starts at the genome
+the first stage reported (``start``) and every gene's step at ``sigma0``. The offspring number is the run's ``population``. ``cma``
 maximises nothing, so it is told the negative distance. Its normal draws come from a
 :class:`numpy.random.Generator` seeded with the run's seed, not from numpy's global state, and that
 generator is part of the pickled strategy the checkpoint holds: a run resumed from its checkpoint
@@ -16,7 +17,7 @@ from __future__ import annotations
 
 import base64
 import pickle
-from typing import Any
+from typing import Any, Sequence
 
 import cma
 import numpy as np
@@ -38,11 +39,18 @@ class Normal:
 class CMAES:
     """Ask/tell CMA-ES over genomes in [0, 1], keeping the best genome any generation scored."""
 
-    def __init__(self, params: GAParameters, tau_map: str = "linear") -> None:
+    def __init__(self, params: GAParameters, tau_map: str = "linear", start: Sequence[float] | None = None) -> None:
         rng = np.random.default_rng(params.seed)
         options: dict[str, Any] = {}
         low, high = params.search_bounds(tau_map)
-        if params.cma_start == "centre":
+        if (start is None) == (params.cma_start == "first-stage"):
+            raise ValueError(f"evolution.cma_start = {params.cma_start!r}: CMA-ES starts at a given genome "
+                             f"with \"first-stage\" only, and then needs one")
+        if start is not None:
+            x0 = np.asarray(start, dtype=float)
+            if x0.shape != (len(low),) or not np.all((x0 >= 0.0) & (x0 <= 1.0)):
+                raise ValueError(f"the first stage's genome {list(start)!r}: expected {len(low)} genes in [0, 1]")
+        elif params.cma_start == "centre":
             first, last = params.initial_bounds(tau_map)
             first, last = np.maximum(first, low), np.minimum(last, high)  # generation 0 inside the search
             x0 = (first + last) / 2.0

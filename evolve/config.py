@@ -39,7 +39,7 @@ LOOP_KEYS = ("controller", "fmi_version", "communication_step")
 CONTROLLER_KEYS = ("internal_step", "integrator", "slope_unit", "tau_map")
 #: the form of the record :meth:`EvolutionConfig.to_dict` writes (its ``record_version``); a record
 #: of an earlier form is read through :mod:`.records`, which upgrades it to this one
-RECORD_VERSION = 5
+RECORD_VERSION = 6
 VERSION_KEY = "record_version"
 
 
@@ -156,9 +156,23 @@ class EvolutionConfig:
         """Hash of everything that changes results (all of the config)."""
         return hashlib.sha256(json.dumps(self.to_dict(), sort_keys=True).encode()).hexdigest()[:16]
 
+    def first_stage(self) -> "EvolutionConfig | None":
+        """The run evolved first (``evolution.first_stage``), with this run's seed and engine; None
+        without one. Its record is read as any run's is (:func:`~.records.config_of_record`)."""
+        if not self.ga.first_stage:
+            return None
+        from .records import config_of_record
+
+        try:
+            first = config_of_record(self.ga.first_stage)
+        except (ValueError, TypeError, KeyError) as exc:
+            raise ValueError(f"evolution.first_stage: {exc}") from None
+        return with_overrides(first, seed=self.ga.seed, engine=self.model.solver.engine)
+
     def validate(self) -> "EvolutionConfig":
         """Build the scenarios once, so a bad one (or a jitter that would reorder their slope changes)
-        fails before any trial (the settings check themselves)."""
+        fails before any trial (the settings check themselves); the first stage, if any, too."""
+        self.first_stage()
         check_jitter(self.trial.timing_jitter, self.scenarios())
         for name, kind, spec, at in self.ga.validation_set().profiles():
             if kind == "scenario":
@@ -247,6 +261,8 @@ def from_mapping(data: dict[str, Any], base: Path | None = None) -> EvolutionCon
     evolution = dict(data.get("evolution", {}))
     if isinstance(evolution.get("validation"), dict):
         evolution["validation"] = _recorded_validation(evolution["validation"], base)
+    if isinstance(evolution.get("first_stage"), str):
+        evolution["first_stage"] = _recorded_first_stage(evolution["first_stage"], base)
     cfg = EvolutionConfig(ga=dataclass_from_table(GAParameters, evolution, "evolution"),
                           trial=_trial_config(scoring, base),
                           settings=_trial_settings(loop, model, _controller_settings(controller, ranges)))
@@ -264,6 +280,19 @@ def _recorded_validation(table: dict[str, Any], base: Path | None) -> dict[str, 
                           if isinstance(m, dict) and isinstance(m.get("scenario"), (str, dict)) else m
                           for m in table["moved"]]
     return table
+
+
+def _recorded_first_stage(name: str, base: Path | None) -> dict[str, Any]:
+    """The config file ``evolution.first_stage`` names (relative to ``base``, the config's folder, else
+    to the working directory), read and checked, as the run records it: a run then holds the whole
+    first stage, and its digest changes with it."""
+    path = Path(name) if base is None or Path(name).is_absolute() else Path(base) / name
+    if not path.is_file():
+        raise ValueError(f"evolution.first_stage = {name!r}: expected an evolution config file, found none at {path}")
+    try:
+        return load_config(path).to_dict()
+    except ValueError as exc:
+        raise ValueError(f"evolution.first_stage = {name!r}: {exc}") from None
 
 
 def load_config(path: Path | None) -> EvolutionConfig:

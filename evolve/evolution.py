@@ -42,6 +42,9 @@ from .ga import ranking
 from .optimizers import Optimizer, fresh, restored
 from .progress import minutes
 
+#: the folder, inside a run, of its first stage (``evolution.first_stage``)
+FIRST_STAGE = "first-stage"
+
 
 @dataclasses.dataclass(frozen=True)
 class EvolutionResult:
@@ -138,7 +141,8 @@ def header(cfg: EvolutionConfig, run: Path, evaluator: Evaluator, generation: in
     where = getattr(evaluator, "description", type(evaluator).__name__)
     start = "from generation 0" if generation < 0 else f"continuing with generation {generation + 1}"
     if ga.algorithm == "cmaes":
-        who = f"CMA-ES, {ga.population} genomes per generation, sigma0 {ga.sigma0:g}"
+        who = f"CMA-ES, {ga.population} genomes per generation, sigma0 {ga.sigma0:g}" + (
+            f" around the genome of the first stage ({run / FIRST_STAGE})" if ga.first_stage else "")
     else:
         who = f"{ga.population} genomes ({ga.elites} elite{'' if ga.elites == 1 else 's'} kept, not scored again)"
     jitter = cfg.trial.timing_jitter
@@ -189,13 +193,19 @@ def _resume(cfg: EvolutionConfig, run: Path, force: bool, progress: Callable[[st
     return state
 
 
-def _start(cfg: EvolutionConfig, run: Path, force: bool) -> RunState:
-    """A new run in ``run``: generation 0 drawn from the seed, nothing scored."""
-    run.mkdir(parents=True, exist_ok=True)
+def _check_new(run: Path, force: bool) -> None:
+    """A new run may start in ``run``: it holds none, or ``force`` overwrites it."""
     if (run / ckpt.CHECKPOINT).exists() and not force:
         raise ValueError(f"{run} already holds a run: use --resume {run}, or another --out")
+
+
+def _start(cfg: EvolutionConfig, run: Path, force: bool, start: list[float] | None = None) -> RunState:
+    """A new run in ``run``: generation 0 drawn from the seed (around ``start``, the first stage's
+    genome, if the run has one), nothing scored."""
+    run.mkdir(parents=True, exist_ok=True)
+    _check_new(run, force)
     (run / "failures.jsonl").unlink(missing_ok=True)
-    optimizer = fresh(cfg.ga, cfg.tau_map)
+    optimizer = fresh(cfg.ga, cfg.tau_map, start)
     population = optimizer.first()
     return RunState(optimizer, -1, population, np.zeros(len(population)), [""] * len(population), [])
 
@@ -303,24 +313,46 @@ def _choose(run: Path, cfg: EvolutionConfig, confirmed: list[dict],
 def _finish(run: Path, state: RunState, cfg: EvolutionConfig, evaluator: Evaluator, version: dict,
             export_best: bool, progress: Callable[[str], None]) -> tuple[list[float], float]:
     """best.json and best.fmu, and a fast engine's confirmation: the reference's choice among the
-    confirmed rows, or (``confirm = "end"``) the best genomes scored once now."""
+    confirmed rows (each generation's, or with ``confirm = "end"`` and a validation set the best
+    genomes scored once now); with ``confirm = "end"`` and no validation, the best genomes are scored
+    once now and best.json stays the fast engine's best."""
     genes, fitness, status = state.optimizer.best_of(state.population, state.fitness, state.status)
-    if confirms_each_generation(cfg) and state.confirmed:
-        rows, chosen = _choose(run, cfg, state.confirmed, progress)
-        _write_best(run, chosen["genes"], chosen["fitness_m"], chosen["status"], chosen["generation"], cfg,
-                    version, export_best, selected=chosen)
-        write_confirmed(run, cfg, rows, chosen)
-        validated = (f", walks {chosen['validation_walked']} of {chosen['validation_of']} validation profiles"
-                     if "validation_walked" in chosen else "")
-        progress(f"confirm: best.json is {chosen['source']}, {chosen['exudyn_fitness_m']:.3f} m in Exudyn "
-                 f"({chosen['exudyn_status']}){validated}, {chosen['fitness_m']:.3f} m in {cfg.model.solver.engine}; "
-                 f"the fast engine's best {max(h['best'] for h in state.history):.3f} m; wrote {run / 'confirm.csv'}")
-        return chosen["genes"], chosen["fitness_m"]
-    _write_best(run, genes, fitness, status, state.generation, cfg, version, export_best)
-    if cfg.model.solver.engine != REFERENCE:  # screened in a fast engine: confirm in the reference
-        confirm(run, cfg, candidates(genes, fitness, status, state.population, state.fitness, state.status),
-                evaluator, progress)
-    return genes, fitness
+    validated_end = cfg.ga.confirm == "end" and len(cfg.ga.validation_set())
+    if cfg.model.solver.engine == REFERENCE or not (state.confirmed or validated_end):
+        _write_best(run, genes, fitness, status, state.generation, cfg, version, export_best)
+        if cfg.model.solver.engine != REFERENCE:  # screened in a fast engine: confirm in the reference
+            confirm(run, cfg, candidates(genes, fitness, status, state.population, state.fitness, state.status),
+                    evaluator, progress)
+        return genes, fitness
+    if confirms_each_generation(cfg):
+        rows = state.confirmed
+    else:
+        ends = candidates(genes, fitness, status, state.population, state.fitness, state.status)
+        best_in = next((h["generation"] for h in state.history if h["best_genes"] == genes), state.generation)
+        rows = confirm(run, cfg, [{**r, "generation": best_in if r["source"] == "best" else state.generation}
+                                  for r in ends], evaluator, progress)
+    rows, chosen = _choose(run, cfg, rows, progress)
+    _write_best(run, chosen["genes"], chosen["fitness_m"], chosen["status"], chosen["generation"], cfg,
+                version, export_best, selected=chosen)
+    write_confirmed(run, cfg, rows, chosen)
+    validated = (f", walks {chosen['validation_walked']} of {chosen['validation_of']} validation profiles"
+                 if "validation_walked" in chosen else "")
+    progress(f"confirm: best.json is {chosen['source']}, {chosen['exudyn_fitness_m']:.3f} m in Exudyn "
+             f"({chosen['exudyn_status']}){validated}, {chosen['fitness_m']:.3f} m in {cfg.model.solver.engine}; "
+             f"the fast engine's best {max(h['best'] for h in state.history):.3f} m; wrote {run / 'confirm.csv'}")
+    return chosen["genes"], chosen["fitness_m"]
+
+
+def _first_stage(cfg: EvolutionConfig, run: Path, evaluator: Evaluator, progress: Callable[[str], None],
+                 trials: Callable[[int, int, int], None] | None) -> list[float]:
+    """Evolve (or resume, or read back when done) the run's first stage in ``run/first-stage``, with
+    the run's seed and engine, and return the genome it reports, which CMA-ES starts at."""
+    folder = run / FIRST_STAGE
+    said = lambda line: progress(f"first stage: {line}")  # noqa: E731
+    result = evolve(cfg.first_stage(), folder, evaluator, resume=(folder / ckpt.CHECKPOINT).is_file(),
+                    progress=said, export_best=False, trials=trials)
+    said(f"the refinement starts at {folder / 'best.json'}, {result.best_fitness:.3f} m")
+    return result.best_genes
 
 
 def evolve(cfg: EvolutionConfig, run: Path, evaluator: Evaluator, resume: bool = False, force: bool = False,
@@ -330,10 +362,15 @@ def evolve(cfg: EvolutionConfig, run: Path, evaluator: Evaluator, resume: bool =
     one per generation); ``trials(generation, done, total)``, if given, the trials done within a
     generation (0 when it starts)."""
     run = Path(run)
-    if len(cfg.ga.validation_set()) and not confirms_each_generation(cfg):
+    if len(cfg.ga.validation_set()) and cfg.model.solver.engine == REFERENCE:
         raise ValueError("evolution.validation chooses among the genomes a fast engine screened and Exudyn "
                          f"confirmed: expected a run in mujoco (--engine mujoco), not in {cfg.model.solver.engine}")
-    state = _resume(cfg, run, force, progress) if resume else _start(cfg, run, force)
+    if resume:
+        state = _resume(cfg, run, force, progress)
+    else:
+        _check_new(run, force)
+        start = _first_stage(cfg, run, evaluator, progress, trials) if cfg.ga.first_stage else None
+        state = _start(cfg, run, force, start)
     (run / "config.json").write_text(json.dumps(cfg.to_dict(), indent=1) + "\n")
     version = ckpt.code_version()
     if state.generation < 0:  # generation 0, drawn and not yet evaluated: resumable from the first trial on

@@ -7,7 +7,7 @@ the checkpoint keeps). None of them imports the physics.
 """
 from __future__ import annotations
 
-from typing import Any, Protocol
+from typing import Any, Protocol, Sequence
 
 import numpy as np
 
@@ -35,12 +35,13 @@ class Optimizer(Protocol):
         """What the checkpoint keeps (``rng_state`` and ``optimizer``)."""
 
 
-def fresh(params: GAParameters, tau_map: str = "linear") -> Optimizer:
-    """A new run's optimizer, seeded with ``params.seed``."""
+def fresh(params: GAParameters, tau_map: str = "linear", start: Sequence[float] | None = None) -> Optimizer:
+    """A new run's optimizer, seeded with ``params.seed`` (CMA-ES with ``cma_start = "first-stage"``:
+    its mean at ``start``, the first stage's genome)."""
     if params.algorithm == "cmaes":
         from .cmaes import CMAES
 
-        return CMAES(params, tau_map)
+        return CMAES(params, tau_map, start)
     return GeneticAlgorithm(params, tau_map)
 
 

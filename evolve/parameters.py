@@ -22,10 +22,13 @@ from .validation_set import ValidationSet
 ALGORITHMS = ("ga", "cmaes")
 #: where CMA-ES starts (``cma_start``): "draw", its mean at one genome of generation 0's uniform draw
 #: and every gene's step ``sigma0``; "centre", its mean at the centre of each gene's generation-0 span
-#: (``initial_ranges``, else [0, 1]) and each gene's step ``sigma0`` times that span's width
-CMA_STARTS = ("draw", "centre")
+#: (``initial_ranges``, else [0, 1]) and each gene's step ``sigma0`` times that span's width;
+#: "first-stage", its mean at the genome another run reports (``first_stage``, that run's config,
+#: evolved first with the same seed and engine) and every gene's step ``sigma0``: a refinement
+CMA_STARTS = ("draw", "centre", "first-stage")
 #: when a run screened in a fast engine scores genomes in the reference, Exudyn (``confirm``): "end",
-#: its best genome and the last generation's best few, once, when it ends; "each-generation", after
+#: its best genome and the last generation's best few, once, when it ends (best.json stays the fast
+#: engine's best, unless a validation set chooses among them); "each-generation", after
 #: every generation the genomes that walked every scenario in the fast engine and the generation's
 #: best, and the run's best.json is the genome the reference scores highest among those that walk
 #: every scenario in it (evolve/confirm.py)
@@ -58,13 +61,16 @@ class GAParameters:
     sigma0: float = 0.3
     #: CMA-ES only: where it starts, one of :data:`CMA_STARTS`
     cma_start: str = "draw"
+    #: CMA-ES with ``cma_start = "first-stage"`` only: the config (as a run records it) of the run
+    #: evolved first, with this run's seed and engine, whose reported genome this run starts at
+    first_stage: dict = field(default_factory=dict)
     #: CMA-ES only, beyond the paper: the physical span the search keeps some genes inside for the
     #: whole run, e.g. ``{tau_1 = [0.1, 1], tau_2 = [0.1, 1]}`` (``initial_ranges`` only sets where
     #: generation 0 draws); the genome and its map are unchanged, so every controller replays as usual
     search_ranges: dict = field(default_factory=dict)
     #: a run in a fast engine: when its genomes are scored in Exudyn, one of :data:`CONFIRM_MODES`
     confirm: str = "end"
-    #: a run confirmed each generation: the profiles its Exudyn walkers are validated on before one
+    #: a run in a fast engine: the profiles its confirmed Exudyn walkers are validated on before one
     #: is reported (evolve/validation_set.py); empty, the walker Exudyn scores highest is reported
     validation: dict = field(default_factory=dict)
     #: a run confirmed each generation: what its optimizer is told, one of :data:`TELL_MODES`
@@ -77,9 +83,13 @@ class GAParameters:
             raise ValueError(f"evolution.cma_start = {self.cma_start!r}: expected one of {', '.join(CMA_STARTS)}")
         if self.confirm not in CONFIRM_MODES:
             raise ValueError(f"evolution.confirm = {self.confirm!r}: expected one of {', '.join(CONFIRM_MODES)}")
-        if len(self.validation_set()) and self.confirm != "each-generation":
-            raise ValueError(f"evolution.validation chooses among the genomes confirmed each generation: "
-                             f"expected evolution.confirm = \"each-generation\", not {self.confirm!r}")
+        if (self.cma_start == "first-stage") != bool(self.first_stage):
+            raise ValueError("evolution.first_stage names the run whose genome CMA-ES starts at: expected it "
+                             "with cma_start = \"first-stage\" and neither without the other, not "
+                             f"cma_start = {self.cma_start!r} and first_stage = {self.first_stage or None!r}")
+        if self.first_stage and self.algorithm != "cmaes":
+            raise ValueError(f"evolution.first_stage: only CMA-ES starts at a genome (algorithm = \"cmaes\"), "
+                             f"not {self.algorithm!r}")
         if self.tell not in TELL_MODES:
             raise ValueError(f"evolution.tell = {self.tell!r}: expected one of {', '.join(TELL_MODES)}")
         if self.tell != "fast" and (self.confirm != "each-generation" or self.algorithm != "cmaes"):

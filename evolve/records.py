@@ -98,8 +98,17 @@ def _v4_to_v5(record: dict[str, Any]) -> dict[str, Any]:
     return record
 
 
+def _v5_to_v6(record: dict[str, Any]) -> dict[str, Any]:
+    """Version 6 adds [evolution] ``first_stage``, the config of a run evolved first whose reported
+    genome CMA-ES starts at (``cma_start = "first-stage"``). No run of version 5 had one: the record
+    gets ``first_stage = {}`` and replays, resumes and reuses its scores as it did."""
+    _fill(record, {"evolution": {"first_stage": {}}})
+    return record
+
+
 #: ``UPGRADES[v]`` brings a config of version ``v`` to version ``v + 1``: one step per version
-UPGRADES: tuple[Callable[[dict[str, Any]], dict[str, Any]], ...] = (_v0_to_v1, _v1_to_v2, _v2_to_v3, _v3_to_v4, _v4_to_v5)
+UPGRADES: tuple[Callable[[dict[str, Any]], dict[str, Any]], ...] = (
+    _v0_to_v1, _v1_to_v2, _v2_to_v3, _v3_to_v4, _v4_to_v5, _v5_to_v6)
 
 
 def version_of(record: Mapping[str, Any]) -> int:

@@ -1,7 +1,8 @@
 """Validate a run's confirmed walkers, and report the one that walks the most validation profiles.
 
 A run confirmed each generation (evolve/confirm.py) ends with the genomes that walk every training
-profile in Exudyn. Without a validation set it reports the one Exudyn scores highest; with one
+profile in Exudyn; one confirmed at its end, with its best genome and its last generation's best
+few, those of them that do. Without a validation set it reports the one Exudyn scores highest; with one
 (``[evolution] validation``, evolve/validation_set.py) each of those walkers also runs the
 validation profiles in Exudyn, and the run reports the walker that walks the most of them (ties:
 the higher Exudyn score on the training profiles, then the earlier row). Training, validation and

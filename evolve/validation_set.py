@@ -1,7 +1,7 @@
 """The ``[evolution] validation`` table: the profiles a run's confirmed walkers are validated on.
 
-A run screened in a fast engine and confirmed each generation (evolve/confirm.py) ends with a few
-genomes that walk every training profile in Exudyn; which of them holds the claims is, on the
+A run screened in a fast engine and confirmed in Exudyn (evolve/confirm.py: each generation, or its
+best few at its end) ends with a few genomes that walk every training profile in Exudyn; which of them holds the claims is, on the
 training profiles alone, a matter of luck: a step of the slope is walked through or not depending
 on where in its stride it comes (docs/results.md). The validation is a third set of profiles, apart
 from the training profiles and from the profiles the claims are measured on: level ground then a

@@ -14,3 +14,13 @@ def die_once(genes, scenario, settings):
         marker.write_text("died")
         os._exit(1)
     return score(genes, scenario, settings)
+
+
+def evolved(tmp_path_factory, name, cfg):
+    """A module's shared run: ``cfg`` evolved serially, silently, without its FMU, in a new folder."""
+    from tailwalker.evolve.evaluate import SerialEvaluator
+    from tailwalker.evolve.evolution import evolve
+
+    run = tmp_path_factory.mktemp(name)
+    evolve(cfg, run, SerialEvaluator(), progress=lambda s: None, export_best=False)
+    return run

@@ -5,6 +5,8 @@ import json
 
 import pytest
 
+from evolve_helpers import evolved
+
 from tailwalker.evolve.config import from_mapping, with_overrides
 from tailwalker.evolve.confirm import reference_estimate, score_in_reference
 from tailwalker.evolve.evaluate import Score, SerialEvaluator
@@ -50,9 +52,7 @@ def told(generations=3):
 
 @pytest.fixture(scope="module")
 def told_run(tmp_path_factory):
-    run = tmp_path_factory.mktemp("told")
-    evolve(told(), run, SerialEvaluator(), progress=lambda s: None, export_best=False)
-    return run
+    return evolved(tmp_path_factory, "told", told())
 
 
 class Contrary(SerialEvaluator):

@@ -67,10 +67,9 @@ def test_a_bad_table_is_named(table, message):
         from_mapping({"evolution": {"confirm": "each-generation", "validation": table}})
 
 
-def test_a_validation_needs_a_run_confirmed_each_generation_in_a_fast_engine(tmp_path):
-    with pytest.raises(ValueError, match=r'expected evolution.confirm = "each-generation", not \'end\''):
-        from_mapping({"evolution": {"validation": TABLE}})
-    cfg = from_mapping({"evolution": {"confirm": "each-generation", "validation": TABLE}})
+@pytest.mark.parametrize("confirm", ["each-generation", "end"])
+def test_a_validation_needs_a_run_in_a_fast_engine(confirm, tmp_path):
+    cfg = from_mapping({"evolution": {"confirm": confirm, "validation": TABLE}})
     with pytest.raises(ValueError, match="expected a run in mujoco"):
         evolve(cfg, tmp_path, SerialEvaluator(), progress=lambda s: None)
 
@@ -137,7 +136,8 @@ def test_a_validation_trial_counts_walking_as_the_slope_studies_do():
                                            (CONFIG.with_name("every-claim-phase.toml"), 58),
                                            (CONFIG.with_name("every-claim-phase-down.toml"), 68),
                                            (CONFIG.with_name("every-claim-drops.toml"), 68),
-                                           (CONFIG.with_name("every-claim-updown.toml"), 58)])
+                                           (CONFIG.with_name("every-claim-updown.toml"), 58),
+                                           (CONFIG.with_name("every-claim-refine.toml"), 58)])
 def test_training_validation_and_claims_profiles_are_apart(config, count):
     cfg = load_config(config)
     vs = cfg.ga.validation_set()
