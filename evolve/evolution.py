@@ -70,9 +70,12 @@ def fitness_label(cfg: EvolutionConfig) -> str:
     scenarios = cfg.scenarios()
     durations = sorted({s.duration for s in scenarios})
     length = " or ".join(f"{d:g}" for d in durations) + " s"
-    if len(scenarios) == 1:
+    draws = cfg.trial.timing_draws
+    if len(scenarios) == 1 and draws == 1:
         return f"fitness: eq. 15 distance in {length} [m]"
-    return f"fitness: mean eq. 15 distance over {len(scenarios)} profiles, {length} each [m]"
+    how = {"mean": "mean", "min": "smallest", "ok-mean": "mean (a fall: 0)"}[cfg.trial.aggregate]
+    over = f"{len(scenarios)} profiles" + (f" x {draws} draws" if draws > 1 else "")
+    return f"fitness: {how} eq. 15 distance over {over}, {length} each [m]"
 
 
 def paper_plateau(cfg: EvolutionConfig) -> float | None:

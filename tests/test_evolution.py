@@ -6,6 +6,7 @@ import signal
 import subprocess
 import sys
 import time
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -333,6 +334,9 @@ def test_the_fitness_figure_is_labelled_with_the_runs_own_trial(monkeypatch, tmp
     assert evolution.paper_plateau(with_overrides(load_config(None), duration=10.0)) is None
     assert evolution.fitness_label(load_config(None)) == "fitness: eq. 15 distance in 25 s [m]"
     assert evolution.paper_plateau(load_config(None)) == 3.0
+    refine = load_config(Path(__file__).resolve().parents[1] / "studies" / "configs" / "every-claim-refine.toml")
+    assert evolution.fitness_label(refine) == \
+        "fitness: mean (a fall: 0) eq. 15 distance over 5 profiles x 4 draws, 25 s each [m]"
 
 
 def test_a_long_fitness_label_fits_in_the_figure(monkeypatch, tmp_path):
