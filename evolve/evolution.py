@@ -352,8 +352,12 @@ def _first_stage(cfg: EvolutionConfig, run: Path, evaluator: Evaluator, progress
     the run's seed and engine, and return the genome it reports, which CMA-ES starts at."""
     folder = run / FIRST_STAGE
     said = lambda line: progress(f"first stage: {line}")  # noqa: E731
-    result = evolve(cfg.first_stage(), folder, evaluator, resume=(folder / ckpt.CHECKPOINT).is_file(),
-                    progress=said, export_best=False, trials=trials)
+    first, held = cfg.first_stage(), (folder / ckpt.CHECKPOINT).is_file()
+    if held and config_of_run(folder).digest() != first.digest():
+        raise ValueError(f"{folder} holds a run of another config than this run's evolution.first_stage "
+                         f"(with its seed {cfg.ga.seed} and engine {cfg.model.solver.engine}): move it away, or "
+                         f"use another --out")
+    result = evolve(first, folder, evaluator, resume=held, progress=said, export_best=False, trials=trials)
     said(f"the refinement starts at {folder / 'best.json'}, {result.best_fitness:.3f} m")
     return result.best_genes
 

@@ -19,6 +19,7 @@ from importlib import metadata
 from pathlib import Path
 from typing import Any, Sequence
 
+from tailwalker.evolve.evolution import FIRST_STAGE
 from tailwalker.evolve.runlog import read_log
 from tailwalker.model.scenarios import get_scenario
 
@@ -179,11 +180,14 @@ INLINE = ("model.",)
 
 def config_rows(config: dict[str, Any], prefix: str = "") -> list[tuple[str, str]]:
     """The config as (dotted key, value) rows: nested tables flattened, the model's tables one
-    row each; a scenario table (it has ``times``), ``initial_ranges`` and lists on one line each."""
+    row each; a scenario table (it has ``times``), ``initial_ranges`` and lists on one line each; a
+    first stage's whole config (``evolution.first_stage``) is the row that points at its record."""
     rows: list[tuple[str, str]] = []
     for key, v in config.items():
         name = f"{prefix}{key}"
-        if isinstance(v, dict) and v and "times" not in v and key != "initial_ranges" and not prefix.startswith(INLINE):
+        if name == "evolution.first_stage" and v:
+            rows.append((name, f"the run in {FIRST_STAGE}/: its config.json, with this run's seed and engine"))
+        elif isinstance(v, dict) and v and "times" not in v and key != "initial_ranges" and not prefix.startswith(INLINE):
             rows += config_rows(v, name + ".")
         else:
             rows.append((name, _value(v)))

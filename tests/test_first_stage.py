@@ -137,3 +137,20 @@ def test_every_claim_refine_refines_every_claim_phases_run_on_its_profiles_and_v
         with_overrides(phase, seed=4, engine="mujoco").digest()
     assert refine.scenarios() == phase.scenarios() and refine.ga.validation == phase.ga.validation
     assert refine.trial.timing_draws > phase.trial.timing_draws and refine.ga.sigma0 < phase.ga.sigma0
+
+
+def test_the_report_shows_the_first_stage_as_one_row_pointing_at_its_record():
+    from tailwalker.studies.report import config_rows
+
+    rows = dict(config_rows(refine().to_dict()))
+    assert rows["evolution.first_stage"].startswith(f"the run in {FIRST_STAGE}/")
+    assert not any(k.startswith("evolution.first_stage.") for k in rows)
+    assert dict(config_rows(from_mapping({}).to_dict()))["evolution.first_stage"] == ""
+
+
+def test_a_first_stage_folder_of_another_run_is_named_not_resumed(refined, tmp_path):
+    import shutil
+
+    shutil.copytree(refined / FIRST_STAGE, tmp_path / FIRST_STAGE)
+    with pytest.raises(ValueError, match=r"first-stage holds a run of another config .* seed 5 and engine mujoco"):
+        evolve(refine(seed=5), tmp_path, SerialEvaluator(), progress=lambda s: None, export_best=False)
