@@ -5,7 +5,8 @@ Run folder contents (README: output files): ``checkpoint.json`` (after every gen
 ``fitness.png`` (paper Fig. 10), ``failures.jsonl`` (trials that did not end ``ok``, with genome),
 ``config.json``; at the end ``best.json`` (genome, decoded network, fitness, and the run's config, so
 that ``tailwalker trial --genome RUN/best.json`` replays it as it was scored) and ``best.fmu``
-(the controller exported for the best genome).
+(the controller exported for the best genome); a run refined from a first stage
+(``evolution.first_stage``) holds that run's folder as ``first-stage/``.
 
 Generation 0 is the random initial population; ``generations`` counts every evaluated population,
 so the paper's 70 generations are 0..69, and the log, ``generations.csv``, ``fitness.png``, the
