@@ -5,9 +5,9 @@ Genes live in [0, 1]; ``cma``'s bound handling keeps every sample inside. With `
 for one genome, so ``initial_ranges`` applies to it) and every gene's step at ``sigma0``; with
 ``"centre"`` the mean starts at the centre of each gene's generation-0 span and each gene's step at
 ``sigma0`` times that span's width (``cma``'s ``CMA_stds``), so a gene that ``initial_ranges``
-narrows starts narrow, not only centred; with ``"first-stage"`` the mean starts at the genome
-the first stage reported (``start``) and every gene's step at ``sigma0``. The offspring number is the run's ``population``. ``cma``
-maximises nothing, so it is told the negative distance. Its normal draws come from a
+narrows starts narrow, not only centred; with ``"first-stage"`` the mean starts at the genome the
+first stage reported (``start``) and every gene's step at ``sigma0``. The offspring number is the
+run's ``population``. ``cma`` maximises nothing, so it is told the negative distance. Its normal draws come from a
 :class:`numpy.random.Generator` seeded with the run's seed, not from numpy's global state, and that
 generator is part of the pickled strategy the checkpoint holds: a run resumed from its checkpoint
 asks for the same genomes as one never stopped. ``cma`` never stops a run early

@@ -203,11 +203,10 @@ def _check_new(run: Path, force: bool) -> None:
         raise ValueError(f"{run} already holds a run: use --resume {run}, or another --out")
 
 
-def _start(cfg: EvolutionConfig, run: Path, force: bool, start: list[float] | None = None) -> RunState:
-    """A new run in ``run``: generation 0 drawn from the seed (around ``start``, the first stage's
-    genome, if the run has one), nothing scored."""
+def _start(cfg: EvolutionConfig, run: Path, start: list[float] | None = None) -> RunState:
+    """A new run in ``run`` (:func:`_check_new` passed): generation 0 drawn from the seed (around
+    ``start``, the first stage's genome, if the run has one), nothing scored."""
     run.mkdir(parents=True, exist_ok=True)
-    _check_new(run, force)
     (run / "failures.jsonl").unlink(missing_ok=True)
     optimizer = fresh(cfg.ga, cfg.tau_map, start)
     population = optimizer.first()
@@ -378,7 +377,7 @@ def evolve(cfg: EvolutionConfig, run: Path, evaluator: Evaluator, resume: bool =
     else:
         _check_new(run, force)
         start = _first_stage(cfg, run, evaluator, progress, trials) if cfg.ga.first_stage else None
-        state = _start(cfg, run, force, start)
+        state = _start(cfg, run, start)
     (run / "config.json").write_text(json.dumps(cfg.to_dict(), indent=1) + "\n")
     version = ckpt.code_version()
     if state.generation < 0:  # generation 0, drawn and not yet evaluated: resumable from the first trial on
