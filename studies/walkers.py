@@ -1,0 +1,155 @@
+"""walkers: every genome a run confirmed as walking in Exudyn, on the paper trial side by side.
+
+A run screened in a fast engine confirms its candidates in Exudyn (``confirm.json``); the ones that
+walk every training profile there are its walkers, and the run reports one of them. Whether a claim
+the reported one misses is the choice's (another walker holds it) or the search's (none does) shows
+here: each walker runs the paper trial (or --scenario) in the study's engine, and walkers.csv gives
+the paper trial's measures of the claims: eq. 15's distance, how the trial ended, the mean speed of
+the centre of mass on the first and on the last constant-slope segment (as paper-trial measures
+them), the first three steps' length, and the validation profiles walked. Each walker is written as
+a genome file, genomes/<walker>.json, recording the run's settings as best.json does, which every
+command takes (with ``--engine exudyn``: the file names the engine its run screened in): ``tailwalker study slope-range --genome DIR/genomes/generation-62-best.json --engine exudyn``.
+Writes walkers.csv, walkers.png, genomes/ and results.jsonl (raw, resumable).
+"""
+from __future__ import annotations
+
+import argparse
+import csv
+import json
+import re
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from tailwalker.evolve.confirm import CONFIRM_JSON
+from tailwalker.evolve.paper_numbers import SPEED_LEVEL, TOLERANCE
+from tailwalker.model.arguments import add_engine_option
+from tailwalker.model.gait import steps
+from tailwalker.model.plotting import plt, save
+from tailwalker.model.scenarios import Scenario, get_scenario
+from tailwalker.model.status import OK
+from tailwalker.trial.trial import TrialSettings, run_trial
+
+from . import controller_source
+from .jobs import Job, run_jobs
+from .paper_figures import segments
+
+FIELDS = ["walker", "selected", "validation_walked", "validation_of", "confirmed_fitness_m", "fitness_m",
+          "status", "time_s", "speed_first_segment_mps", "speed_last_segment_mps", "step_length_start_m", "genome"]
+
+
+def add_arguments(p: argparse.ArgumentParser) -> None:
+    """The run whose walkers are studied, the scenario and the engine."""
+    p.add_argument("--run", type=Path, required=True, help="evolution run folder with a confirm.json")
+    p.add_argument("--scenario", default="paper", help="the scenario each walker runs (default: the paper's)")
+    p.add_argument("--duration", type=float, help="override the scenario's duration [s]")
+    add_engine_option(p, "exudyn, the engine the walkers were confirmed in")
+
+
+def walkers_of(run: Path) -> list[dict[str, Any]]:
+    """The rows of ``run/confirm.json`` that walk every training profile in Exudyn, in its order; a run
+    without one, or with no walker, is an error naming it."""
+    path = Path(run) / CONFIRM_JSON
+    if not path.is_file():
+        raise FileNotFoundError(f"{path} does not exist: expected a run screened in a fast engine (--engine mujoco) "
+                                "and confirmed in Exudyn")
+    rows = json.loads(path.read_text())["rows"]
+    found = [r for r in rows if r["exudyn_status"] == OK]
+    if not found:
+        raise ValueError(f"{path}: none of its {len(rows)} confirmed genomes walks every training profile in Exudyn, "
+                         "so the run has no walker to study")
+    return found
+
+
+def file_name(source: str) -> str:
+    """A walker's genome file name from its confirm row's source: ``generation 52 #1`` ->
+    ``generation-52-1.json``."""
+    return re.sub(r"[^a-z0-9]+", "-", source.lower()).strip("-") + ".json"
+
+
+def write_genome(run: Path, row: dict[str, Any], path: Path) -> None:
+    """The walker as a genome file: the run's best.json with this walker's genes, fitness and source, so
+    it replays with the settings the run scored it with."""
+    best = json.loads((Path(run) / "best.json").read_text())
+    kept = {k: v for k, v in best.items() if k not in ("genes", "fitness_m", "status", "generation", "network",
+                                                        "selected", "scored_on")}
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text(json.dumps({"genes": row["genes"], "fitness_m": row["fitness_m"], "status": row["status"],
+                                "source": row["source"], "exudyn_fitness_m": row["exudyn_fitness_m"], **kept},
+                               indent=1) + "\n")
+
+
+def walker_trial(genes: list[float], scenario: Scenario, settings: TrialSettings) -> dict[str, Any]:
+    """One walker's trial and the paper trial's measures of it."""
+    r = run_trial(genes, scenario, settings)
+    rows = segments(r.series)
+    first = [s.length for s in steps(r.series)[:3]]
+    return {"fitness_m": r.fitness, "status": r.status, "time_s": float(r.series["t"][-1]),
+            "speed_first_segment_mps": rows[0]["mean_velocity_mps"] if rows else None,
+            "speed_last_segment_mps": rows[-1]["mean_velocity_mps"] if rows else None,
+            "step_length_start_m": sum(first) / len(first) if first else None}
+
+
+def study(run: Path, out: Path, scenario: Scenario, engine: str | None, workers: int) -> list[dict[str, Any]]:
+    """Each walker's genome file and trial (resumable); writes the table and the figure."""
+    found = walkers_of(run)
+    jobs, names = [], []
+    for row in found:
+        name = file_name(row["source"])
+        write_genome(run, row, out / "genomes" / name)
+        source = controller_source.from_args(argparse.Namespace(run=None, genome=out / "genomes" / name,
+                                                                config=None, engine=engine or "exudyn"))
+        jobs.append(Job(row["source"], walker_trial, {"genes": list(source.genes), "scenario": scenario,
+                                                      "settings": source.settings}))
+        names.append(name)
+    results = run_jobs(jobs, out, workers, "walkers")
+    table = [{"walker": row["source"], "selected": bool(row.get("selected")),
+              "validation_walked": row.get("validation_walked"), "validation_of": row.get("validation_of"),
+              "confirmed_fitness_m": row["exudyn_fitness_m"], **{k: v for k, v in r.items() if k != "key"},
+              "genome": f"genomes/{name}"} for row, r, name in zip(found, results, names)]
+    with open(out / "walkers.csv", "w", newline="") as fh:
+        w = csv.DictWriter(fh, fieldnames=FIELDS, extrasaction="ignore")
+        w.writeheader()
+        w.writerows(table)
+    _figure(table, out / "walkers.png", f"{Path(run).resolve().name}, {scenario.name}, {engine or 'exudyn'}")
+    return table
+
+
+def _figure(table: list[dict[str, Any]], path: Path, origin: str) -> None:
+    """Per walker: eq. 15's distance (green ended ok, red not) and the speed on the first segment, with
+    the floor of the level-ground claim; the reported walker in bold."""
+    y = np.arange(len(table))
+    labels = [r["walker"] + (f" ({r['validation_walked']}/{r['validation_of']})" if r["validation_of"] else "")
+              for r in table]
+    fig, (a1, a2) = plt.subplots(1, 2, figsize=(10, 1.2 + 0.35 * len(table)), sharey=True, layout="constrained")
+    colours = ["tab:green" if r["status"] == OK else "tab:red" for r in table]
+    a1.barh(y, [r.get("fitness_m") or 0.0 for r in table], color=colours)
+    a1.set_xlabel("eq. 15 distance [m]")
+    a2.barh(y, [r.get("speed_first_segment_mps") or 0.0 for r in table], color=colours)
+    floor = SPEED_LEVEL.value * (1 - TOLERANCE)
+    a2.axvline(floor, color="k", ls="--", lw=0.8)
+    a2.set_xlabel(f"speed on the first segment [m/s]\n(dashed: the level-ground claim's floor, {floor:.3f})")
+    a1.set_yticks(y, labels)
+    for tick, r in zip(a1.get_yticklabels(), table):
+        tick.set_fontweight("bold" if r["selected"] else "normal")
+    a1.invert_yaxis()
+    for a in (a1, a2):
+        a.grid(alpha=0.3, axis="x")
+    fig.suptitle(f"the run's walkers (validation profiles walked; the reported one in bold), green: the trial ends "
+                 f"ok\n({origin})", fontsize=9)
+    save(fig, path)
+
+
+def main(args: argparse.Namespace) -> int:
+    """Run ``study walkers``; returns the exit status."""
+    if not args.run.is_dir():
+        raise FileNotFoundError(f"run folder {args.run} does not exist")
+    scenario = get_scenario(args.scenario)
+    if args.duration is not None:
+        scenario = scenario.with_duration(args.duration)
+    table = study(args.run, args.out, scenario, args.engine, args.workers)
+    chosen = next((r for r in table if r["selected"]), None)
+    print(f"walkers: {len(table)} walker(s) of {args.run.resolve().name} on {scenario.name}"
+          + (f", the reported one {chosen['walker']}" if chosen else "") + f"; wrote {args.out}")
+    return 0

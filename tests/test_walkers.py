@@ -1,0 +1,63 @@
+"""study walkers: every Exudyn walker a run confirmed, as a genome file that replays as the run scored it
+and on the paper trial measured as paper-trial measures it (two commands, one trial, to the bit)."""
+import csv
+import json
+from pathlib import Path
+
+from tailwalker.evolve.loading import load
+from tailwalker.studies.cli import main
+
+RESULTS = Path(__file__).resolve().parents[1] / "docs" / "figures" / "results" / "calibrated-foot"
+RUN = RESULTS / "levers" / "updown-seed3"
+
+
+def rows(path):
+    with open(path, newline="") as fh:
+        return list(csv.DictReader(fh))
+
+
+def test_each_walker_is_a_genome_file_that_trial_replays_as_the_study_scores_it(tmp_path):
+    out = tmp_path / "w"
+    common = ["--engine", "mujoco", "--duration", "1.5"]
+    assert main(["study", "walkers", "--run", str(RUN), *common, "--workers", "1", "--out", str(out)]) == 0
+    table = rows(out / "walkers.csv")
+    confirmed = json.loads((RUN / "confirm.json").read_text())["rows"]
+    assert [r["walker"] for r in table] == [r["source"] for r in confirmed if r["exudyn_status"] == "ok"]
+    (chosen,) = [r for r in table if r["selected"] == "True"]
+    best = load(RUN / "best.json")
+    assert load(out / chosen["genome"]).genes == best.genes
+    for r in table[:2] + [chosen]:
+        genome = load(out / r["genome"])
+        assert genome.config.digest() == best.config.digest()  # the run's settings, as best.json records them
+        assert main(["trial", "--genome", str(out / r["genome"]), *common, "--out", str(tmp_path / "t")]) == 0
+        summary = json.loads((tmp_path / "t" / "summary.json").read_text())
+        assert (repr(summary["fitness_m"]), summary["status"]) == (r["fitness_m"], r["status"])
+    assert len({r["speed_first_segment_mps"] for r in table}) == len(table)  # each its own walk
+    held = (out / "results.jsonl").read_text()
+    assert main(["study", "walkers", "--run", str(RUN), *common, "--workers", "1", "--out", str(out)]) == 0
+    assert (out / "results.jsonl").read_text() == held  # finished trials are not redone
+    assert (out / "walkers.png").stat().st_size > 0
+
+
+def test_the_committed_walkers_measure_the_reported_one_as_its_paper_trial_study_does():
+    """No simulation: the committed study's row of the reported walker is the committed paper-trial
+    study of the run, run in Exudyn, to the bit."""
+    for seed in (2, 3):
+        run = RESULTS / "levers" / f"updown-seed{seed}"
+        (chosen,) = [r for r in rows(RESULTS / "walkers" / f"updown-seed{seed}" / "walkers.csv") if r["selected"] == "True"]
+        paper = json.loads((run / "studies" / "paper-trial" / "summary.json").read_text())
+        for key in ("fitness_m", "speed_first_segment_mps", "speed_last_segment_mps", "step_length_start_m"):
+            assert chosen[key] == repr(paper[key]), key
+    twelve = RESULTS / "walkers" / "updown-seed3" / "slope-range-12" / "generation-62-best" / "slope-range.csv"
+    (row,) = rows(twelve)  # its genome file on slope-range in Exudyn: the run's own slope-range row
+    assert row in rows(RUN / "studies" / "slope-range" / "slope-range.csv")
+
+
+def test_a_run_without_confirmed_walkers_is_an_error_naming_it(tmp_path, capsys):
+    for run, said in [(tmp_path, "confirm.json does not exist: expected a run screened in a fast engine"),
+                      (RESULTS / "levers" / "refine-seed1",
+                       "none of its 6 confirmed genomes walks every training profile in Exudyn"),
+                      (tmp_path / "nothing", "run folder")]:
+        assert main(["study", "walkers", "--run", str(run), "--out", str(tmp_path / "w")]) != 0
+        err = capsys.readouterr().err
+        assert said in err and "Traceback" not in err and len(err.strip().splitlines()) == 1
