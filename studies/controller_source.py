@@ -58,9 +58,19 @@ def from_args(args: argparse.Namespace) -> ControllerSource:
             raise FileNotFoundError(f"run folder {args.run} does not exist")
         source = of_run(args.run)
     else:
-        genes, cfg, _ = read_genome_file(args.genome, args.config)
-        source = ControllerSource(genes, cfg or load_config(None), f"genome {_name(args.genome)}")
-    engine = getattr(args, "engine", None)
+        source = of_genome_file(args.genome, args.config)
+    return in_engine(source, getattr(args, "engine", None))
+
+
+def of_genome_file(genome: Path, config: Path | None = None) -> ControllerSource:
+    """A genome file's genes, with the settings of ``config``, else the run config the file records,
+    else the paper's."""
+    genes, cfg, _ = read_genome_file(genome, config)
+    return ControllerSource(genes, cfg or load_config(None), f"genome {_name(genome)}")
+
+
+def in_engine(source: ControllerSource, engine: str | None) -> ControllerSource:
+    """The source with its config's engine replaced by ``engine`` (None: as it is)."""
     return dataclasses.replace(source, config=with_overrides(source.config, engine=engine)) if engine else source
 
 

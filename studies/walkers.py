@@ -22,7 +22,7 @@ from typing import Any
 
 import numpy as np
 
-from tailwalker.evolve.confirm import CONFIRM_JSON
+from tailwalker.evolve.confirm import CONFIRM_JSON, REFERENCE
 from tailwalker.evolve.paper_numbers import SPEED_LEVEL, TOLERANCE
 from tailwalker.model.arguments import add_engine_option
 from tailwalker.model.gait import steps
@@ -98,8 +98,8 @@ def study(run: Path, out: Path, scenario: Scenario, engine: str | None, workers:
     for row in found:
         name = file_name(row["source"])
         write_genome(run, row, out / "genomes" / name)
-        source = controller_source.from_args(argparse.Namespace(run=None, genome=out / "genomes" / name,
-                                                                config=None, engine=engine or "exudyn"))
+        source = controller_source.in_engine(controller_source.of_genome_file(out / "genomes" / name),
+                                             engine or REFERENCE)
         jobs.append(Job(row["source"], walker_trial, {"genes": list(source.genes), "scenario": scenario,
                                                       "settings": source.settings}))
         names.append(name)
