@@ -4,11 +4,13 @@ A run screened in a fast engine confirms its candidates in Exudyn (``confirm.jso
 walk every training profile there are its walkers, and the run reports one of them. Whether a claim
 the reported one misses is the choice's (another walker holds it) or the search's (none does) shows
 here: each walker runs the paper trial (or --scenario) in the study's engine, and walkers.csv gives
-the paper trial's measures of the claims: eq. 15's distance, how the trial ended, the mean speed of
-the centre of mass on the first and on the last constant-slope segment (as paper-trial measures
-them), the first three steps' length, and the validation profiles walked. Each walker is written as
-a genome file, genomes/<walker>.json, recording the run's settings as best.json does, which every
-command takes (with ``--engine exudyn``: the file names the engine its run screened in): ``tailwalker study slope-range --genome DIR/genomes/generation-62-best.json --engine exudyn``.
+the paper trial's measures of the claims: eq. 15's distance, how the trial ended, the first theta0
+command (the robot starts at rest at the static lean of its first commands), the mean speed of the
+centre of mass on the first and on the last constant-slope segment (as paper-trial measures them),
+the first three steps' length, and the validation profiles walked. Each walker is written as a
+genome file, genomes/<walker>.json, recording the run's settings as best.json does, which every
+command takes (with ``--engine exudyn``, since the file names the engine its run screened in):
+``tailwalker study slope-range --genome DIR/genomes/generation-62-best.json --engine exudyn``.
 Writes walkers.csv, walkers.png, genomes/ and results.jsonl (raw, resumable).
 """
 from __future__ import annotations
@@ -36,7 +38,7 @@ from .jobs import Job, run_jobs
 from .paper_figures import segments
 
 FIELDS = ["walker", "selected", "validation_walked", "validation_of", "confirmed_fitness_m", "fitness_m",
-          "status", "time_s", "speed_first_segment_mps", "speed_last_segment_mps", "step_length_start_m", "genome"]
+          "status", "time_s", "theta0_start_rad", "speed_first_segment_mps", "speed_last_segment_mps", "step_length_start_m", "genome"]
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
@@ -86,6 +88,7 @@ def walker_trial(genes: list[float], scenario: Scenario, settings: TrialSettings
     rows = segments(r.series)
     first = [s.length for s in steps(r.series)[:3]]
     return {"fitness_m": r.fitness, "status": r.status, "time_s": float(r.series["t"][-1]),
+            "theta0_start_rad": float(r.series["theta0"][0]),
             "speed_first_segment_mps": rows[0]["mean_velocity_mps"] if rows else None,
             "speed_last_segment_mps": rows[-1]["mean_velocity_mps"] if rows else None,
             "step_length_start_m": sum(first) / len(first) if first else None}

@@ -42,9 +42,9 @@ def test_each_walker_is_a_genome_file_that_trial_replays_as_the_study_scores_it(
 def test_the_committed_walkers_measure_the_reported_one_as_its_paper_trial_study_does():
     """No simulation: the committed study's row of the reported walker is the committed paper-trial
     study of the run, run in Exudyn, to the bit."""
-    for seed in (2, 3):
-        run = RESULTS / "levers" / f"updown-seed{seed}"
-        (chosen,) = [r for r in rows(RESULTS / "walkers" / f"updown-seed{seed}" / "walkers.csv") if r["selected"] == "True"]
+    for name, run in [("updown-seed2", RESULTS / "levers" / "updown-seed2"), ("updown-seed3", RUN),
+                      ("phase-seed2", RESULTS / "every-claim-phase-seed2")]:
+        (chosen,) = [r for r in rows(RESULTS / "walkers" / name / "walkers.csv") if r["selected"] == "True"]
         paper = json.loads((run / "studies" / "paper-trial" / "summary.json").read_text())
         for key in ("fitness_m", "speed_first_segment_mps", "speed_last_segment_mps", "step_length_start_m"):
             assert chosen[key] == repr(paper[key]), key
