@@ -140,13 +140,17 @@ def _aggregate(scoring: Scoring, scores: list[Score]) -> Score:
     return Score(fitness, OK if bad is None else bad.status, "" if bad is None else bad.message)
 
 
+def walkers(rows: Sequence[dict]) -> list[dict]:
+    """The confirmed rows that walk every scenario in Exudyn, in their order."""
+    return [r for r in rows if r["exudyn_status"] == OK]
+
+
 def select(rows: Sequence[dict]) -> dict:
     """The confirmed genome a run reports: the highest Exudyn fitness among the rows that walk every
     scenario in Exudyn, else (none does) the highest Exudyn fitness; ties go to the earlier row."""
     if not rows:
         raise ValueError("no genome was scored in the reference: nothing to select from")
-    walkers = [r for r in rows if r["exudyn_status"] == OK]
-    pool = walkers or list(rows)
+    pool = walkers(rows) or list(rows)
     return max(pool, key=lambda r: r["exudyn_fitness_m"])  # max keeps the first of equal ones
 
 

@@ -30,7 +30,7 @@ from tailwalker.trial.trial import TrialSettings, run_trial
 from tailwalker.trial.walking import Progress, speed_after, start_speed_from, walks_on
 
 from .config import EvolutionConfig
-from .confirm import reference_settings
+from .confirm import reference_settings, walkers
 from .validation_set import ValidationSet
 
 VALIDATION_JSON, VALIDATION_CSV, VALIDATION_PNG = "validation.json", "validation.csv", "validation.png"
@@ -91,9 +91,9 @@ def validate(run: Path, cfg: EvolutionConfig, rows: Sequence[dict],
         same = {d["name"] for d in held.get("profiles", []) if d in described}
         done = {k: {n: t for n, t in v.items() if n in same} for k, v in held.get("results", {}).items()}
     settings = reference_settings(cfg)
-    walkers = [r for r in rows if r["exudyn_status"] == OK]
-    todo = sum(1 for r in walkers for p in profiles if p[0] not in done.get(_key(r["genes"]), {}))
-    progress(f"validation: {len(walkers)} walker(s) on {len(profiles)} profiles in Exudyn ({todo} trials to run)")
+    found = walkers(rows)
+    todo = sum(1 for r in found for p in profiles if p[0] not in done.get(_key(r["genes"]), {}))
+    progress(f"validation: {len(found)} walker(s) on {len(profiles)} profiles in Exudyn ({todo} trials to run)")
     out = []
     for r in rows:
         if r["exudyn_status"] != OK:
@@ -126,12 +126,12 @@ def write_validation(run: Path, cfg: EvolutionConfig, rows: Sequence[dict], sele
     """``validation.csv`` (one row per walker and profile) and ``validation.png`` (the grid)."""
     run, vs = Path(run), cfg.ga.validation_set()
     results = json.loads((run / VALIDATION_JSON).read_text())["results"]
-    walkers = [r for r in rows if "validation_walked" in r]
+    validated = [r for r in rows if "validation_walked" in r]
     with open(run / VALIDATION_CSV, "w", newline="") as fh:
         w = csv.writer(fh)
         w.writerow(["source", "selected", "exudyn_fitness_m", "profile", "kind", "slope_deg", "step_time_s",
                     "walks", "status", "time_s", "speed_mps", "forward_m"])
-        for r in walkers:
+        for r in validated:
             for name, kind, slope, at in vs.profiles():
                 t = results[_key(r["genes"])][name]
                 w.writerow([r["source"], str(r is selected).lower(), f"{r['exudyn_fitness_m']:.6f}", name, kind,
@@ -141,4 +141,4 @@ def write_validation(run: Path, cfg: EvolutionConfig, rows: Sequence[dict], sele
                             t["status"], f"{t['time_s']:.3f}", f"{t['speed_mps']:.4f}", f"{t['forward_m']:.4f}"])
     from .figures import validation_figure
 
-    validation_figure(run / VALIDATION_PNG, walkers, vs, selected, cfg.ga.seed)
+    validation_figure(run / VALIDATION_PNG, validated, vs, selected, cfg.ga.seed)

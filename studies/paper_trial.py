@@ -35,6 +35,20 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--scenario", default="paper", help="scenario (default: the paper's)")
 
 
+def gait_measures(series: dict, rows: list[dict[str, Any]]) -> dict[str, Any]:
+    """The numbers the claims read from a trial: the mean speed on the first and the last
+    constant-slope segment (``rows``, :func:`~.paper_figures.segments`), the last one's slope, and the
+    mean length of the first and of the last three steps."""
+    found = steps(series)
+    first = [s.length for s in found[:3]]
+    last = [s.length for s in found[-3:]]
+    return {"speed_first_segment_mps": rows[0]["mean_velocity_mps"],
+            "speed_last_segment_mps": rows[-1]["mean_velocity_mps"],
+            "last_segment_slope_deg": rows[-1]["slope_deg"],
+            "step_length_start_m": sum(first) / len(first) if first else math.nan,
+            "step_length_end_m": sum(last) / len(last) if last else math.nan}
+
+
 def analyse(series: dict, out: Path, title: str, base: dict[str, Any]) -> dict[str, Any]:
     """All figures and numbers from a trial's series."""
     hidden_figure(series, out / "hidden.png", title)
@@ -46,19 +60,12 @@ def analyse(series: dict, out: Path, title: str, base: dict[str, Any]) -> dict[s
     rows = segments(series)
     segments_figure(rows, out / "segments.png", title)
     write_rows(rows, out / "segments.csv")
-    found = steps(series)
-    first = [s.length for s in found[:3]]
-    last = [s.length for s in found[-3:]]
     moved = Progress.of(series)
     summary = {**base,
                "end_time_s": float(series["t"][-1]),
                "end_slope_deg": round(math.degrees(float(series["slope"][-1])), 6),
                "forward_m": moved.forward, "lateral_m": moved.lateral,
-               "speed_first_segment_mps": rows[0]["mean_velocity_mps"],
-               "speed_last_segment_mps": rows[-1]["mean_velocity_mps"],
-               "last_segment_slope_deg": rows[-1]["slope_deg"],
-               "step_length_start_m": sum(first) / len(first) if first else math.nan,
-               "step_length_end_m": sum(last) / len(last) if last else math.nan,
+               **gait_measures(series, rows),
                "tail_energy_J": float(series["tail_energy"][-1]),
                "segments": rows}
     (out / "summary.json").write_text(json.dumps(json_ready(summary), indent=2) + "\n")

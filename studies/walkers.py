@@ -24,10 +24,9 @@ from typing import Any
 
 import numpy as np
 
-from tailwalker.evolve.confirm import CONFIRM_JSON, REFERENCE
+from tailwalker.evolve.confirm import CONFIRM_JSON, REFERENCE, walkers
 from tailwalker.evolve.paper_numbers import SPEED_LEVEL, TOLERANCE
-from tailwalker.model.arguments import add_engine_option
-from tailwalker.model.gait import steps
+from tailwalker.model.arguments import add_engine_option, positive
 from tailwalker.model.plotting import plt, save
 from tailwalker.model.scenarios import Scenario, get_scenario
 from tailwalker.model.status import OK
@@ -36,6 +35,7 @@ from tailwalker.trial.trial import TrialSettings, run_trial
 from . import controller_source
 from .jobs import Job, run_jobs
 from .paper_figures import segments
+from .paper_trial import gait_measures
 
 FIELDS = ["walker", "selected", "validation_walked", "validation_of", "confirmed_fitness_m", "fitness_m",
           "status", "time_s", "theta0_start_rad", "speed_first_segment_mps", "speed_last_segment_mps", "step_length_start_m", "genome"]
@@ -45,7 +45,7 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     """The run whose walkers are studied, the scenario and the engine."""
     p.add_argument("--run", type=Path, required=True, help="evolution run folder with a confirm.json")
     p.add_argument("--scenario", default="paper", help="the scenario each walker runs (default: the paper's)")
-    p.add_argument("--duration", type=float, help="override the scenario's duration [s]")
+    p.add_argument("--duration", type=positive, help="override the scenario's duration [s]")
     add_engine_option(p, "exudyn, the engine the walkers were confirmed in")
 
 
@@ -57,7 +57,7 @@ def walkers_of(run: Path) -> list[dict[str, Any]]:
         raise FileNotFoundError(f"{path} does not exist: expected a run screened in a fast engine (--engine mujoco) "
                                 "and confirmed in Exudyn")
     rows = json.loads(path.read_text())["rows"]
-    found = [r for r in rows if r["exudyn_status"] == OK]
+    found = walkers(rows)
     if not found:
         raise ValueError(f"{path}: none of its {len(rows)} confirmed genomes walks every training profile in Exudyn, "
                          "so the run has no walker to study")
@@ -70,10 +70,9 @@ def file_name(source: str) -> str:
     return re.sub(r"[^a-z0-9]+", "-", source.lower()).strip("-") + ".json"
 
 
-def write_genome(run: Path, row: dict[str, Any], path: Path) -> None:
-    """The walker as a genome file: the run's best.json with this walker's genes, fitness and source, so
-    it replays with the settings the run scored it with."""
-    best = json.loads((Path(run) / "best.json").read_text())
+def write_genome(best: dict[str, Any], row: dict[str, Any], path: Path) -> None:
+    """The walker as a genome file: the run's best.json (``best``) with this walker's genes, fitness and
+    source, so it replays with the settings the run scored it with."""
     kept = {k: v for k, v in best.items() if k not in ("genes", "fitness_m", "status", "generation", "network",
                                                         "selected", "scored_on")}
     path.parent.mkdir(parents=True, exist_ok=True)
@@ -82,27 +81,27 @@ def write_genome(run: Path, row: dict[str, Any], path: Path) -> None:
                                indent=1) + "\n")
 
 
+#: the paper trial's measures (:func:`~.paper_trial.gait_measures`) the table keeps
+MEASURES = ("speed_first_segment_mps", "speed_last_segment_mps", "step_length_start_m")
+
+
 def walker_trial(genes: list[float], scenario: Scenario, settings: TrialSettings) -> dict[str, Any]:
     """One walker's trial and the paper trial's measures of it."""
     r = run_trial(genes, scenario, settings)
-    rows = segments(r.series)
-    first = [s.length for s in steps(r.series)[:3]]
+    measured = gait_measures(r.series, segments(r.series))
     return {"fitness_m": r.fitness, "status": r.status, "time_s": float(r.series["t"][-1]),
-            "theta0_start_rad": float(r.series["theta0"][0]),
-            "speed_first_segment_mps": rows[0]["mean_velocity_mps"] if rows else None,
-            "speed_last_segment_mps": rows[-1]["mean_velocity_mps"] if rows else None,
-            "step_length_start_m": sum(first) / len(first) if first else None}
+            "theta0_start_rad": float(r.series["theta0"][0]), **{k: measured[k] for k in MEASURES}}
 
 
 def study(run: Path, out: Path, scenario: Scenario, engine: str | None, workers: int) -> list[dict[str, Any]]:
     """Each walker's genome file and trial (resumable); writes the table and the figure."""
-    found = walkers_of(run)
+    found, engine = walkers_of(run), engine or REFERENCE
+    best = json.loads((Path(run) / "best.json").read_text())
     jobs, names = [], []
     for row in found:
         name = file_name(row["source"])
-        write_genome(run, row, out / "genomes" / name)
-        source = controller_source.in_engine(controller_source.of_genome_file(out / "genomes" / name),
-                                             engine or REFERENCE)
+        write_genome(best, row, out / "genomes" / name)
+        source = controller_source.in_engine(controller_source.of_genome_file(out / "genomes" / name), engine)
         jobs.append(Job(row["source"], walker_trial, {"genes": list(source.genes), "scenario": scenario,
                                                       "settings": source.settings}))
         names.append(name)
@@ -115,7 +114,7 @@ def study(run: Path, out: Path, scenario: Scenario, engine: str | None, workers:
         w = csv.DictWriter(fh, fieldnames=FIELDS, extrasaction="ignore")
         w.writeheader()
         w.writerows(table)
-    _figure(table, out / "walkers.png", f"{Path(run).resolve().name}, {scenario.name}, {engine or 'exudyn'}")
+    _figure(table, out / "walkers.png", f"{Path(run).resolve().name}, {scenario.name}, {engine}")
     return table
 
 
