@@ -7,7 +7,8 @@ digest of its job's call (``inputs``: the function and its arguments, the genes 
 among them), and a held result counts only for a job with the same digest. Rerunning a study on an
 existing folder therefore redoes nothing that finished, and a folder whose controller or settings
 changed (a run that reports another genome) runs again; an interrupted study loses only the jobs
-that were running.
+that were running. The digest leaves out the function's code: a job function that starts returning a
+new measure says so with :func:`measures`, so the rows held before run again.
 """
 from __future__ import annotations
 
@@ -42,10 +43,27 @@ class Job:
     kwargs: dict[str, Any] = field(default_factory=dict)
 
 
+def measures(version: int) -> Callable[[Callable[..., dict[str, Any]]], Callable[..., dict[str, Any]]]:
+    """Mark a job function with the version of what it returns, raised each time it starts returning
+    a new measure: the version enters :func:`inputs`, so results held from an earlier version run
+    again instead of lacking the new column. A function never marked keeps the digest it always had,
+    so the study folders made with it stay current."""
+    if not isinstance(version, int) or isinstance(version, bool) or version < 1:
+        raise ValueError(f"measures version must be an integer from 1, got {version!r}")
+
+    def mark(function: Callable[..., dict[str, Any]]) -> Callable[..., dict[str, Any]]:
+        function.measures_version = version  # type: ignore[attr-defined]
+        return function
+    return mark
+
+
 def inputs(job: Job) -> str:
-    """A digest of the job's call: its function's name and its arguments' reprs (dataclasses and
-    floats repr exactly), so equal digests mean the same simulation."""
-    call = f"{job.function.__module__}.{job.function.__qualname__}({sorted(job.kwargs.items())!r})"
+    """A digest of the job's call: its function's name, its :func:`measures` version when it has one,
+    and its arguments' reprs (dataclasses and floats repr exactly), so equal digests mean the same
+    simulation measured the same way."""
+    version = getattr(job.function, "measures_version", None)
+    name = f"{job.function.__module__}.{job.function.__qualname__}" + (f"@{version}" if version else "")
+    call = f"{name}({sorted(job.kwargs.items())!r})"
     return hashlib.sha256(call.encode()).hexdigest()[:16]
 
 

@@ -109,14 +109,16 @@ def _ranges_table(rows, slopes, path: Path) -> None:
 
 def _heatmaps(rows, slopes, grid, path: Path) -> None:
     fs, ts = grid["f"], grid["theta0"]
-    fig, axes = plt.subplots(1, len(slopes), figsize=(3.2 * len(slopes), 3.4), squeeze=False, layout="constrained")
+    # One colour scale for every panel, wide enough for the fastest setting that walks.
+    top = max([0.15] + [r["steady_speed_mps"] for r in rows if r["walks"]])
+    fig, axes = plt.subplots(1, len(slopes), figsize=(max(3.2 * len(slopes), 5.0), 3.4), squeeze=False, layout="constrained")
     for ax, s in zip(axes[0], slopes):
         m = np.full((len(ts), len(fs)), np.nan)
         for r in rows:
             if r["slope_deg"] == s and r["walks"]:
                 i, j = ts.index(r["theta0"]), fs.index(r["f"])
                 m[i, j] = np.nanmax([m[i, j], r["steady_speed_mps"]])
-        im = ax.imshow(m, origin="lower", vmin=0, vmax=0.15, cmap="viridis", aspect="auto")
+        im = ax.imshow(m, origin="lower", vmin=0, vmax=top, cmap="viridis", aspect="auto")
         ax.set_xticks(range(len(fs)), [f"{f:g}" for f in fs])
         ax.set_yticks(range(len(ts)), [f"{t:g}" for t in ts])
         ax.set_xlabel("f [Hz]")

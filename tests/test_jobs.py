@@ -69,3 +69,30 @@ def test_the_paper_trial_is_read_back_only_for_the_same_controller(tmp_path):
     assert paper_trial.study(a, tmp_path)["fitness_m"] == first["fitness_m"]
     other = paper_trial.study(b, tmp_path)
     assert other["genes"] == list(b.genes) and other["inputs"] != first["inputs"]
+
+
+def test_a_new_measures_version_runs_held_results_again(tmp_path):
+    """A job function that starts returning a new measure (its measures version raised) does not take
+    the rows held from before, which lack it; an unmarked function keeps its old digest."""
+    from tailwalker.studies.jobs import inputs, measures
+
+    job = Job("a", _double, {"x": 2})
+    unmarked = inputs(job)
+    assert unmarked == inputs(Job("a", _double, {"x": 2}))
+    run_jobs([job], tmp_path, progress=lambda s: None)
+    try:
+        measures(2)(_double)
+        assert inputs(job) != unmarked
+        again = run_jobs([job], tmp_path, progress=lambda s: None)
+        held = [json.loads(line) for line in (tmp_path / "results.jsonl").read_text().splitlines()]
+        assert again[0]["y"] == 4 and len(held) == 2 and held[1]["inputs"] == inputs(job)
+    finally:
+        del _double.measures_version
+    assert inputs(job) == unmarked
+    for bad in (0, -1, 1.5, True, "2"):
+        try:
+            measures(bad)
+        except ValueError as exc:
+            assert repr(bad) in str(exc)
+        else:
+            raise AssertionError(f"measures({bad!r}) was accepted")
