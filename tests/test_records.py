@@ -185,9 +185,10 @@ def test_the_paper_study_screened_in_mujoco_replays_to_the_bit(seed, fitness, ex
                                                  ("levers/updown-seed1", 3.3148548279878853, 3.355500467597904),
                                                  ("levers/updown-seed2", 3.4556496222876794, 3.5151351358823293),
                                                  ("levers/updown-seed1-g100", 3.3496562162252737, 3.387352607868367),
-                                                 ("levers/updown-seed3", 3.3133535674358, 3.5293987630722192)])
+                                                 ("levers/updown-seed3", 3.3133535674358, 3.5293987630722192),
+                                                 ("every-claim-updown-f70-seed1", 3.4084686822097865, 3.5058065464496164)])
 def test_the_every_claim_controllers_replay_to_the_bit(run, mujoco, exudyn, tmp_path):
-    """The every-claim-f65, -select, -jitter, -validated, -draws, -dense, -phase and -updown runs (docs/results.md leads
+    """The every-claim-f65, -select, -jitter, -validated, -draws, -dense, -phase, -updown and -updown-f70 runs (docs/results.md leads
     with them), screened in MuJoCo: each best.json replays on the paper trial in MuJoCo, the engine it records, to the bit; its
     paper-trial study, run in Exudyn, holds the distance an Exudyn replay gives (the slow test replays
     it)."""
@@ -224,7 +225,8 @@ def test_the_every_claim_controllers_replay_to_the_bit(run, mujoco, exudyn, tmp_
                                          ("levers/updown-seed1", 3.355500467597904),
                                          ("levers/updown-seed2", 3.5151351358823293),
                                          ("levers/updown-seed1-g100", 3.387352607868367),
-                                         ("levers/updown-seed3", 3.5293987630722192)])
+                                         ("levers/updown-seed3", 3.5293987630722192),
+                                         ("every-claim-updown-f70-seed1", 3.5058065464496164)])
 def test_the_every_claim_controllers_replay_in_exudyn_to_the_bit(run, exudyn, tmp_path):
     from tailwalker.studies.cli import main
 
@@ -301,10 +303,11 @@ def test_the_committed_slope_reader_is_what_its_command_makes_and_replays(folder
                                  "every-claim-phase-seed2", "every-claim-phase-seed3", "levers/drops-seed1",
                                  "levers/drops-seed2", "levers/phase-down-seed1", "levers/phase-down-seed2",
                                  "levers/phase-down-seed3", "levers/updown-seed2",
-                                 "levers/updown-seed1-g100", "levers/updown-seed3"])
+                                 "levers/updown-seed1-g100", "levers/updown-seed3",
+                                 "every-claim-updown-f70-seed1"])
 def test_a_validated_run_reports_the_walker_its_validation_chooses(run):
     """Each committed validated run's best.json (every-claim-validated, -draws, -dense, -phase, -drops, -phase-down,
-    -updown) is, from its own record and with no
+    -updown, -updown-f70) is, from its own record and with no
     simulation, the walker that walks the most validation profiles (then the higher Exudyn score):
     its confirm.json rows, validation.json trials and validation.csv agree."""
     from tailwalker.evolve.validation import select_validated
