@@ -186,7 +186,8 @@ def test_the_paper_study_screened_in_mujoco_replays_to_the_bit(seed, fitness, ex
                                                  ("levers/updown-seed2", 3.4556496222876794, 3.5151351358823293),
                                                  ("levers/updown-seed1-g100", 3.3496562162252737, 3.387352607868367),
                                                  ("levers/updown-seed3", 3.3133535674358, 3.5293987630722192),
-                                                 ("every-claim-updown-f70-seed1", 3.4084686822097865, 3.5058065464496164)])
+                                                 ("every-claim-updown-f70-seed1", 3.4084686822097865, 3.5058065464496164),
+                                                 ("every-claim-updown-f70-seed2", 3.3664587783912316, 3.3958331522305487)])
 def test_the_every_claim_controllers_replay_to_the_bit(run, mujoco, exudyn, tmp_path):
     """The every-claim-f65, -select, -jitter, -validated, -draws, -dense, -phase, -updown and -updown-f70 runs (docs/results.md leads
     with them), screened in MuJoCo: each best.json replays on the paper trial in MuJoCo, the engine it records, to the bit; its
@@ -226,7 +227,8 @@ def test_the_every_claim_controllers_replay_to_the_bit(run, mujoco, exudyn, tmp_
                                          ("levers/updown-seed2", 3.5151351358823293),
                                          ("levers/updown-seed1-g100", 3.387352607868367),
                                          ("levers/updown-seed3", 3.5293987630722192),
-                                         ("every-claim-updown-f70-seed1", 3.5058065464496164)])
+                                         ("every-claim-updown-f70-seed1", 3.5058065464496164),
+                                         ("every-claim-updown-f70-seed2", 3.3958331522305487)])
 def test_the_every_claim_controllers_replay_in_exudyn_to_the_bit(run, exudyn, tmp_path):
     from tailwalker.studies.cli import main
 
@@ -304,7 +306,7 @@ def test_the_committed_slope_reader_is_what_its_command_makes_and_replays(folder
                                  "levers/drops-seed2", "levers/phase-down-seed1", "levers/phase-down-seed2",
                                  "levers/phase-down-seed3", "levers/updown-seed2",
                                  "levers/updown-seed1-g100", "levers/updown-seed3",
-                                 "every-claim-updown-f70-seed1"])
+                                 "every-claim-updown-f70-seed1", "every-claim-updown-f70-seed2"])
 def test_a_validated_run_reports_the_walker_its_validation_chooses(run):
     """Each committed validated run's best.json (every-claim-validated, -draws, -dense, -phase, -drops, -phase-down,
     -updown, -updown-f70) is, from its own record and with no
