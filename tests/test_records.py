@@ -187,7 +187,8 @@ def test_the_paper_study_screened_in_mujoco_replays_to_the_bit(seed, fitness, ex
                                                  ("levers/updown-seed1-g100", 3.3496562162252737, 3.387352607868367),
                                                  ("levers/updown-seed3", 3.3133535674358, 3.5293987630722192),
                                                  ("every-claim-updown-f70-seed1", 3.4084686822097865, 3.5058065464496164),
-                                                 ("every-claim-updown-f70-seed2", 3.3664587783912316, 3.3958331522305487)])
+                                                 ("every-claim-updown-f70-seed2", 3.3664587783912316, 3.3958331522305487),
+                                                 ("every-claim-updown-f70-seed3", 3.428286102825174, 3.5819200872495314)])
 def test_the_every_claim_controllers_replay_to_the_bit(run, mujoco, exudyn, tmp_path):
     """The every-claim-f65, -select, -jitter, -validated, -draws, -dense, -phase, -updown and -updown-f70 runs (docs/results.md leads
     with them), screened in MuJoCo: each best.json replays on the paper trial in MuJoCo, the engine it records, to the bit; its
@@ -228,7 +229,8 @@ def test_the_every_claim_controllers_replay_to_the_bit(run, mujoco, exudyn, tmp_
                                          ("levers/updown-seed1-g100", 3.387352607868367),
                                          ("levers/updown-seed3", 3.5293987630722192),
                                          ("every-claim-updown-f70-seed1", 3.5058065464496164),
-                                         ("every-claim-updown-f70-seed2", 3.3958331522305487)])
+                                         ("every-claim-updown-f70-seed2", 3.3958331522305487),
+                                         ("every-claim-updown-f70-seed3", 3.5819200872495314)])
 def test_the_every_claim_controllers_replay_in_exudyn_to_the_bit(run, exudyn, tmp_path):
     from tailwalker.studies.cli import main
 
