@@ -1,4 +1,7 @@
 import json
+import re
+
+import pytest
 
 from tailwalker.studies.jobs import Job, load_results, run_jobs
 
@@ -76,23 +79,23 @@ def test_a_new_measures_version_runs_held_results_again(tmp_path):
     the rows held from before, which lack it; an unmarked function keeps its old digest."""
     from tailwalker.studies.jobs import inputs, measures
 
-    job = Job("a", _double, {"x": 2})
+    def triple(x):
+        return {"y": 3 * x}
+
+    job = Job("a", triple, {"x": 2})
     unmarked = inputs(job)
-    assert unmarked == inputs(Job("a", _double, {"x": 2}))
+    assert unmarked == inputs(Job("a", triple, {"x": 2}))
     run_jobs([job], tmp_path, progress=lambda s: None)
-    try:
-        measures(2)(_double)
-        assert inputs(job) != unmarked
-        again = run_jobs([job], tmp_path, progress=lambda s: None)
-        held = [json.loads(line) for line in (tmp_path / "results.jsonl").read_text().splitlines()]
-        assert again[0]["y"] == 4 and len(held) == 2 and held[1]["inputs"] == inputs(job)
-    finally:
-        del _double.measures_version
-    assert inputs(job) == unmarked
-    for bad in (0, -1, 1.5, True, "2"):
-        try:
-            measures(bad)
-        except ValueError as exc:
-            assert repr(bad) in str(exc)
-        else:
-            raise AssertionError(f"measures({bad!r}) was accepted")
+    measures(2)(triple)
+    assert inputs(job) != unmarked
+    again = run_jobs([job], tmp_path, progress=lambda s: None)
+    held = [json.loads(line) for line in (tmp_path / "results.jsonl").read_text().splitlines()]
+    assert again[0]["y"] == 6 and len(held) == 2 and held[1]["inputs"] == inputs(job)
+
+
+@pytest.mark.parametrize("bad", [0, -1, 1.5, True, "2"])
+def test_a_bad_measures_version_is_named(bad):
+    from tailwalker.studies.jobs import measures
+
+    with pytest.raises(ValueError, match=re.escape(repr(bad))):
+        measures(bad)
