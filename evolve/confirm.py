@@ -60,18 +60,23 @@ def candidates(best: Sequence[float], best_fitness: float, best_status: str, pop
 
 
 def generation_candidates(generation: int, population: np.ndarray, fitness: np.ndarray, status: Sequence[str],
-                          scored: Sequence[int], seen: set[tuple[float, ...]]) -> list[dict]:
+                          scored: Sequence[int], seen: set[tuple[float, ...]], best_count: int = 1) -> list[dict]:
     """A generation's genomes to score in the reference: the newly ``scored`` ones that walked every
-    scenario in the fast engine (status ok), in population order, and the generation's best by the
-    fast engine's fitness, each only once in the run (``seen``: the genes already confirmed; updated)."""
-    best = int(np.argsort(-np.asarray(fitness), kind="stable")[0])
+    scenario in the fast engine (status ok), in population order, then the rest of the generation's
+    ``best_count`` best by the fast engine's fitness, best first, each only once in the run
+    (``seen``: the genes already confirmed; updated). The best is sourced "generation G best", the
+    next ones "generation G rank R" (a walker among them keeps its place among the walkers), the
+    other walkers "generation G #i" (their population index)."""
+    ranked = [int(i) for i in np.argsort(-np.asarray(fitness), kind="stable")[:best_count]]
+    rank = {i: r for r, i in enumerate(ranked, start=1)}
     rows = []
-    for i in [*(int(i) for i in scored if status[i] == OK), best]:
+    for i in [*(int(i) for i in scored if status[i] == OK), *ranked]:
         genes = [float(g) for g in population[i]]
         if tuple(genes) in seen:
             continue
         seen.add(tuple(genes))
-        source = f"generation {generation} best" if i == best else f"generation {generation} #{i}"
+        source = (f"generation {generation} best" if rank.get(i) == 1 else
+                  f"generation {generation} rank {rank[i]}" if i in rank else f"generation {generation} #{i}")
         rows.append({"source": source, "generation": generation, "genes": genes, "fitness_m": float(fitness[i]),
                      "status": str(status[i])})
     return rows

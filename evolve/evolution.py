@@ -282,7 +282,8 @@ def _confirm_generation(state: RunState, new: np.ndarray, cfg: EvolutionConfig, 
     the fast engine's, or (``"lower"``) for each genome confirmed now the lower of that and its
     Exudyn estimate (:func:`~.confirm.reference_estimate`, kept in its row as ``told_m``)."""
     seen = {tuple(r["genes"]) for r in state.confirmed}
-    rows = generation_candidates(state.generation, state.population, state.fitness, state.status, new, seen)
+    rows = generation_candidates(state.generation, state.population, state.fitness, state.status, new, seen,
+                                 cfg.ga.confirm_best)
     scored = score_in_reference(cfg, rows, evaluator, until_a_fall=True)
     told = state.fitness.copy()
     if cfg.ga.tell == "lower":

@@ -75,6 +75,10 @@ class GAParameters:
     validation: dict = field(default_factory=dict)
     #: a run confirmed each generation: what its optimizer is told, one of :data:`TELL_MODES`
     tell: str = "fast"
+    #: a run confirmed each generation: how many of each generation's best genomes, by the fast
+    #: engine's fitness, are scored in Exudyn beside those that walked every scenario in it (1: the
+    #: generation's best alone); the search is unchanged, only the genomes the run can report grow
+    confirm_best: int = 1
 
     def __post_init__(self) -> None:
         if self.algorithm not in ALGORITHMS:
@@ -97,7 +101,7 @@ class GAParameters:
                              f"confirmed each generation: expected algorithm = \"cmaes\" and confirm = "
                              f"\"each-generation\", not {self.algorithm!r} and {self.confirm!r}")
         ints = {"population": (2, 10_000), "elites": (0, self.population - 1), "generations": (1, 100_000),
-                "mutation_genes": (1, 24), "seed": (0, 2**63 - 1)}
+                "mutation_genes": (1, 24), "seed": (0, 2**63 - 1), "confirm_best": (1, self.population)}
         for name, (lo, hi) in ints.items():
             v = getattr(self, name)
             if isinstance(v, bool) or not isinstance(v, int) or not lo <= v <= hi:

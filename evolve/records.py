@@ -106,9 +106,18 @@ def _v5_to_v6(record: dict[str, Any]) -> dict[str, Any]:
     return record
 
 
+def _v6_to_v7(record: dict[str, Any]) -> dict[str, Any]:
+    """Version 7 adds [evolution] ``confirm_best``, how many of each generation's best genomes a run
+    confirmed each generation scores in Exudyn. Every run of version 6 scored the generation's best
+    alone (beside the fast engine's walkers): the record gets ``confirm_best = 1`` and replays,
+    resumes and reuses its scores as it did."""
+    _fill(record, {"evolution": {"confirm_best": 1}})
+    return record
+
+
 #: ``UPGRADES[v]`` brings a config of version ``v`` to version ``v + 1``: one step per version
 UPGRADES: tuple[Callable[[dict[str, Any]], dict[str, Any]], ...] = (
-    _v0_to_v1, _v1_to_v2, _v2_to_v3, _v3_to_v4, _v4_to_v5, _v5_to_v6)
+    _v0_to_v1, _v1_to_v2, _v2_to_v3, _v3_to_v4, _v4_to_v5, _v5_to_v6, _v6_to_v7)
 
 
 def version_of(record: Mapping[str, Any]) -> int:

@@ -5,11 +5,15 @@ A genome's score is a pure function of the genome and of the run's ``[trial]``, 
 the score a run recorded for a genome is, to the bit, what a new trial of it would give. A run
 records every genome that did not walk all of its scenarios, with its score, in ``failures.jsonl``.
 A run with the same trials (``--reuse-scores RUN``; its ``[evolution]`` table may differ) takes
-those scores from it and simulates only the genomes the record lacks. Repeating a finished run's
-search with another ``evolution.confirm``, which changes which genome is reported and never the
-search, then gives its generations to the bit (tests/test_reuse.py) at the cost of its walkers
-alone. Scoring in another engine or on other scenarios (the confirmation in Exudyn) is never taken
-from the record.
+those scores from it and simulates only the genomes the record lacks. Each recorded score is
+kept with the profiles it was scored on: those of its generation, which a run with a
+``timing_jitter`` moves by a draw of its seed and generation (evolve/jitter.py). A score is taken only
+for a genome scored on those same profiles, with the same settings. Repeating a finished run's
+search (the same seed) with another ``evolution.confirm`` or ``confirm_best``, which change which
+genome is reported and never the search, then gives its generations to the bit
+(tests/test_reuse.py) at the cost of its walkers alone, jittered or not. Scoring in another engine
+or on other scenarios (the confirmation in Exudyn, another seed's draws) is never taken from the
+record.
 """
 from __future__ import annotations
 
@@ -36,10 +40,14 @@ def scoring_config(cfg: EvolutionConfig) -> dict[str, Any]:
     return {table: data[table] for table in SCORE_TABLES}
 
 
-def recorded_scores(run: Path, cfg: EvolutionConfig) -> dict[tuple[float, ...], Score]:
-    """Genes -> score of every genome ``run`` recorded (its failures.jsonl), after checking that its
-    trials are ``cfg``'s; a run folder without a record, or with other trials, is an error naming
-    what differs."""
+#: a recorded score's key: the genome's genes and the profiles and aggregate it was scored on
+Key = tuple[tuple[float, ...], str]
+
+
+def recorded_scores(run: Path, cfg: EvolutionConfig) -> dict[Key, Score]:
+    """(genes, profiles) -> score of every genome ``run`` recorded (its failures.jsonl), each with the
+    profiles of its generation in that run (:func:`scoring_key`), after checking that its trials are
+    ``cfg``'s; a run folder without a record, or with other trials, is an error naming what differs."""
     run = Path(run)
     config, record = run / "config.json", run / FAILURES
     for path in (config, record):
@@ -50,40 +58,45 @@ def recorded_scores(run: Path, cfg: EvolutionConfig) -> dict[tuple[float, ...], 
     if changed:
         raise ValueError(f"--reuse-scores {run}: that run's trials differ from this one's "
                          f"({'; '.join(changed[:6])}), so its scores are not this run's")
-    known: dict[tuple[float, ...], Score] = {}
+    profiles: dict[int | None, str] = {}
+    known: dict[Key, Score] = {}
     for n, line in enumerate(record.read_text().splitlines(), 1):
         if not line.strip():
             continue
         try:
             row = json.loads(line)
-            known[tuple(float(g) for g in row["genes"])] = Score(float(row["fitness"]), str(row["status"]),
-                                                                 str(row.get("message", "")))
+            generation = row.get("generation")
+            if generation is not None and (isinstance(generation, bool) or not isinstance(generation, int)):
+                raise ValueError(f"generation {generation!r} is not a whole number")
+            if generation not in profiles:
+                profiles[generation] = scoring_key(theirs.scoring(generation))
+            genes = tuple(float(g) for g in row["genes"])
+            known[(genes, profiles[generation])] = Score(float(row["fitness"]), str(row["status"]),
+                                                         str(row.get("message", "")))
         except (json.JSONDecodeError, KeyError, TypeError, ValueError) as exc:
             raise ValueError(f"{record} line {n}: not a recorded score ({exc})") from None
     return known
 
 
 class ReusingEvaluator:
-    """Scores ``cfg``'s genomes from a record where it has them and by ``inner`` otherwise; any
-    other scoring (another engine, other scenarios) goes to ``inner`` whole."""
+    """Scores ``cfg``'s genomes from a record where it holds them scored on the same profiles with
+    ``cfg``'s settings, and by ``inner`` otherwise; any other scoring (another engine, other
+    scenarios) goes to ``inner`` whole."""
 
-    def __init__(self, inner: Evaluator, known: dict[tuple[float, ...], Score], cfg: EvolutionConfig) -> None:
+    def __init__(self, inner: Evaluator, known: dict[Key, Score], cfg: EvolutionConfig) -> None:
         self.inner, self.known = inner, known
-        self.settings, self.scenarios = cfg.settings, _names(cfg.scoring())
-        self.aggregate = cfg.scoring().aggregate
+        self.settings = cfg.settings
         self.reused = 0
         self.description = f"{inner.description}, with {len(known)} recorded scores to reuse"
 
-    def _mine(self, scenario: Scenario | Sequence[Scenario] | Scoring, settings: Any) -> bool:
-        return (isinstance(scenario, Scoring) and scenario.aggregate == self.aggregate
-                and _names(scenario) == self.scenarios and settings == self.settings)
-
     def evaluate(self, genomes: Sequence[Sequence[float]], scenario: Scenario | Sequence[Scenario] | Scoring,
                  settings: Any, done: Done | None = None) -> list[Score]:
-        """The recorded score of each genome the record holds; the rest scored by ``inner``."""
-        if not self._mine(scenario, settings):
+        """The recorded score of each genome the record holds on these profiles; the rest scored by
+        ``inner``."""
+        if not isinstance(scenario, Scoring) or settings != self.settings:
             return self.inner.evaluate(genomes, scenario, settings, done)
-        keys = [tuple(float(g) for g in genes) for genes in genomes]
+        profiles = scoring_key(scenario)
+        keys = [(tuple(float(g) for g in genes), profiles) for genes in genomes]
         todo = [i for i, k in enumerate(keys) if k not in self.known]
         found = {i: self.known[k] for i, k in enumerate(keys) if k in self.known}
         self.reused += len(found)
@@ -99,8 +112,10 @@ class ReusingEvaluator:
         self.inner.close()
 
 
-def _names(scoring: Scoring) -> tuple[str, ...]:
-    return tuple(json.dumps(s.describe(), sort_keys=True, default=str) for s in scoring.scenarios)
+def scoring_key(scoring: Scoring) -> str:
+    """The profiles (each as it describes itself, moved or not) and the aggregate a score is for."""
+    return json.dumps({"aggregate": scoring.aggregate, "profiles": [s.describe() for s in scoring.scenarios]},
+                      sort_keys=True, default=str)
 
 
 def add_reuse_option(p: argparse.ArgumentParser) -> None:

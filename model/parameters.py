@@ -202,6 +202,11 @@ def to_dict(params: ModelParameters) -> dict[str, dict[str, Any]]:
     return {name: dataclasses.asdict(value) for name, _, value in iter_fields(params)}
 
 
+#: how an error names the kind of value a key expects
+_KINDS = {bool: "true or false", int: "a whole number", float: "a number", str: "a string", tuple: "a list",
+          dict: "a table", list: "a list"}
+
+
 def dataclass_from_table(cls: type, data: Any, section: str, base: Any = None) -> Any:
     """A validated dataclass ``cls`` from one TOML table on top of ``base`` (default: ``cls()``):
     unknown keys, wrong types and values out of range are errors naming ``section.key``; integers
@@ -221,7 +226,7 @@ def dataclass_from_table(cls: type, data: Any, section: str, base: Any = None) -
         elif isinstance(expected, tuple) and isinstance(value, list):
             value = tuple(float(v) if isinstance(v, int) and not isinstance(v, bool) else v for v in value)
         elif expected is not None and not isinstance(value, type(expected)):
-            raise ValueError(f"{section}.{key} = {value!r}: expected a {type(expected).__name__}")
+            raise ValueError(f"{section}.{key} = {value!r}: expected {_KINDS.get(type(expected), type(expected).__name__)}")
         values[key] = value
     try:
         obj = dataclasses.replace(default, **values)

@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from tailwalker.evolve.confirm import generation_candidates, select
-from tailwalker.evolve.config import from_mapping, load_config, with_overrides
+from tailwalker.evolve.config import from_mapping, with_overrides
 from tailwalker.evolve.evaluate import SerialEvaluator
 from tailwalker.evolve.evolution import evolve
 from tailwalker.trial.trial import run_trial
@@ -30,6 +30,25 @@ def test_only_the_newly_scored_walkers_are_candidates():
     population = np.array([[0.1] * 24, [0.2] * 24])
     rows = generation_candidates(1, population, np.array([2.0, 1.0]), ["ok", "ok"], scored=[1], seen=set())
     assert [r["source"] for r in rows] == ["generation 1 #1", "generation 1 best"]
+
+
+def test_a_generations_best_few_are_confirmed_best_first_after_its_walkers():
+    population = np.array([[0.1] * 24, [0.2] * 24, [0.3] * 24, [0.4] * 24, [0.5] * 24])
+    fitness = np.array([1.0, 3.0, 2.0, 0.5, 2.5])
+    status = ["ok", "fell", "ok", "fell", "fell"]
+    rows = generation_candidates(7, population, fitness, status, scored=range(5), seen=set(), best_count=3)
+    # #2 walked in the fast engine and is its third best: confirmed once, in the walkers' place
+    assert [r["source"] for r in rows] == ["generation 7 #0", "generation 7 rank 3", "generation 7 best",
+                                           "generation 7 rank 2"]
+    assert [r["fitness_m"] for r in rows] == [1.0, 2.0, 3.0, 2.5]
+    one = generation_candidates(7, population, fitness, status, scored=range(5), seen=set())
+    assert [r["source"] for r in one] == ["generation 7 #0", "generation 7 #2", "generation 7 best"]
+
+
+@pytest.mark.parametrize("value", [0, 16, 1.5, True, "3"])
+def test_a_bad_confirm_best_is_named(value):
+    with pytest.raises(ValueError, match=rf"evolution.confirm_best = {value!r}: expected a whole number"):
+        from_mapping({"evolution": {"population": 15, "elites": 5, "confirm_best": value}})
 
 
 def test_the_reported_genome_is_the_reference_best_among_those_that_walk_in_it():
@@ -73,6 +92,24 @@ def test_confirming_each_generation_leaves_the_search_as_it_is(each_generation, 
     assert a["population"] == b["population"] and a["fitness"] == b["fitness"]
     assert [h["best_genes"] for h in a["history"]] == [h["best_genes"] for h in b["history"]]
     assert b["confirmed"] == [] and len(a["confirmed"]) >= 3  # at least each generation's best
+
+
+def test_confirming_more_of_each_generation_leaves_the_search_as_it_is_and_adds_rows(tmp_path):
+    """``confirm_best = 3`` evolves the same generations as the best alone, and its confirmed rows
+    are the best-alone run's and more: a generation's next best that fell in the fast engine (4 s
+    trials, where some fall)."""
+    runs = {}
+    for k in (1, 3):
+        cfg = with_overrides(small("each-generation", confirm_best=k), duration=4.0)
+        evolve(cfg, tmp_path / str(k), SerialEvaluator(), progress=lambda s: None, export_best=False)
+        runs[k] = json.loads((tmp_path / str(k) / "checkpoint.json").read_text())
+    assert runs[1]["population"] == runs[3]["population"] and runs[1]["fitness"] == runs[3]["fitness"]
+    one = {tuple(r["genes"]): r for r in runs[1]["confirmed"]}
+    three = {tuple(r["genes"]): r for r in runs[3]["confirmed"]}
+    assert set(one) < set(three)
+    assert all(three[g]["exudyn_fitness_m"] == r["exudyn_fitness_m"] for g, r in one.items())
+    added = [three[g] for g in set(three) - set(one)]
+    assert all(" rank " in r["source"] and r["status"] != "ok" for r in added)
 
 
 def test_the_run_reports_the_genome_exudyn_scores_highest_and_it_replays_in_both_engines(each_generation):
@@ -155,3 +192,14 @@ def test_a_genome_is_confirmed_until_its_first_fall():
     assert b["exudyn_fitness_m"] == pytest.approx((2.0 + 1.5 + 0.0) / 3) and b["exudyn_status"] == "fell"
     assert b["exudyn_scenarios_run"] == 2 and b["exudyn_message"] == "paper-reversed: fell at 1.5 s"
     assert a["engine"] == "mujoco" and select([a, b]) is a
+
+
+def test_a_version_6_record_confirmed_each_generations_best_alone():
+    from tailwalker.evolve.config import RECORD_VERSION, VERSION_KEY, EvolutionConfig
+    from tailwalker.evolve.records import upgrade
+
+    record = EvolutionConfig().to_dict()
+    del record["evolution"]["confirm_best"]
+    record[VERSION_KEY] = 6
+    new = upgrade(record)
+    assert new["evolution"]["confirm_best"] == 1 and new[VERSION_KEY] == RECORD_VERSION

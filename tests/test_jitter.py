@@ -113,15 +113,40 @@ def test_a_version_1_record_scored_on_the_profiles_as_given():
     assert new["trial"]["timing_jitter"] == 0.0 and new[VERSION_KEY] == RECORD_VERSION
 
 
-def test_a_run_with_a_jitter_takes_no_recorded_score():
-    """A recorded score is for the profiles as given; a jittered generation's genome is simulated."""
-    from tailwalker.evolve.reuse import ReusingEvaluator
+def test_a_recorded_score_is_taken_only_for_the_profiles_it_was_scored_on():
+    """A score recorded on the profiles as given is not one for a jittered generation, nor is
+    generation 0's draw generation 1's; each is taken for its own profiles."""
+    from tailwalker.evolve.reuse import ReusingEvaluator, scoring_key
 
     cfg, inner = jittery(), Recording()
     genes = tuple(np.full(24, 0.5))
-    reusing = ReusingEvaluator(inner, {genes: ev.Score(1.0, "ok", "")}, cfg)
-    assert reusing.evaluate([genes], cfg.scoring(), cfg.settings)[0].fitness == 1.0 and not inner.seen
-    assert reusing.evaluate([genes], cfg.scoring(0), cfg.settings)[0].fitness != 1.0 and len(inner.seen) == 1
+    known = {(genes, scoring_key(cfg.scoring())): ev.Score(1.0, "ok", ""),
+             (genes, scoring_key(cfg.scoring(0))): ev.Score(2.0, "ok", "")}
+    reusing = ReusingEvaluator(inner, known, cfg)
+    assert reusing.evaluate([genes], cfg.scoring(), cfg.settings)[0].fitness == 1.0
+    assert reusing.evaluate([genes], cfg.scoring(0), cfg.settings)[0].fitness == 2.0 and not inner.seen
+    assert reusing.evaluate([genes], cfg.scoring(1), cfg.settings)[0].fitness not in (1.0, 2.0)
+    assert len(inner.seen) == 1 and reusing.reused == 2
+
+
+def test_a_jittered_run_repeated_from_its_record_evolves_the_same_generations(tmp_path):
+    """Each generation's fallers are taken from the record, scored on that generation's draw; only
+    the walkers are simulated, and the generations are the first run's to the bit."""
+    from tailwalker.evolve.reuse import ReusingEvaluator, recorded_scores
+
+    cfg = with_overrides(jittery(), duration=4.0, engine="mujoco")  # 4 s in MuJoCo: most genomes fall
+    evolve(cfg, tmp_path / "first", SerialEvaluator(), progress=lambda s: None, export_best=False)
+    fell = sum(1 for line in (tmp_path / "first" / "failures.jsonl").read_text().splitlines() if line)
+    inner = Recording()
+    again = ReusingEvaluator(inner, recorded_scores(tmp_path / "first", cfg), cfg)
+    evolve(cfg, tmp_path / "again", again, progress=lambda s: None, export_best=False)
+    a, b = (json.loads((tmp_path / r / "checkpoint.json").read_text()) for r in ("first", "again"))
+    assert (a["population"], a["fitness"], a["status"]) == (b["population"], b["fitness"], b["status"])
+    assert fell > 0 and again.reused == fell
+    seed3 = with_overrides(cfg, seed=3)  # another seed draws other profiles: nothing is taken
+    other = ReusingEvaluator(SerialEvaluator(), recorded_scores(tmp_path / "first", seed3), seed3)
+    evolve(seed3, tmp_path / "seed3", other, progress=lambda s: None, export_best=False)
+    assert other.reused == 0
 
 
 def test_more_draws_are_the_first_draw_and_others_of_their_own():

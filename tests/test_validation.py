@@ -54,7 +54,7 @@ def test_the_record_holds_every_key_as_floats_so_equal_sets_hash_alike():
     ({"steps_deg": [5], "step_times_s": [30]}, r"step_times_s: 30 s: expected times after 0 and before duration_s \(25 s\)"),
     ({"steps_deg": [5]}, r"steps_deg = \[5.0\] with step_times_s = \[\]: expected both or neither"),
     ({"duration_s": 0}, r"validation.duration_s = 0: expected a positive number of seconds"),
-    ("steep", r"validation = 'steep': expected a dict"),
+    ("steep", r"validation = 'steep': expected a table"),
     ({"moved": {"scenario": "paper"}}, r"validation.moved = .*: expected a list of tables"),
     ({"moved": [{"scenario": "paper", "change": 1}]}, r"validation.moved\[0\] = .*: expected a table with exactly scenario"),
     ({"moved": [{"scenario": "paper", "change": 0, "times_s": [4]}]}, r"validation.moved\[0\].change = 0: expected which"),
