@@ -188,9 +188,12 @@ def test_the_paper_study_screened_in_mujoco_replays_to_the_bit(seed, fitness, ex
                                                  ("levers/updown-seed3", 3.3133535674358, 3.5293987630722192),
                                                  ("every-claim-updown-f70-seed1", 3.4084686822097865, 3.5058065464496164),
                                                  ("every-claim-updown-f70-seed2", 3.3664587783912316, 3.3958331522305487),
-                                                 ("every-claim-updown-f70-seed3", 3.428286102825174, 3.5819200872495314)])
+                                                 ("every-claim-updown-f70-seed3", 3.428286102825174, 3.5819200872495314),
+                                                 ("levers/updown-f70-best3-seed1", 3.3920108622201988, 3.5194784689542775),
+                                                 ("levers/updown-f70-best3-seed2", 3.4058080573741023, 3.4488432471114234),
+                                                 ("levers/updown-f70-best3-seed3", 3.399668844191937, 3.4663536888369)])
 def test_the_every_claim_controllers_replay_to_the_bit(run, mujoco, exudyn, tmp_path):
-    """The every-claim-f65, -select, -jitter, -validated, -draws, -dense, -phase, -updown and -updown-f70 runs (docs/results.md leads
+    """The every-claim-f65, -select, -jitter, -validated, -draws, -dense, -phase, -updown and -updown-f70 runs and -updown-f70-best3's (docs/results.md leads
     with them), screened in MuJoCo: each best.json replays on the paper trial in MuJoCo, the engine it records, to the bit; its
     paper-trial study, run in Exudyn, holds the distance an Exudyn replay gives (the slow test replays
     it)."""
@@ -230,7 +233,10 @@ def test_the_every_claim_controllers_replay_to_the_bit(run, mujoco, exudyn, tmp_
                                          ("levers/updown-seed3", 3.5293987630722192),
                                          ("every-claim-updown-f70-seed1", 3.5058065464496164),
                                          ("every-claim-updown-f70-seed2", 3.3958331522305487),
-                                         ("every-claim-updown-f70-seed3", 3.5819200872495314)])
+                                         ("every-claim-updown-f70-seed3", 3.5819200872495314),
+                                         ("levers/updown-f70-best3-seed1", 3.5194784689542775),
+                                         ("levers/updown-f70-best3-seed2", 3.4488432471114234),
+                                         ("levers/updown-f70-best3-seed3", 3.4663536888369)])
 def test_the_every_claim_controllers_replay_in_exudyn_to_the_bit(run, exudyn, tmp_path):
     from tailwalker.studies.cli import main
 
@@ -308,10 +314,11 @@ def test_the_committed_slope_reader_is_what_its_command_makes_and_replays(folder
                                  "levers/drops-seed2", "levers/phase-down-seed1", "levers/phase-down-seed2",
                                  "levers/phase-down-seed3", "levers/updown-seed2",
                                  "levers/updown-seed1-g100", "levers/updown-seed3",
-                                 "every-claim-updown-f70-seed1", "every-claim-updown-f70-seed2"])
+                                 "every-claim-updown-f70-seed1", "every-claim-updown-f70-seed2",
+                                 "levers/updown-f70-best3-seed1", "levers/updown-f70-best3-seed2"])
 def test_a_validated_run_reports_the_walker_its_validation_chooses(run):
     """Each committed validated run's best.json (every-claim-validated, -draws, -dense, -phase, -drops, -phase-down,
-    -updown, -updown-f70) is, from its own record and with no
+    -updown, -updown-f70, -updown-f70-best3) is, from its own record and with no
     simulation, the walker that walks the most validation profiles (then the higher Exudyn score):
     its confirm.json rows, validation.json trials and validation.csv agree."""
     from tailwalker.evolve.validation import select_validated
