@@ -23,7 +23,7 @@ def test_round_trip_and_overrides():
     ({"robot": {"foot_width": math.nan}}, ["robot.foot_width", "finite"]),
     ({"robot": {"nonsense": 1.0}}, ["nonsense", "unknown"]),
     ({"solver": {"variant": "exotic"}}, ["exotic", "redundant"]),
-    ({"contact": {"friction": "high"}}, ["contact.friction", "float"]),
+    ({"contact": {"friction": "high"}}, ["contact.friction", "expected a number"]),
     ({"gravity": {}}, ["gravity", "unknown"]),
 ])
 def test_bad_values_name_the_key(data, words):
