@@ -191,7 +191,8 @@ def test_the_paper_study_screened_in_mujoco_replays_to_the_bit(seed, fitness, ex
                                                  ("every-claim-updown-f70-seed3", 3.428286102825174, 3.5819200872495314),
                                                  ("levers/updown-f70-best3-seed1", 3.3920108622201988, 3.5194784689542775),
                                                  ("levers/updown-f70-best3-seed2", 3.4058080573741023, 3.4488432471114234),
-                                                 ("levers/updown-f70-best3-seed3", 3.399668844191937, 3.4663536888369)])
+                                                 ("levers/updown-f70-best3-seed3", 3.399668844191937, 3.4663536888369),
+                                                 ("levers/updown-f70-best3-g120-seed3", 2.5170919717649234, 3.4477943271348472)])
 def test_the_every_claim_controllers_replay_to_the_bit(run, mujoco, exudyn, tmp_path):
     """The every-claim-f65, -select, -jitter, -validated, -draws, -dense, -phase, -updown and -updown-f70 runs and -updown-f70-best3's (docs/results.md leads
     with them), screened in MuJoCo: each best.json replays on the paper trial in MuJoCo, the engine it records, to the bit; its
@@ -236,7 +237,8 @@ def test_the_every_claim_controllers_replay_to_the_bit(run, mujoco, exudyn, tmp_
                                          ("every-claim-updown-f70-seed3", 3.5819200872495314),
                                          ("levers/updown-f70-best3-seed1", 3.5194784689542775),
                                          ("levers/updown-f70-best3-seed2", 3.4488432471114234),
-                                         ("levers/updown-f70-best3-seed3", 3.4663536888369)])
+                                         ("levers/updown-f70-best3-seed3", 3.4663536888369),
+                                         ("levers/updown-f70-best3-g120-seed3", 3.4477943271348472)])
 def test_the_every_claim_controllers_replay_in_exudyn_to_the_bit(run, exudyn, tmp_path):
     from tailwalker.studies.cli import main
 
@@ -315,7 +317,8 @@ def test_the_committed_slope_reader_is_what_its_command_makes_and_replays(folder
                                  "levers/phase-down-seed3", "levers/updown-seed2",
                                  "levers/updown-seed1-g100", "levers/updown-seed3",
                                  "every-claim-updown-f70-seed1", "every-claim-updown-f70-seed2",
-                                 "levers/updown-f70-best3-seed1", "levers/updown-f70-best3-seed2"])
+                                 "levers/updown-f70-best3-seed1", "levers/updown-f70-best3-seed2",
+                                 "levers/updown-f70-best3-g120-seed3"])
 def test_a_validated_run_reports_the_walker_its_validation_chooses(run):
     """Each committed validated run's best.json (every-claim-validated, -draws, -dense, -phase, -drops, -phase-down,
     -updown, -updown-f70, -updown-f70-best3) is, from its own record and with no
