@@ -11,7 +11,7 @@ kept with the profiles it was scored on: those of its generation, which a run wi
 for a genome scored on those same profiles, with the same settings. Repeating a finished run's
 search (the same seed) with another ``evolution.confirm`` or ``confirm_best``, which change which
 genome is reported and never the search, then gives its generations to the bit
-(tests/test_reuse.py) at the cost of its walkers alone, jittered or not. Scoring in another engine
+(tests/test_reuse.py; jittered, tests/test_jitter.py) at the cost of its walkers alone. Scoring in another engine
 or on other scenarios (the confirmation in Exudyn, another seed's draws) is never taken from the
 record.
 """
