@@ -14,12 +14,12 @@ docs/model.md records a run.
 from __future__ import annotations
 
 import argparse
-import concurrent.futures as cf
 import math
-import multiprocessing
 from typing import Any
 
 import numpy as np
+
+from tailwalker.trial.processes import worker_pool
 
 WALKS = {"level": (0.0, 0.7, 0.06), "8 deg": (8.0, 0.5, 0.10)}  #: slope [deg], f [Hz], theta0 [rad]
 
@@ -57,7 +57,7 @@ def main() -> None:
     steps = [float(x) for x in args.steps.split(",")]
     jobs = [(n, h, args.duration, 0.0) for n in WALKS for h in steps]
     jobs += [(n, h, 2.0, 1e-9) for n in WALKS for h in steps]
-    with cf.ProcessPoolExecutor(args.workers, mp_context=multiprocessing.get_context("spawn")) as pool:
+    with worker_pool(args.workers) as pool:
         results = list(pool.map(walk, *zip(*jobs)))
     long = {(r["name"], r["step"]): r for r in results[:len(WALKS) * len(steps)]}
     nudged = {(r["name"], r["step"]): r for r in results[len(WALKS) * len(steps):]}

@@ -63,7 +63,8 @@ def register(sub: argparse._SubParsersAction) -> None:
     e.add_argument("--force", action="store_true", help="resume despite a changed config, or overwrite a run")
     e.add_argument("--generations", type=int, help="number of generations (default: the config's, else 70)")
     e.add_argument("--population", type=int, help="genomes per generation (default: the config's, else 20)")
-    e.add_argument("--seed", type=int, help="random seed (default: the config's, else 1)")
+    e.add_argument("--seed", type=int, help="random seed (default: with --resume the run's, else the config's, "
+                                            "else 1)")
     e.add_argument("--duration", type=positive, help="trial duration [s] (quick runs)")
     add_engine_option(e, "the config's, else exudyn; a mujoco run ends by confirming its best genomes in Exudyn")
     e.add_argument("--workers", type=int, default=None, help="local worker processes (default: all cores)")
@@ -77,9 +78,10 @@ def register(sub: argparse._SubParsersAction) -> None:
 def resume_hint(args: argparse.Namespace) -> str:
     """How to go on after Ctrl-C: the resume command, once the run's checkpoint exists."""
     from .checkpoint import CHECKPOINT
+    from .restarts import holds_restarts
 
     run = args.resume or args.out
-    if run is not None and (run / CHECKPOINT).is_file():
+    if run is not None and ((run / CHECKPOINT).is_file() or holds_restarts(run)):
         return f"continue with: tailwalker evolve --resume {run}"
     return f"nothing was saved yet; start again with: {getattr(args, 'command_line', 'the same command')}"
 
@@ -96,7 +98,10 @@ def evolve_main(args: argparse.Namespace) -> int:
     if (args.out is None) == (args.resume is None):
         raise ValueError("give either --out RUN (a new run) or --resume RUN (continue one)")
     cfg = load_run_config(args.config if args.config is not None or args.resume is None else args.resume)
-    cfg = with_overrides(cfg, generations=args.generations, population=args.population, seed=args.seed,
+    seed = args.seed
+    if seed is None and args.resume is not None and args.config is not None:  # a resume keeps the run's seed
+        seed = load_run_config(args.resume).ga.seed
+    cfg = with_overrides(cfg, generations=args.generations, population=args.population, seed=seed,
                          duration=args.duration, engine=args.engine)
     workers = args.workers if args.workers is not None else (os.cpu_count() or 1)
     if workers < 1:

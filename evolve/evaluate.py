@@ -13,7 +13,6 @@ depend on which worker ran what; ``done(n)``, if given, is told each time anothe
 from __future__ import annotations
 
 import concurrent.futures as cf
-import multiprocessing
 import traceback
 from dataclasses import dataclass
 from typing import Callable, Protocol, Sequence
@@ -22,6 +21,7 @@ from tailwalker.model.status import ERROR, OK
 
 from tailwalker.model.scenarios import Scenario
 from tailwalker.trial.trial import TrialSettings, run_trial
+from tailwalker.trial.processes import worker_pool
 
 
 @dataclass(frozen=True)
@@ -144,7 +144,7 @@ class PoolEvaluator:
 
     def _executor(self) -> cf.ProcessPoolExecutor:
         if self._pool is None:
-            self._pool = cf.ProcessPoolExecutor(self.workers, mp_context=multiprocessing.get_context("spawn"))
+            self._pool = worker_pool(self.workers)
         return self._pool
 
     def evaluate(self, genomes, scenario, settings, done: Done | None = None) -> list[Score]:

@@ -45,6 +45,8 @@ from .progress import minutes
 
 #: the folder, inside a run, of its first stage (``evolution.first_stage``)
 FIRST_STAGE = "first-stage"
+#: what a run with restarts (``evolution.restarts``, evolve/restarts.py) holds in place of a checkpoint
+RESTARTS_JSON = "restarts.json"
 
 
 @dataclasses.dataclass(frozen=True)
@@ -243,10 +245,11 @@ def _score(state: RunState, new: np.ndarray, cfg: EvolutionConfig, evaluator: Ev
     return scores
 
 
-def _write_best(run: Path, genes: list[float], fitness: float, status: str, generation: int, cfg: EvolutionConfig,
-                version: dict, export_best: bool, selected: dict | None = None) -> None:
+def write_best(run: Path, genes: list[float], fitness: float, status: str, generation: int, cfg: EvolutionConfig,
+               version: dict, export_best: bool, selected: dict | None = None, restarts: dict | None = None) -> None:
     """``best.json`` (genome, network, fitness, scenarios, config; with ``selected``, the reference's
-    scores of the genome the run reports, :func:`~.confirm.select`) and ``best.fmu``."""
+    scores of the genome the run reports, :func:`~.confirm.select`; with ``restarts``, which search
+    of a run with restarts found it) and ``best.fmu``."""
     scenarios = cfg.scenarios()
     net = decode(genes, cfg.tau_map)
     network = {f.name: np.asarray(getattr(net, f.name)).tolist() for f in dataclasses.fields(net)}
@@ -254,6 +257,8 @@ def _write_best(run: Path, genes: list[float], fitness: float, status: str, gene
         "by": RULE if "validation_walked" in selected else "exudyn_fitness_m", "source": selected["source"],
         "exudyn_fitness_m": selected["exudyn_fitness_m"], "exudyn_status": selected["exudyn_status"],
         **{k: selected[k] for k in ("validation_walked", "validation_of", "validation_fails") if k in selected}}}
+    if restarts is not None:
+        extra["restarts"] = restarts
     if cfg.trial.timing_jitter > 0:  # fitness_m is the score on its generation's profiles: name them
         extra["scored_on"] = [s.describe() for s in cfg.scoring(generation).scenarios]
     (run / "best.json").write_text(json.dumps({"genes": genes, "fitness_m": fitness,
@@ -323,7 +328,7 @@ def _finish(run: Path, state: RunState, cfg: EvolutionConfig, evaluator: Evaluat
     genes, fitness, status = state.optimizer.best_of(state.population, state.fitness, state.status)
     validated_end = cfg.ga.confirm == "end" and len(cfg.ga.validation_set())
     if cfg.model.solver.engine == REFERENCE or not (state.confirmed or validated_end):
-        _write_best(run, genes, fitness, status, state.generation, cfg, version, export_best)
+        write_best(run, genes, fitness, status, state.generation, cfg, version, export_best)
         if cfg.model.solver.engine != REFERENCE:  # screened in a fast engine: confirm in the reference
             confirm(run, cfg, candidates(genes, fitness, status, state.population, state.fitness, state.status),
                     evaluator, progress)
@@ -336,7 +341,7 @@ def _finish(run: Path, state: RunState, cfg: EvolutionConfig, evaluator: Evaluat
         rows = confirm(run, cfg, [{**r, "generation": best_in if r["source"] == "best" else state.generation}
                                   for r in ends], evaluator, progress)
     rows, chosen = _choose(run, cfg, rows, progress)
-    _write_best(run, chosen["genes"], chosen["fitness_m"], chosen["status"], chosen["generation"], cfg,
+    write_best(run, chosen["genes"], chosen["fitness_m"], chosen["status"], chosen["generation"], cfg,
                 version, export_best, selected=chosen)
     write_confirmed(run, cfg, rows, chosen)
     validated = (f", walks {chosen['validation_walked']} of {chosen['validation_of']} validation profiles"
@@ -370,6 +375,10 @@ def evolve(cfg: EvolutionConfig, run: Path, evaluator: Evaluator, resume: bool =
     one per generation); ``trials(generation, done, total)``, if given, the trials done within a
     generation (0 when it starts)."""
     run = Path(run)
+    if cfg.ga.restarts > 1:
+        from .restarts import evolve_restarts
+
+        return evolve_restarts(cfg, run, evaluator, resume, force, progress, export_best, trials)
     if len(cfg.ga.validation_set()) and cfg.model.solver.engine == REFERENCE:
         raise ValueError("evolution.validation chooses among the genomes a fast engine screened and Exudyn "
                          f"confirmed: expected a run in mujoco (--engine mujoco), not in {cfg.model.solver.engine}")
@@ -412,5 +421,9 @@ def evolve(cfg: EvolutionConfig, run: Path, evaluator: Evaluator, resume: bool =
 
 
 def config_of_run(run: Path) -> EvolutionConfig:
-    """The config a run was started with (from its checkpoint)."""
-    return config_of_record(ckpt.load(Path(run)).config)
+    """The config a run was started with (from its checkpoint; a run with restarts, which has none,
+    from its ``config.json``)."""
+    run = Path(run)
+    if not (run / ckpt.CHECKPOINT).is_file() and (run / RESTARTS_JSON).is_file():
+        return config_of_record(json.loads((run / "config.json").read_text()))
+    return config_of_record(ckpt.load(run).config)

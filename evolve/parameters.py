@@ -79,6 +79,10 @@ class GAParameters:
     #: engine's fitness, are scored in Exudyn beside those that walked every scenario in it (1: the
     #: generation's best alone); the search is unchanged, only the genomes the run can report grow
     confirm_best: int = 1
+    #: how many independent searches one seed's run is (evolve/restarts.py): search r of seed s is
+    #: the run of seed restarts * (s - 1) + r with restarts = 1, and the run reports the walker
+    #: chosen among all of theirs; 1: the run is one search
+    restarts: int = 1
 
     def __post_init__(self) -> None:
         if self.algorithm not in ALGORITHMS:
@@ -101,11 +105,16 @@ class GAParameters:
                              f"confirmed each generation: expected algorithm = \"cmaes\" and confirm = "
                              f"\"each-generation\", not {self.algorithm!r} and {self.confirm!r}")
         ints = {"population": (2, 10_000), "elites": (0, self.population - 1), "generations": (1, 100_000),
-                "mutation_genes": (1, 24), "seed": (0, 2**63 - 1), "confirm_best": (1, self.population)}
+                "mutation_genes": (1, 24), "seed": (0, 2**63 - 1), "confirm_best": (1, self.population),
+                "restarts": (1, 1000)}
         for name, (lo, hi) in ints.items():
             v = getattr(self, name)
             if isinstance(v, bool) or not isinstance(v, int) or not lo <= v <= hi:
                 raise ValueError(f"evolution.{name} = {v!r}: expected a whole number in [{lo}, {hi}]")
+        if self.restarts > 1 and not 1 <= self.seed <= (2**63 - 1) // self.restarts:
+            raise ValueError(f"evolution.seed = {self.seed!r} with restarts = {self.restarts}: expected a whole number "
+                             f"in [1, {(2**63 - 1) // self.restarts}] (search r of seed s has seed "
+                             f"restarts * (s - 1) + r)")
         if not 0.0 <= self.crossover_probability <= 1.0:
             raise ValueError(f"evolution.crossover_probability = {self.crossover_probability!r}: expected a number in [0, 1]")
         for name in ("mutation_sigma", "sigma0"):

@@ -115,9 +115,18 @@ def _v6_to_v7(record: dict[str, Any]) -> dict[str, Any]:
     return record
 
 
+def _v7_to_v8(record: dict[str, Any]) -> dict[str, Any]:
+    """Version 8 adds [evolution] ``restarts``, how many independent searches one seed's run is
+    (evolve/restarts.py). Every run of version 7 was one search: the record gets ``restarts = 1``
+    and replays, resumes and reuses its scores as it did; a version-7 run folder is, to the bit, a
+    search of a run with restarts, and can be copied in as one."""
+    _fill(record, {"evolution": {"restarts": 1}})
+    return record
+
+
 #: ``UPGRADES[v]`` brings a config of version ``v`` to version ``v + 1``: one step per version
 UPGRADES: tuple[Callable[[dict[str, Any]], dict[str, Any]], ...] = (
-    _v0_to_v1, _v1_to_v2, _v2_to_v3, _v3_to_v4, _v4_to_v5, _v5_to_v6, _v6_to_v7)
+    _v0_to_v1, _v1_to_v2, _v2_to_v3, _v3_to_v4, _v4_to_v5, _v5_to_v6, _v6_to_v7, _v7_to_v8)
 
 
 def version_of(record: Mapping[str, Any]) -> int:

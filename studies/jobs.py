@@ -16,7 +16,6 @@ import argparse
 import concurrent.futures as cf
 import hashlib
 import json
-import multiprocessing
 import sys
 import time
 import traceback
@@ -25,6 +24,7 @@ from pathlib import Path
 from typing import Any, Callable
 
 from tailwalker.model.status import ERROR
+from tailwalker.trial.processes import worker_pool
 
 RESULTS = "results.jsonl"
 
@@ -125,6 +125,6 @@ def run_jobs(jobs: list[Job], out: Path, workers: int = 1, label: str = "study",
             for n, job in enumerate(todo, 1):
                 record(_call(job), n)
         else:
-            with cf.ProcessPoolExecutor(workers, mp_context=multiprocessing.get_context("spawn")) as pool:
+            with worker_pool(workers) as pool:
                 collect(pool)
     return [{k: v for k, v in done[j.key].items() if k != "inputs"} for j in jobs]  # the digest stays in the file

@@ -78,6 +78,7 @@ def figures(run: Path, leave_out: frozenset[Path] | set[Path] = frozenset()) -> 
     study's section (e.g. a scenario given with ``--profile``), captioned by its file name, but for
     the study folders in ``leave_out`` (the sensitivity section shows those)."""
     found = [Figure(run / rel, section, caption) for section, rel, caption in CATALOGUE if (run / rel).is_file()]
+    found[0:0] = search_figures(run)
     known = {f.path for f in found}
     sections = {Path(rel).parent.name: section for section, rel, _ in CATALOGUE}
     st = RunFolder(run).studies
@@ -88,6 +89,14 @@ def figures(run: Path, leave_out: frozenset[Path] | set[Path] = frozenset()) -> 
         where = max((i for i, f in enumerate(found) if f.section == section), default=len(found) - 1)
         found.insert(where + 1, Figure(p, section, extra_caption(p)))
     return found
+
+
+def search_figures(run: Path) -> list[Figure]:
+    """A run with restarts (evolve/restarts.py): each search's fitness figure, in search order."""
+    paths = sorted(run.glob("search-*/fitness.png"), key=lambda p: int(p.parent.name.split("-")[1])
+                   if p.parent.name.split("-")[1].isdigit() else 0)
+    return [Figure(p, "Evolution", f"Best and mean fitness per generation of {p.parent.name}, one of the run's "
+                                   "independent searches (paper Fig. 10; evolve/restarts.py).") for p in paths]
 
 
 def extra_caption(path: Path) -> str:

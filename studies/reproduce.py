@@ -21,6 +21,7 @@ from tailwalker.evolve.evaluate import make_evaluator
 from tailwalker.evolve.evolution import evolve
 from tailwalker.evolve.loading import load_run_config
 from tailwalker.evolve.progress import ConsoleProgress
+from tailwalker.evolve.restarts import holds_restarts
 from tailwalker.evolve.reuse import add_reuse_option, reusing
 from tailwalker.evolve.runlog import logged
 from tailwalker.model.scenarios import UNSEEN
@@ -115,7 +116,7 @@ def reproduce(out: Path, preset: Preset, config: Path | None = None, seed: int |
     out = Path(out)
     cfg = with_overrides(load_run_config(config), population=preset.population, generations=preset.generations,
                          seed=seed, duration=preset.trial_duration, engine=engine)
-    resume = (out / CHECKPOINT).is_file()
+    resume = (out / CHECKPOINT).is_file() or holds_restarts(out)
     if resume:
         done = load_run_config(out)
         if done.digest() != cfg.digest():
