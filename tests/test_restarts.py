@@ -147,7 +147,7 @@ def test_restarts3s_searches_are_every_claim_updown_f70s_seeds():
 
 def test_an_earlier_run_folder_is_a_search_of_a_run_with_restarts():
     """every-claim-updown-f70's committed seed-2 run (a record of an earlier version) upgrades to restarts = 1
-    and is, config and all, search 2 of restarts3's seed 1."""
+    and is, config and all, search 2 of restarts3's seed 1 run in MuJoCo."""
     from pathlib import Path
 
     from tailwalker.evolve.evolution import config_of_run
@@ -155,6 +155,7 @@ def test_an_earlier_run_folder_is_a_search_of_a_run_with_restarts():
     root = Path(__file__).resolve().parents[1]
     run = root / "docs" / "figures" / "results" / "calibrated-foot" / "every-claim-updown-f70-seed2"
     assert json.loads((run / "checkpoint.json").read_text())["config"]["record_version"] < 8
-    pooled = load_config(root / "studies" / "configs" / "every-claim-updown-f70-restarts3.toml")
+    pooled = with_overrides(load_config(root / "studies" / "configs" / "every-claim-updown-f70-restarts3.toml"),
+                            engine="mujoco")  # it was run with --engine mujoco
     assert config_of_run(run).ga.restarts == 1
     assert config_of_run(run).digest() == search_config(pooled, 2).digest()
