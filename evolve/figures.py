@@ -115,11 +115,11 @@ def _column_groups(profiles: Sequence[tuple]) -> list[tuple[str, list[str]]]:
     return groups
 
 
-def validation_figure(path: Path, walkers: Sequence[dict], vs, selected: dict | None, seed: int) -> None:
+def validation_figure(path: Path, walkers: Sequence[dict], vs, selected: dict | None, run: str) -> None:
     """The validation grid (evolve/validation.py): one row per confirmed walker, one column per
     validation profile, green where it walks and red where it does not; the reported walker's row
-    is marked. Columns come in groups (:func:`_column_groups`), labelled along the top, so that many
-    step times stay narrow columns."""
+    is marked; ``run`` names the run in the title ("seed 3"). Columns come in groups
+    (:func:`_column_groups`), labelled along the top, so that many step times stay narrow columns."""
     profiles = vs.profiles()
     grid = np.array([[name not in r["validation_fails"] for name, *_ in profiles] for r in walkers], dtype=float)
     groups = _column_groups(profiles)
@@ -142,6 +142,6 @@ def validation_figure(path: Path, walkers: Sequence[dict], vs, selected: dict | 
     top = ax.secondary_xaxis("top")
     top.set_xticks((edges[:-1] + edges[1:]) / 2 - 0.5, [label for label, _ in groups], fontsize=8)
     top.tick_params(length=0)
-    finish(fig, path, f"seed {seed}: the confirmed walkers on the validation profiles in Exudyn: a step from level "
+    finish(fig, path, f"{run}: the confirmed walkers on the validation profiles in Exudyn: a step from level "
                       f"ground to each slope, or a profile's slope change, at the times ticked; starts at rest; "
                       f"further profiles (green walks; > the one reported)")

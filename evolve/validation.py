@@ -141,4 +141,5 @@ def write_validation(run: Path, cfg: EvolutionConfig, rows: Sequence[dict], sele
                             t["status"], f"{t['time_s']:.3f}", f"{t['speed_mps']:.4f}", f"{t['forward_m']:.4f}"])
     from .figures import validation_figure
 
-    validation_figure(run / VALIDATION_PNG, validated, vs, selected, cfg.ga.seed)
+    searches = f" ({cfg.ga.restarts} searches)" if cfg.ga.restarts > 1 else ""
+    validation_figure(run / VALIDATION_PNG, validated, vs, selected, f"seed {cfg.ga.seed}{searches}")
