@@ -133,7 +133,8 @@ def _scale(run: Path) -> tuple[list[str], list[str]]:
     ga, trial = cfg.get("evolution", {}), cfg.get("trial", {})
     search, notes = [], []
     if ga and (ga.get("generations", 70) < paper.GENERATIONS.value or ga.get("population", 20) < paper.POPULATION.value):
-        search.append(f"{ga.get('generations')} generations of {ga.get('population')} genomes (the paper: "
+        each = f" in each of {ga['restarts']} searches" if ga.get("restarts", 1) > 1 else ""
+        search.append(f"{ga.get('generations')} generations of {ga.get('population')} genomes{each} (the paper: "
                       f"{paper.GENERATIONS.value:g} of {paper.POPULATION.value:g})")
     if trial and trial.get("duration") and trial["duration"] < paper.TRIAL_DURATION.value:
         notes.append(f"{trial['duration']:g} s evolution trials (the paper: {paper.TRIAL_DURATION.text()})")

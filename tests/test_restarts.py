@@ -102,6 +102,8 @@ def test_studies_read_a_run_with_restarts_as_a_run(runs):
     from tailwalker.studies.report import figures
     shown = [f.path.relative_to(run).as_posix() for f in figures(run)]
     assert shown[:3] == ["search-1/fitness.png", "search-2/fitness.png", "validation.png"]
+    from tailwalker.studies.report import scale_notes
+    assert scale_notes(run)[0].startswith("2 generations of 4 genomes in each of 2 searches (the paper: 70 of 20)")
     # the reported genome replays as its search scored it: its best.json names that search's config
     assert load_run_config(run / "best.json").digest() == small(best["seed"]).digest()
 
