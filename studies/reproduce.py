@@ -125,7 +125,8 @@ def reproduce(out: Path, preset: Preset, config: Path | None = None, seed: int |
     say = console.line
     evaluator = reusing(make_evaluator(workers, dask), reuse_scores, cfg)
     try:
-        say(f"reproduce: evolution ({cfg.ga.generations} generations of {cfg.ga.population}), then the studies "
+        searches = f"{cfg.ga.restarts} searches of " if cfg.ga.restarts > 1 else ""
+        say(f"reproduce: evolution ({searches}{cfg.ga.generations} generations of {cfg.ga.population}), then the studies "
             "paper-trial, slope-range, initial-conditions, scenarios, parameter-ranges, animation and the report")
         evolve(cfg, out, evaluator, resume=resume, progress=say, trials=console.trials)
     finally:
