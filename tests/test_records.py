@@ -192,9 +192,11 @@ def test_the_paper_study_screened_in_mujoco_replays_to_the_bit(seed, fitness, ex
                                                  ("levers/updown-f70-best3-seed1", 3.3920108622201988, 3.5194784689542775),
                                                  ("levers/updown-f70-best3-seed2", 3.4058080573741023, 3.4488432471114234),
                                                  ("levers/updown-f70-best3-seed3", 3.399668844191937, 3.4663536888369),
-                                                 ("levers/updown-f70-best3-g120-seed3", 2.5170919717649234, 3.4477943271348472)])
+                                                 ("levers/updown-f70-best3-g120-seed3", 2.5170919717649234, 3.4477943271348472),
+                                                 ("levers/restarts3-seed1", 3.4084686822097865, 3.5058065464496164),
+                                                 ("levers/restarts3-seed2", 3.442866993125715, 3.6473496627071227)])
 def test_the_every_claim_controllers_replay_to_the_bit(run, mujoco, exudyn, tmp_path):
-    """The every-claim-f65, -select, -jitter, -validated, -draws, -dense, -phase, -updown and -updown-f70 runs and -updown-f70-best3's (docs/results.md leads
+    """The every-claim-f65, -select, -jitter, -validated, -draws, -dense, -phase, -updown and -updown-f70 runs and -updown-f70-best3's and -restarts3's (docs/results.md leads
     with them), screened in MuJoCo: each best.json replays on the paper trial in MuJoCo, the engine it records, to the bit; its
     paper-trial study, run in Exudyn, holds the distance an Exudyn replay gives (the slow test replays
     it)."""
@@ -238,7 +240,9 @@ def test_the_every_claim_controllers_replay_to_the_bit(run, mujoco, exudyn, tmp_
                                          ("levers/updown-f70-best3-seed1", 3.5194784689542775),
                                          ("levers/updown-f70-best3-seed2", 3.4488432471114234),
                                          ("levers/updown-f70-best3-seed3", 3.4663536888369),
-                                         ("levers/updown-f70-best3-g120-seed3", 3.4477943271348472)])
+                                         ("levers/updown-f70-best3-g120-seed3", 3.4477943271348472),
+                                         ("levers/restarts3-seed1", 3.5058065464496164),
+                                         ("levers/restarts3-seed2", 3.6473496627071227)])
 def test_the_every_claim_controllers_replay_in_exudyn_to_the_bit(run, exudyn, tmp_path):
     from tailwalker.studies.cli import main
 
@@ -318,10 +322,10 @@ def test_the_committed_slope_reader_is_what_its_command_makes_and_replays(folder
                                  "levers/updown-seed1-g100", "levers/updown-seed3",
                                  "every-claim-updown-f70-seed1", "every-claim-updown-f70-seed2",
                                  "levers/updown-f70-best3-seed1", "levers/updown-f70-best3-seed2",
-                                 "levers/updown-f70-best3-g120-seed3"])
+                                 "levers/updown-f70-best3-g120-seed3", "levers/restarts3-seed1"])
 def test_a_validated_run_reports_the_walker_its_validation_chooses(run):
     """Each committed validated run's best.json (every-claim-validated, -draws, -dense, -phase, -drops, -phase-down,
-    -updown, -updown-f70, -updown-f70-best3) is, from its own record and with no
+    -updown, -updown-f70, -updown-f70-best3, -updown-f70-restarts3) is, from its own record and with no
     simulation, the walker that walks the most validation profiles (then the higher Exudyn score):
     its confirm.json rows, validation.json trials and validation.csv agree."""
     from tailwalker.evolve.validation import select_validated
