@@ -30,9 +30,9 @@ from typing import Callable
 
 from . import checkpoint as ckpt
 from .config import EvolutionConfig
-from .confirm import CONFIRM_JSON, select, write_confirmed
+from .confirm import CONFIRM_JSON, select, walkers, write_confirmed
 from .evaluate import Evaluator
-from .evolution import RESTARTS_JSON, EvolutionResult, config_of_run, evolve, write_best
+from .evolution import RESTARTS_JSON, EvolutionResult, evolve, write_best
 from .records import config_of_record
 from .validation import VALIDATION_JSON, select_validated, write_validation
 
@@ -137,26 +137,22 @@ def evolve_restarts(cfg: EvolutionConfig, run: Path, evaluator: Evaluator, resum
     _write_summary(run, cfg, searches)
     pooled, results, folders = [], {}, []
     for s in searches:
-        r, folder, sub = s["search"], search_folder(run, s["search"]), search_config(cfg, s["search"])
-        held = (folder / ckpt.CHECKPOINT).is_file()
-        if held and config_of_run(folder).digest() != sub.digest() and not force:
-            raise ValueError(f"{folder} holds a run of another config than search {r} of this run (its config "
-                             f"with seed {s['seed']} and restarts = 1): move it away, use --force, or another --out")
+        r, folder = s["search"], search_folder(run, s["search"])
         said = (lambda line, r=r, seed=s["seed"]:  # noqa: E731
                 progress(f"search {r} of {cfg.ga.restarts} (seed {seed}): {line}"))
-        result = evolve(sub, folder, evaluator, resume=held, force=force, progress=said, export_best=False,
-                        trials=trials)
-        rows = _rows(folder, result)
-        ok = [x for x in rows if x["exudyn_status"] == "ok"]
-        validated = [x for x in rows if "validation_walked" in x]
+        # a search folder already there (resumed, or copied in) is resumed; evolve refuses another config
+        results[r] = evolve(search_config(cfg, r), folder, evaluator, resume=(folder / ckpt.CHECKPOINT).is_file(),
+                            force=force, progress=said, export_best=False, trials=trials)
+        rows = _rows(folder, results[r])
+        checked = [x for x in rows if "validation_walked" in x]
         own = json.loads((folder / "best.json").read_text()).get("selected", {}).get("source", "best")
-        s.update({"confirmed": len(rows), "walkers": len(ok),
-                  "best_validation_walked": max((x["validation_walked"] for x in validated), default=""),
-                  "validation_of": validated[0]["validation_of"] if validated else "",
+        s.update({"confirmed": len(rows), "walkers": len(walkers(rows)),
+                  "best_validation_walked": max((x["validation_walked"] for x in checked), default=""),
+                  "validation_of": checked[0]["validation_of"] if checked else "",
                   "its_choice": own, "its_choice_exudyn_fitness_m": next(
                       (x["exudyn_fitness_m"] for x in rows if x["source"] == own), "")})
         pooled += [{**x, "source": f"search {r}: {x['source']}", "search": r} for x in rows]
-        results[r], folders = result, folders + [folder]
+        folders.append(folder)
     validated = [x for x in pooled if "validation_walked" in x]
     chosen = select_validated(pooled) if validated else select(pooled)
     r = chosen["search"]

@@ -93,8 +93,8 @@ def figures(run: Path, leave_out: frozenset[Path] | set[Path] = frozenset()) -> 
 
 def search_figures(run: Path) -> list[Figure]:
     """A run with restarts (evolve/restarts.py): each search's fitness figure, in search order."""
-    paths = sorted(run.glob("search-*/fitness.png"), key=lambda p: int(p.parent.name.split("-")[1])
-                   if p.parent.name.split("-")[1].isdigit() else 0)
+    paths = sorted((p for p in run.glob("search-*/fitness.png") if p.parent.name[len("search-"):].isdigit()),
+                   key=lambda p: int(p.parent.name[len("search-"):]))
     return [Figure(p, "Evolution", f"Best and mean fitness per generation of {p.parent.name}, one of the run's "
                                    "independent searches (paper Fig. 10; evolve/restarts.py).") for p in paths]
 
