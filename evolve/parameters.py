@@ -38,6 +38,11 @@ CONFIRM_MODES = ("end", "each-generation")
 #: that and its Exudyn estimate (evolve/confirm.py, :func:`~.confirm.reference_estimate`), so the
 #: search moves away from genomes that walk in the fast engine only
 TELL_MODES = ("fast", "lower")
+#: how a validated run breaks a tie among the walkers that walk the most validation profiles
+#: (``validation_tie``): "exudyn-fitness", the higher Exudyn score on the training profiles, which
+#: the search fitted; "forward", the longer forward progress summed over the validation profiles,
+#: which it never saw (evolve/validation.py)
+VALIDATION_TIES = ("exudyn-fitness", "forward")
 
 
 @dataclass(frozen=True)
@@ -73,6 +78,9 @@ class GAParameters:
     #: a run in a fast engine: the profiles its confirmed Exudyn walkers are validated on before one
     #: is reported (evolve/validation_set.py); empty, the walker Exudyn scores highest is reported
     validation: dict = field(default_factory=dict)
+    #: a validated run: how a tie on the most validation profiles walked is broken, one of
+    #: :data:`VALIDATION_TIES`
+    validation_tie: str = "exudyn-fitness"
     #: a run confirmed each generation: what its optimizer is told, one of :data:`TELL_MODES`
     tell: str = "fast"
     #: a run confirmed each generation: how many of each generation's best genomes, by the fast
@@ -98,6 +106,9 @@ class GAParameters:
         if self.first_stage and self.algorithm != "cmaes":
             raise ValueError(f"evolution.first_stage: only CMA-ES starts at a genome (algorithm = \"cmaes\"), "
                              f"not {self.algorithm!r}")
+        if self.validation_tie not in VALIDATION_TIES:
+            raise ValueError(f"evolution.validation_tie = {self.validation_tie!r}: expected one of "
+                             f"{', '.join(VALIDATION_TIES)}")
         if self.tell not in TELL_MODES:
             raise ValueError(f"evolution.tell = {self.tell!r}: expected one of {', '.join(TELL_MODES)}")
         if self.tell != "fast" and (self.confirm != "each-generation" or self.algorithm != "cmaes"):

@@ -124,9 +124,18 @@ def _v7_to_v8(record: dict[str, Any]) -> dict[str, Any]:
     return record
 
 
+def _v8_to_v9(record: dict[str, Any]) -> dict[str, Any]:
+    """Version 9 adds [evolution] ``validation_tie``, how a validated run breaks a tie among the
+    walkers that walk the most validation profiles. Every run of version 8 broke it by the higher
+    Exudyn score on the training profiles: the record gets ``validation_tie = "exudyn-fitness"`` and
+    replays, resumes and chooses as it did."""
+    _fill(record, {"evolution": {"validation_tie": "exudyn-fitness"}})
+    return record
+
+
 #: ``UPGRADES[v]`` brings a config of version ``v`` to version ``v + 1``: one step per version
 UPGRADES: tuple[Callable[[dict[str, Any]], dict[str, Any]], ...] = (
-    _v0_to_v1, _v1_to_v2, _v2_to_v3, _v3_to_v4, _v4_to_v5, _v5_to_v6, _v6_to_v7, _v7_to_v8)
+    _v0_to_v1, _v1_to_v2, _v2_to_v3, _v3_to_v4, _v4_to_v5, _v5_to_v6, _v6_to_v7, _v7_to_v8, _v8_to_v9)
 
 
 def version_of(record: Mapping[str, Any]) -> int:

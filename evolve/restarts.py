@@ -154,7 +154,7 @@ def evolve_restarts(cfg: EvolutionConfig, run: Path, evaluator: Evaluator, resum
         pooled += [{**x, "source": f"search {r}: {x['source']}", "search": r} for x in rows]
         folders.append(folder)
     validated = [x for x in pooled if "validation_walked" in x]
-    chosen = select_validated(pooled) if validated else select(pooled)
+    chosen = select_validated(pooled, cfg.ga.validation_tie) if validated else select(pooled)
     r = chosen["search"]
     sub = search_config(cfg, r)
     write_best(run, chosen["genes"], chosen["fitness_m"], chosen["status"], chosen["generation"], sub,

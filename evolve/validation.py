@@ -4,8 +4,9 @@ A run confirmed each generation (evolve/confirm.py) ends with the genomes that w
 profile in Exudyn; one confirmed at its end, with its best genome and its last generation's best
 few, those of them that do. Without a validation set it reports the one Exudyn scores highest; with one
 (``[evolution] validation``, evolve/validation_set.py) each of those walkers also runs the
-validation profiles in Exudyn, and the run reports the walker that walks the most of them (ties:
-the higher Exudyn score on the training profiles, then the earlier row). Training, validation and
+validation profiles in Exudyn, and the run reports the walker that walks the most of them (ties,
+``[evolution] validation_tie``: the higher Exudyn score on the training profiles, or the longer
+forward progress summed over the validation profiles; then the earlier row). Training, validation and
 the claims' profiles are three sets apart: the search fits the first, the choice among its walkers
 the second, and the claims measure on the third.
 
@@ -34,8 +35,11 @@ from .confirm import reference_settings, walkers
 from .validation_set import ValidationSet
 
 VALIDATION_JSON, VALIDATION_CSV, VALIDATION_PNG = "validation.json", "validation.csv", "validation.png"
-#: how best.json names the rule that chose it
-RULE = "validation_walked, then exudyn_fitness_m"
+#: how best.json names the rule that chose it, per ``validation_tie``
+RULES = {"exudyn-fitness": "validation_walked, then exudyn_fitness_m",
+         "forward": "validation_walked, then validation_forward_m"}
+#: what each ``validation_tie`` ranks the tied walkers by (a row's key)
+TIE_KEYS = {"exudyn-fitness": "exudyn_fitness_m", "forward": "validation_forward_m"}
 
 
 def scenario(profile: tuple[str, str, Any, float | None], duration: float) -> Scenario:
@@ -79,7 +83,8 @@ def validate(run: Path, cfg: EvolutionConfig, rows: Sequence[dict],
              progress: Callable[[str], None] = print) -> list[dict]:
     """``rows`` (the confirmed genomes) with each Exudyn walker's validation added
     (``validation_walked``, ``validation_of``, ``validation_fails``: the names of the profiles it did
-    not walk); the trials run in Exudyn, the reference, one at a time, each written to
+    not walk, ``validation_forward_m``: its forward progress summed over them, a trial that raised
+    counting 0); the trials run in Exudyn, the reference, one at a time, each written to
     ``validation.json`` as it ends (the trials a file holds for a profile that is still the same are
     kept, those of profiles that changed or went are not)."""
     run, vs = Path(run), cfg.ga.validation_set()
@@ -105,21 +110,31 @@ def validate(run: Path, cfg: EvolutionConfig, rows: Sequence[dict],
                 results[p[0]] = validation_trial(r["genes"], p, vs.duration_s, settings)
                 path.write_text(json.dumps({"profiles": described, "results": done}, indent=1) + "\n")
         fails = [p[0] for p in profiles if not results[p[0]]["walks"]]
+        forward = sum(f for f in (results[p[0]]["forward_m"] for p in profiles) if math.isfinite(f))
         out.append({**r, "validation_walked": len(profiles) - len(fails), "validation_of": len(profiles),
-                    "validation_fails": fails})
+                    "validation_fails": fails, "validation_forward_m": forward})
         progress(f"validation: {r['source']} walks {len(profiles) - len(fails)} of {len(profiles)}"
                  + (f" (not: {', '.join(fails)})" if fails else ""))
     return out
 
 
-def select_validated(rows: Sequence[dict]) -> dict:
+def select_validated(rows: Sequence[dict], tie: str = "exudyn-fitness") -> dict:
     """The validated walker that walks the most validation profiles; ties go to the higher Exudyn
-    score on the training profiles, then to the earlier row. Rows without a validation (no walker
-    among them) are an error: :func:`~.confirm.select` chooses then."""
+    score on the training profiles (``tie = "exudyn-fitness"``) or to the longer forward progress
+    summed over the validation profiles (``"forward"``), then to the earlier row. Rows without a
+    validation (no walker among them) are an error: :func:`~.confirm.select` chooses then."""
+    if tie not in TIE_KEYS:
+        raise ValueError(f"validation_tie = {tie!r}: expected one of {', '.join(TIE_KEYS)}")
     validated = [r for r in rows if "validation_walked" in r]
     if not validated:
         raise ValueError("no confirmed genome walks every training profile in Exudyn: none was validated")
-    return max(validated, key=lambda r: (r["validation_walked"], r["exudyn_fitness_m"]))
+    key = TIE_KEYS[tie]
+    lacking = [r["source"] for r in validated if key not in r]
+    if lacking:
+        raise ValueError(f"validation_tie = {tie!r} ranks tied walkers by {key}, which the rows of "
+                         f"{', '.join(lacking[:3])} lack (validated before it was recorded): resume the run "
+                         f"to validate them again (its trials are kept)")
+    return max(validated, key=lambda r: (r["validation_walked"], r[key]))
 
 
 def write_validation(run: Path, cfg: EvolutionConfig, rows: Sequence[dict], selected: dict | None) -> None:

@@ -251,6 +251,41 @@ def test_the_every_claim_controllers_replay_in_exudyn_to_the_bit(run, exudyn, tm
     assert json.loads((tmp_path / "summary.json").read_text())["fitness_m"] == exudyn
 
 
+TIE_FORWARD = [("every-claim-draws-seed1", "draws-seed1-tie-forward", 3.646626065962393),
+               ("every-claim-validated-seed3", "validated-seed3-tie-forward", 3.139151270145702),
+               ("every-claim-validated-seed6", "validated-seed6-tie-forward", 3.4567018571013604)]
+
+
+@pytest.mark.parametrize("run, name, exudyn", TIE_FORWARD)
+def test_the_forward_ties_walker_is_the_one_it_chooses_from_the_runs_record(run, name, exudyn):
+    """levers/tie-forward/NAME/genome.json is, from RUN's committed record alone, the walker
+    ``validation_tie = "forward"`` chooses (validation_forward_m summed from RUN's validation.json,
+    as a resumed run validates), not RUN's own choice; its paper-trial study holds the distance the
+    slow test replays in Exudyn."""
+    from tailwalker.evolve.validation import select_validated
+
+    folder = RESULTS / "calibrated-foot" / run
+    trials = json.loads((folder / "validation.json").read_text())["results"]
+    rows = [{**r, "validation_forward_m": sum(t["forward_m"] for t in trials[json.dumps(r["genes"])].values())}
+            if "validation_walked" in r else r for r in json.loads((folder / "confirm.json").read_text())["rows"]]
+    genome = json.loads((RESULTS / "calibrated-foot" / "levers" / "tie-forward" / name / "genome.json").read_text())
+    chosen = select_validated(rows, "forward")
+    assert genome["genes"] == chosen["genes"] and genome["source"] == chosen["source"]
+    assert chosen["genes"] != json.loads((folder / "best.json").read_text())["genes"]
+    summary = RESULTS / "calibrated-foot" / "levers" / "tie-forward" / name / "studies" / "paper-trial" / "summary.json"
+    assert json.loads(summary.read_text())["fitness_m"] == exudyn
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("run, name, exudyn", TIE_FORWARD)
+def test_the_forward_ties_walkers_replay_in_exudyn_to_the_bit(run, name, exudyn, tmp_path):
+    from tailwalker.studies.cli import main
+
+    genome = RESULTS / "calibrated-foot" / "levers" / "tie-forward" / name / "genome.json"
+    assert main(["trial", "--genome", str(genome), "--engine", "exudyn", "--out", str(tmp_path)]) == 0
+    assert json.loads((tmp_path / "summary.json").read_text())["fitness_m"] == exudyn
+
+
 @pytest.mark.slow
 @pytest.mark.parametrize("run, fitness", [("paper-seed1", 3.3741924387736155), ("paper-seed2", 3.487540549180116),
                                           ("paper-seed3", 3.413063516830337),
@@ -333,7 +368,7 @@ def test_a_validated_run_reports_the_walker_its_validation_chooses(run):
     folder = RESULTS / "calibrated-foot" / run
     best = json.loads((folder / "best.json").read_text())
     rows = json.loads((folder / "confirm.json").read_text())["rows"]
-    chosen = select_validated(rows)
+    chosen = select_validated(rows, best["config"]["evolution"].get("validation_tie", "exudyn-fitness"))
     assert chosen["genes"] == best["genes"] and chosen["selected"] and best["selected"]["source"] == chosen["source"]
     trials = json.loads((folder / "validation.json").read_text())["results"]
     for r in rows:

@@ -85,6 +85,42 @@ def test_the_run_reports_the_walker_that_walks_the_most_then_the_higher_score():
         select_validated([rows[-1]])
 
 
+def test_with_the_forward_tie_the_walker_that_went_farther_on_the_validation_profiles_breaks_a_tie():
+    """``validation_tie = "forward"``: among the walkers of the most profiles, the longer forward
+    progress summed over them, not the higher training score (c's); the profiles walked still come first."""
+    rows = [{"source": "a", "exudyn_fitness_m": 3.6, "validation_walked": 12, "validation_forward_m": 60.0},
+            {"source": "b", "exudyn_fitness_m": 3.2, "validation_walked": 14, "validation_forward_m": 51.5},
+            {"source": "c", "exudyn_fitness_m": 3.4, "validation_walked": 14, "validation_forward_m": 50.0},
+            {"source": "d", "exudyn_fitness_m": 3.3, "validation_walked": 14, "validation_forward_m": 51.5}]
+    assert select_validated(rows)["source"] == "c"
+    assert select_validated(rows, "forward")["source"] == "b"
+    with pytest.raises(ValueError, match=r"validation_tie = 'forward' ranks tied walkers by validation_forward_m, "
+                                         r"which the rows of b lack"):
+        select_validated([rows[0], {k: v for k, v in rows[1].items() if k != "validation_forward_m"}], "forward")
+    with pytest.raises(ValueError, match=r"validation_tie = 'longest': expected one of exudyn-fitness, forward"):
+        select_validated(rows, "longest")
+
+
+@pytest.mark.parametrize("value, expected", [("fitness", "one of exudyn-fitness, forward"),
+                                             ("", "one of exudyn-fitness, forward"), (1, "a string"),
+                                             (None, "a string")])
+def test_a_bad_validation_tie_is_named(value, expected):
+    with pytest.raises(ValueError, match=rf"evolution.validation_tie = {value!r}: expected {expected}"):
+        from_mapping({"evolution": {"validation_tie": value}})
+
+
+def test_a_version_8_record_broke_ties_by_the_exudyn_score():
+    from tailwalker.evolve.config import RECORD_VERSION, VERSION_KEY, EvolutionConfig
+    from tailwalker.evolve.records import config_of_record, upgrade
+
+    record = EvolutionConfig().to_dict()
+    del record["evolution"]["validation_tie"]
+    record[VERSION_KEY] = 8
+    new = upgrade(record)
+    assert new["evolution"]["validation_tie"] == "exudyn-fitness" and new[VERSION_KEY] == RECORD_VERSION
+    assert config_of_record(record).digest() == EvolutionConfig().digest()
+
+
 def confirmed_rows():
     return [{"source": "w1", "genes": [0.1] * 24, "exudyn_status": "ok", "exudyn_fitness_m": 3.0},
             {"source": "f", "genes": [0.2] * 24, "exudyn_status": "fell", "exudyn_fitness_m": 3.5},
@@ -99,14 +135,16 @@ def test_only_walkers_are_validated_and_each_trial_is_kept_as_it_ends(tmp_path, 
         ran.append((genes[0], profile[0]))
         assert settings.model.solver.engine == "exudyn" and duration == 25.0
         walks = not (genes[0] == 0.1 and profile[1] == "start")
+        raised = genes[0] == 0.3 and profile[1] == "start"  # an error's forward_m is NaN: it counts 0
         return {"status": "ok" if walks else "fell", "message": "", "time_s": 25.0, "speed_mps": 0.1,
-                "forward_m": 2.0, "walks": walks}
+                "forward_m": math.nan if raised else 2.0, "walks": walks}
 
     monkeypatch.setattr(validation, "validation_trial", fake)
     out = validate(tmp_path, cfg, confirmed_rows(), progress=lambda s: None)
     assert len(ran) == 10 and {g for g, _ in ran} == {0.1, 0.3}
     assert [r.get("validation_walked") for r in out] == [4, None, 5]
     assert out[0]["validation_fails"] == ["validation-start-on--2.5"] and select_validated(out)["source"] == "w2"
+    assert [r.get("validation_forward_m") for r in out] == [10.0, None, 8.0]
     ran.clear()
     assert validate(tmp_path, cfg, confirmed_rows(), progress=lambda s: None) == out and ran == []
     other = from_mapping({"evolution": {"confirm": "each-generation", "validation": {**TABLE, "starts_deg": [-2]}}})
@@ -163,10 +201,10 @@ def test_a_revalidating_config_is_every_claim_draws_but_its_validation(name):
     assert other == draws
 
 
-def small(validation_table=None, generations=2):
+def small(validation_table=None, generations=2, tie="exudyn-fitness"):
     """CMA-ES, 4 genomes, 1 s trials in MuJoCo, confirmed each generation."""
     evo = {"algorithm": "cmaes", "population": 4, "elites": 1, "generations": generations, "seed": 4,
-           "confirm": "each-generation"}
+           "confirm": "each-generation", "validation_tie": tie}
     if validation_table is not None:
         evo["validation"] = validation_table
     return with_overrides(from_mapping({"evolution": evo, "trial": {"duration": 1.0}}), engine="mujoco")
@@ -194,6 +232,21 @@ def test_a_validation_leaves_the_search_and_a_validation_added_to_a_finished_run
     assert [r["source"] for r in rows if r["selected"]] == [best["selected"]["source"]]
     lines = (fresh / "validation.csv").read_text().splitlines()
     assert len(lines) == 1 + 2 * len(walkers) and (fresh / "validation.png").stat().st_size > 0
+
+
+def test_a_run_with_the_forward_tie_reports_and_names_its_choice(tmp_path):
+    """The same search as the default tie's (validation never changes it), its choice the forward
+    tie's among its validated rows, and best.json naming that rule."""
+    plain, forward = tmp_path / "plain", tmp_path / "forward"
+    evolve(small(SHORT), plain, SerialEvaluator(), progress=lambda s: None, export_best=False)
+    evolve(small(SHORT, tie="forward"), forward, SerialEvaluator(), progress=lambda s: None, export_best=False)
+    a, b = (json.loads((r / "checkpoint.json").read_text()) for r in (plain, forward))
+    assert a["population"] == b["population"] and a["fitness"] == b["fitness"]
+    rows = json.loads((forward / "confirm.json").read_text())["rows"]
+    best = json.loads((forward / "best.json").read_text())
+    assert best["selected"]["by"] == "validation_walked, then validation_forward_m"
+    assert best["genes"] == select_validated(rows, "forward")["genes"]
+    assert all(r["validation_forward_m"] > 0 for r in rows if "validation_walked" in r)
 
 
 def test_a_version_2_record_reports_its_walker_as_it_did():
