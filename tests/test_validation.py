@@ -175,6 +175,7 @@ def test_a_validation_trial_counts_walking_as_the_slope_studies_do():
                                            (CONFIG.with_name("every-claim-phase-down.toml"), 68),
                                            (CONFIG.with_name("every-claim-drops.toml"), 68),
                                            (CONFIG.with_name("every-claim-updown.toml"), 58),
+                                           (CONFIG.with_name("every-claim-updown-f62.toml"), 58),
                                            (CONFIG.with_name("every-claim-refine.toml"), 58)])
 def test_training_validation_and_claims_profiles_are_apart(config, count):
     cfg = load_config(config)
@@ -232,6 +233,15 @@ def test_a_validation_leaves_the_search_and_a_validation_added_to_a_finished_run
     assert [r["source"] for r in rows if r["selected"]] == [best["selected"]["source"]]
     lines = (fresh / "validation.csv").read_text().splitlines()
     assert len(lines) == 1 + 2 * len(walkers) and (fresh / "validation.png").stat().st_size > 0
+
+
+def test_every_claim_updown_f62_is_every_claim_updown_but_fs_range_and_the_tie():
+    f62, updown = (load_config(CONFIG.with_name(n)).to_dict() for n in ("every-claim-updown-f62.toml",
+                                                                         "every-claim-updown.toml"))
+    assert (f62["ranges"].pop("f"), updown["ranges"].pop("f")) == ([0.62, 0.72], [0.68, 0.72])
+    assert (f62["evolution"].pop("validation_tie"), updown["evolution"].pop("validation_tie")) == \
+        ("forward", "exudyn-fitness")
+    assert f62 == updown
 
 
 def test_a_run_with_the_forward_tie_reports_and_names_its_choice(tmp_path):
