@@ -194,7 +194,8 @@ def test_the_paper_study_screened_in_mujoco_replays_to_the_bit(seed, fitness, ex
                                                  ("levers/updown-f70-best3-seed3", 3.399668844191937, 3.4663536888369),
                                                  ("levers/updown-f70-best3-g120-seed3", 2.5170919717649234, 3.4477943271348472),
                                                  ("levers/restarts3-seed1", 3.4084686822097865, 3.5058065464496164),
-                                                 ("levers/restarts3-seed2", 3.442866993125715, 3.6473496627071227)])
+                                                 ("levers/restarts3-seed2", 3.442866993125715, 3.6473496627071227),
+                                                 ("levers/updown-f62-seed1", 3.4076411393822634, 3.476687424934601)])
 def test_the_every_claim_controllers_replay_to_the_bit(run, mujoco, exudyn, tmp_path):
     """The every-claim-f65, -select, -jitter, -validated, -draws, -dense, -phase, -updown and -updown-f70 runs and -updown-f70-best3's and -restarts3's (docs/results.md leads
     with them), screened in MuJoCo: each best.json replays on the paper trial in MuJoCo, the engine it records, to the bit; its
@@ -242,7 +243,8 @@ def test_the_every_claim_controllers_replay_to_the_bit(run, mujoco, exudyn, tmp_
                                          ("levers/updown-f70-best3-seed3", 3.4663536888369),
                                          ("levers/updown-f70-best3-g120-seed3", 3.4477943271348472),
                                          ("levers/restarts3-seed1", 3.5058065464496164),
-                                         ("levers/restarts3-seed2", 3.6473496627071227)])
+                                         ("levers/restarts3-seed2", 3.6473496627071227),
+                                         ("levers/updown-f62-seed1", 3.476687424934601)])
 def test_the_every_claim_controllers_replay_in_exudyn_to_the_bit(run, exudyn, tmp_path):
     from tailwalker.studies.cli import main
 
