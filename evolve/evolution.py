@@ -254,7 +254,8 @@ def write_best(run: Path, genes: list[float], fitness: float, status: str, gener
     net = decode(genes, cfg.tau_map)
     network = {f.name: np.asarray(getattr(net, f.name)).tolist() for f in dataclasses.fields(net)}
     extra = {} if selected is None else {"selected": {
-        "by": RULES[cfg.ga.validation_tie] if "validation_walked" in selected else "exudyn_fitness_m", "source": selected["source"],
+        "by": RULES[cfg.ga.validation_tie] if "validation_walked" in selected else "exudyn_fitness_m",
+        "source": selected["source"],
         "exudyn_fitness_m": selected["exudyn_fitness_m"], "exudyn_status": selected["exudyn_status"],
         **{k: selected[k] for k in ("validation_walked", "validation_of", "validation_fails") if k in selected}}}
     if restarts is not None:
@@ -309,8 +310,8 @@ def _confirm_generation(state: RunState, new: np.ndarray, cfg: EvolutionConfig, 
 def _choose(run: Path, cfg: EvolutionConfig, confirmed: list[dict],
             progress: Callable[[str], None]) -> tuple[list[dict], dict]:
     """The confirmed rows (with their validation, if the run has a validation set and walkers to
-    validate) and the one the run reports: :func:`~.validation.select_validated`'s choice (ties broken as ``validation_tie`` says), else
-    :func:`~.confirm.select`'s."""
+    validate) and the one the run reports: :func:`~.validation.select_validated`'s choice (ties
+    broken as ``validation_tie`` says), else :func:`~.confirm.select`'s."""
     if not len(cfg.ga.validation_set()) or not any(r["exudyn_status"] == OK for r in confirmed):
         return confirmed, select(confirmed)
     rows = validate(run, cfg, confirmed, progress)
