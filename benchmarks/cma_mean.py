@@ -13,18 +13,18 @@ own confirmation does), beside the last generation's best as the run confirmed i
 
 Writes ``cma_mean.csv`` (one row per run), ``cma_mean.json`` (each mean's genes, so each row replays)
 and ``cma_mean.png``; a run already in ``cma_mean.json`` is not run again, so a rerun on the same
-DIR draws the figure anew. Not a test: it reads run
-folders and takes 20-60 s of one core per run.
+DIR draws the figure anew. Not a test: it reads run folders, and each run costs one MuJoCo score
+of its training profiles and up to as many Exudyn trials.
 """
 from __future__ import annotations
 
 import argparse
-import base64
 import csv
 import json
-import pickle
 from pathlib import Path
 
+from tailwalker.evolve.cmaes import CMAES
+from tailwalker.evolve.config import EvolutionConfig
 from tailwalker.evolve.confirm import score_in_reference
 from tailwalker.evolve.evaluate import SerialEvaluator
 from tailwalker.evolve.evolution import config_of_run
@@ -34,15 +34,15 @@ FIELDS = ("run", "generation", "sigma", "mean_mujoco_m", "mean_mujoco_status", "
           "last_best_exudyn_status")
 
 
-def final_mean(run: Path) -> tuple[int, float, list[float]]:
+def final_mean(run: Path, cfg: EvolutionConfig) -> tuple[int, float, list[float]]:
     """The run's last generation, CMA-ES's step size after it and its distribution mean as a genome
-    (in bounds, as ``cma`` maps its mean for ``result.xfavorite``)."""
+    (in bounds, as ``cma`` maps its mean for ``result.xfavorite``), from the strategy its checkpoint
+    holds (restored as a resumed run restores it, so another ``cma`` version is refused)."""
     checkpoint = json.loads((run / "checkpoint.json").read_text())
-    optimizer = checkpoint.get("optimizer") or {}
-    if optimizer.get("algorithm") != "cmaes":
-        raise SystemExit(f"{run}: its checkpoint holds no CMA-ES strategy (algorithm "
-                         f"{optimizer.get('algorithm', 'ga')!r}); expected a CMA-ES run")
-    es = pickle.loads(base64.b64decode(optimizer["strategy"]))
+    try:
+        es = CMAES.restore(cfg.ga, cfg.tau_map, checkpoint.get("optimizer") or {}).es
+    except ValueError as exc:
+        raise SystemExit(f"{run}: {exc}") from None
     mean = es.to_phenotype(es.mean[:], into_bounds=es.boundary_handler.repair)
     return int(checkpoint["generation"]), float(es.sigma), [float(x) for x in mean]
 
@@ -60,7 +60,7 @@ def last_best(run: Path, generation: int) -> dict:
 def measure(run: Path) -> tuple[dict, list[float]]:
     """One run's row and its mean's genes."""
     cfg = config_of_run(run)
-    generation, sigma, genes = final_mean(run)
+    generation, sigma, genes = final_mean(run, cfg)
     best = last_best(run, generation)
     evaluator = SerialEvaluator()
     fast = evaluator.evaluate([genes], cfg.scoring(), cfg.settings)[0]
@@ -89,8 +89,9 @@ def figure(rows: list[dict], path: Path) -> None:
             walks = r[f"{key}_exudyn_status"] == "ok"
             ax.barh(i + 0.4 * k, float(r[f"{key}_exudyn_m"]), height=0.38, color=colour if walks else "white",
                     edgecolor=colour, hatch=None if walks else "//", label=label if i == 0 else None)
-    ax.set_yticks([i + 0.2 for i in range(len(rows))], [Path(r["run"]).name if Path(r["run"]).name[:7] != "search-"
-                                                        else "/".join(Path(r["run"]).parts[-2:]) for r in rows])
+    # a search of a run with restarts is named with its run: restarts3-seed2/search-1
+    labels = ["/".join(Path(r["run"]).parts[-2 if Path(r["run"]).name.startswith("search-") else -1:]) for r in rows]
+    ax.set_yticks([i + 0.2 for i in range(len(rows))], labels)
     ax.invert_yaxis()
     ax.set_xlabel("fitness in Exudyn on the training profiles as given [m]")
     ax.set_title("filled: walks every training profile in Exudyn; hatched: falls", fontsize=10)

@@ -32,14 +32,14 @@ from tailwalker.trial.walking import Progress, speed_after, start_speed_from, wa
 
 from .config import EvolutionConfig
 from .confirm import reference_settings, walkers
+from .parameters import VALIDATION_TIES
 from .validation_set import ValidationSet
 
 VALIDATION_JSON, VALIDATION_CSV, VALIDATION_PNG = "validation.json", "validation.csv", "validation.png"
+#: what each ``validation_tie`` (:data:`~.parameters.VALIDATION_TIES`) ranks the tied walkers by (a row's key)
+TIE_KEYS = dict(zip(VALIDATION_TIES, ("exudyn_fitness_m", "validation_forward_m"), strict=True))
 #: how best.json names the rule that chose it, per ``validation_tie``
-RULES = {"exudyn-fitness": "validation_walked, then exudyn_fitness_m",
-         "forward": "validation_walked, then validation_forward_m"}
-#: what each ``validation_tie`` ranks the tied walkers by (a row's key)
-TIE_KEYS = {"exudyn-fitness": "exudyn_fitness_m", "forward": "validation_forward_m"}
+RULES = {tie: f"validation_walked, then {key}" for tie, key in TIE_KEYS.items()}
 
 
 def scenario(profile: tuple[str, str, Any, float | None], duration: float) -> Scenario:
