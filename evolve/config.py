@@ -27,6 +27,7 @@ from tailwalker.model.parameters import EVOLUTION_VARIANT, ModelParameters, data
 
 from .evaluate import Scoring
 from .jitter import check_draws, check_jitter, jittered
+from .model_jitter import check_model_jitter, drawn_models
 from .parameters import GAParameters
 from tailwalker.model.scenarios import Scenario, get_scenario, recorded_spec
 from tailwalker.trial.trial import TrialSettings
@@ -39,7 +40,7 @@ LOOP_KEYS = ("controller", "fmi_version", "communication_step")
 CONTROLLER_KEYS = ("internal_step", "integrator", "slope_unit", "tau_map")
 #: the form of the record :meth:`EvolutionConfig.to_dict` writes (its ``record_version``); a record
 #: of an earlier form is read through :mod:`.records`, which upgrades it to this one
-RECORD_VERSION = 9
+RECORD_VERSION = 10
 VERSION_KEY = "record_version"
 
 
@@ -60,6 +61,9 @@ class TrialConfig:
     timing_jitter: float = 0.0
     #: each generation scores every genome on this many draws of the moved scenarios (evolve/jitter.py)
     timing_draws: int = 1
+    #: each draw scores its scenarios on a robot whose named parameters are drawn around the nominal
+    #: ones: ``{group: {name: [low, high]}}``, spans of factors (evolve/model_jitter.py); empty: the nominal robot
+    model_jitter: dict = field(default_factory=dict)
 
     def __post_init__(self) -> None:
         d = self.duration
@@ -71,7 +75,8 @@ class TrialConfig:
             raise ValueError(f"trial.extra_scenarios = {self.extra_scenarios!r}: expected a list of scenario names or files")
         Scoring((), self.aggregate)  # names a bad aggregate
         check_jitter(self.timing_jitter, ())  # names a bad number; the scenarios' bound is checked by the config
-        check_draws(self.timing_draws, self.timing_jitter)
+        check_model_jitter(self.model_jitter)  # names a bad table; the model's ranges are checked by the config
+        check_draws(self.timing_draws, self.timing_jitter, bool(self.model_jitter))
 
 
 def evolution_model() -> ModelParameters:
@@ -120,11 +125,16 @@ class EvolutionConfig:
 
     def scoring(self, generation: int | None = None) -> Scoring:
         """What genomes are scored on: :meth:`scenarios` and ``trial.aggregate``; for a ``generation``
-        of the search, the scenarios with that generation's ``trial.timing_jitter`` (evolve/jitter.py)."""
+        of the search, the scenarios of each of its ``trial.timing_draws`` draws, with that draw's
+        ``trial.timing_jitter`` (evolve/jitter.py) on that draw's robot (``trial.model_jitter``,
+        evolve/model_jitter.py)."""
         scenarios = self.scenarios()
-        if generation is not None:
-            scenarios = jittered(scenarios, self.trial.timing_jitter, self.ga.seed, generation, self.trial.timing_draws)
-        return Scoring(scenarios, self.trial.aggregate)
+        if generation is None:
+            return Scoring(scenarios, self.trial.aggregate)
+        robots = drawn_models(self.trial.model_jitter, self.model, self.ga.seed, generation, self.trial.timing_draws)
+        models = tuple(robot for robot in robots for _ in scenarios)
+        moved = jittered(scenarios, self.trial.timing_jitter, self.ga.seed, generation, self.trial.timing_draws)
+        return Scoring(moved, self.trial.aggregate, models)
 
     def trials_per_genome(self) -> int:
         """How many trials the search gives each genome: every scenario, once per draw (more than one
@@ -137,6 +147,8 @@ class EvolutionConfig:
         return {"scenario": self.trial.scenario, "extra_scenarios": list(self.trial.extra_scenarios),
                 "duration": self.trial.duration, "aggregate": self.trial.aggregate,
                 "timing_jitter": self.trial.timing_jitter, "timing_draws": self.trial.timing_draws,
+                "model_jitter": {g: {n: [float(v) for v in span] for n, span in sorted(fields.items())}
+                                 for g, fields in sorted(self.trial.model_jitter.items())},
                 **{k: getattr(loop, k) for k in LOOP_KEYS},
                 "internal_step": cs.internal_step, "integrator": cs.integrator.name.lower(),
                 "slope_unit": cs.slope_unit, "tau_map": cs.tau_map}
@@ -174,6 +186,7 @@ class EvolutionConfig:
         fails before any trial (the settings check themselves); the first stage, if any, too."""
         self.first_stage()
         check_jitter(self.trial.timing_jitter, self.scenarios())
+        check_model_jitter(self.trial.model_jitter, self.model)
         for name, kind, spec, at in self.ga.validation_set().profiles():
             if kind == "scenario":
                 get_scenario(spec)

@@ -14,7 +14,7 @@ from __future__ import annotations
 
 import concurrent.futures as cf
 import traceback
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Callable, Protocol, Sequence
 
 from tailwalker.model.status import ERROR, OK
@@ -46,10 +46,21 @@ class Scoring:
 
     scenarios: tuple[Scenario, ...]
     aggregate: str = "mean"
+    #: the robot each scenario runs on, as changes of the trial settings' model (``{group: {name:
+    #: value}}``, evolve/model_jitter.py), one per scenario; empty: every scenario on the settings' own
+    models: tuple[dict, ...] = ()
 
     def __post_init__(self) -> None:
         if self.aggregate not in AGGREGATES:
             raise ValueError(f"trial.aggregate = {self.aggregate!r}: expected one of {', '.join(AGGREGATES)}")
+        if self.models and len(self.models) != len(self.scenarios):
+            raise ValueError(f"{len(self.models)} robots for {len(self.scenarios)} scenarios: expected one per scenario")
+
+    def settings_for(self, i: int, settings: TrialSettings) -> TrialSettings:
+        """How scenario ``i`` runs: ``settings``, on its robot if the scoring gives one."""
+        if not self.models or not self.models[i]:
+            return settings
+        return replace(settings, model=settings.model.replace(**self.models[i]))
 
     def fitness(self, scores: Sequence[Score]) -> float:
         """The aggregate of the scenarios' scores."""
@@ -69,7 +80,7 @@ def score(genes: Sequence[float], scenario: Scenario | Sequence[Scenario] | Scor
     scoring = scenario if isinstance(scenario, Scoring) else Scoring(
         (scenario,) if isinstance(scenario, Scenario) else tuple(scenario))
     scenarios = scoring.scenarios
-    scores = [_score_one(genes, s, settings) for s in scenarios]
+    scores = [_score_one(genes, s, scoring.settings_for(i, settings)) for i, s in enumerate(scenarios)]
     if len(scores) == 1:
         return scores[0]
     bad = [(s, sc) for s, sc in zip(scenarios, scores) if sc.status != OK]

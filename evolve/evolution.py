@@ -35,6 +35,7 @@ from .confirm import (REFERENCE, candidates, confirm, generation_candidates, ref
 from .config import EvolutionConfig
 from .records import config_of_record
 from .evaluate import Evaluator, Score
+from .model_jitter import describe as describe_model_jitter
 from . import paper_numbers
 
 from .figures import fitness_figure
@@ -153,8 +154,11 @@ def header(cfg: EvolutionConfig, run: Path, evaluator: Evaluator, generation: in
         who = f"{ga.population} genomes ({ga.elites} elite{'' if ga.elites == 1 else 's'} kept, not scored again)"
     jitter = cfg.trial.timing_jitter
     draws = cfg.trial.timing_draws
-    moved = (f" (each generation their slope changes moved by up to {jitter:g} s"
-             + (f", in {draws} draws" if draws > 1 else "") + ")") if jitter > 0 else ""
+    robots = cfg.trial.model_jitter
+    drawn = ([f"their slope changes moved by up to {jitter:g} s"] if jitter > 0 else []) + (
+        [f"the robot's {describe_model_jitter(robots)} drawn"] if robots else [])
+    moved = (f" (each generation {' and '.join(drawn)}" + (f", in {draws} draws" if draws > 1 else "") + ")"
+             if drawn else "")
     checked = len(ga.validation_set())
     validated = f"; at the end its Exudyn walkers run {checked} validation profiles each" if checked else ""
     told = "; CMA-ES is told the lower of each confirmed genome's two engines' scores" if ga.tell == "lower" else ""
@@ -260,8 +264,11 @@ def write_best(run: Path, genes: list[float], fitness: float, status: str, gener
         **{k: selected[k] for k in ("validation_walked", "validation_of", "validation_fails") if k in selected}}}
     if restarts is not None:
         extra["restarts"] = restarts
-    if cfg.trial.timing_jitter > 0:  # fitness_m is the score on its generation's profiles: name them
-        extra["scored_on"] = [s.describe() for s in cfg.scoring(generation).scenarios]
+    if cfg.trial.timing_jitter > 0 or cfg.trial.model_jitter:  # fitness_m is its generation's score: name its trials
+        scored = cfg.scoring(generation)
+        extra["scored_on"] = [s.describe() for s in scored.scenarios]
+        if scored.models:
+            extra["scored_on_robots"] = list(scored.models)
     (run / "best.json").write_text(json.dumps({"genes": genes, "fitness_m": fitness,
                                                "status": status, "generation": generation,
                                                "network": network, "scenario": scenarios[0].describe(),

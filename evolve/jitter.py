@@ -42,14 +42,15 @@ def check_jitter(jitter: float, scenarios: Sequence[Scenario]) -> None:
                          f"time between two slope changes of the training profiles")
 
 
-def check_draws(draws: int, jitter: float) -> None:
-    """A number of draws that is not a whole number from 1 up, or more than one without a jitter
-    (the same profiles again), is an error naming it."""
+def check_draws(draws: int, jitter: float, robots: bool = False) -> None:
+    """A number of draws that is not a whole number from 1 up, or more than one that differ in
+    nothing (no jitter and no ``robots`` drawn, ``[trial] model_jitter``: the same trials again), is
+    an error naming it."""
     if isinstance(draws, bool) or not isinstance(draws, int) or not 1 <= draws <= 100:
         raise ValueError(f"trial.timing_draws = {draws!r}: expected a whole number of draws from 1 to 100")
-    if draws > 1 and jitter == 0:
-        raise ValueError(f"trial.timing_draws = {draws}: more than one draw moves the profiles differently only "
-                         f"with a trial.timing_jitter above 0")
+    if draws > 1 and jitter == 0 and not robots:
+        raise ValueError(f"trial.timing_draws = {draws}: more than one draw differs only with a "
+                         f"trial.timing_jitter above 0 or a trial.model_jitter")
 
 
 def jittered(scenarios: Sequence[Scenario], jitter: float, seed: int, generation: int,
@@ -57,9 +58,10 @@ def jittered(scenarios: Sequence[Scenario], jitter: float, seed: int, generation
     """The profiles generation ``generation`` of the run with seed ``seed`` is scored on: each slope
     change moved by an offset drawn uniformly from [-jitter, jitter] s (the profiles as given for a
     jitter of 0); with ``draws`` above 1 the profiles once per draw, each draw moved by its own
-    offsets (the first draw is the one a run of one draw meets)."""
+    offsets (the first draw is the one a run of one draw meets); with a jitter of 0, the profiles
+    as given once per draw (draws that differ in their robot alone, evolve/model_jitter.py)."""
     if jitter == 0:
-        return tuple(scenarios)
+        return tuple(scenarios) * draws
     out: list[Scenario] = []
     for k in range(draws):
         rng = np.random.default_rng([STREAM, int(seed), int(generation), *([k] if k else [])])

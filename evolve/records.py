@@ -133,9 +133,18 @@ def _v8_to_v9(record: dict[str, Any]) -> dict[str, Any]:
     return record
 
 
+def _v9_to_v10(record: dict[str, Any]) -> dict[str, Any]:
+    """Version 10 adds [trial] ``model_jitter``, the robot's parameters drawn around the nominal ones
+    for each draw of each generation. Every run of version 9 scored every draw on the nominal robot,
+    which is an empty table: the record gets ``model_jitter = {}`` and replays, resumes and reuses
+    its scores as it did."""
+    _fill(record, {"trial": {"model_jitter": {}}})
+    return record
+
+
 #: ``UPGRADES[v]`` brings a config of version ``v`` to version ``v + 1``: one step per version
 UPGRADES: tuple[Callable[[dict[str, Any]], dict[str, Any]], ...] = (
-    _v0_to_v1, _v1_to_v2, _v2_to_v3, _v3_to_v4, _v4_to_v5, _v5_to_v6, _v6_to_v7, _v7_to_v8, _v8_to_v9)
+    _v0_to_v1, _v1_to_v2, _v2_to_v3, _v3_to_v4, _v4_to_v5, _v5_to_v6, _v6_to_v7, _v7_to_v8, _v8_to_v9, _v9_to_v10)
 
 
 def version_of(record: Mapping[str, Any]) -> int:

@@ -113,9 +113,11 @@ class ReusingEvaluator:
 
 
 def scoring_key(scoring: Scoring) -> str:
-    """The profiles (each as it describes itself, moved or not) and the aggregate a score is for."""
-    return json.dumps({"aggregate": scoring.aggregate, "profiles": [s.describe() for s in scoring.scenarios]},
-                      sort_keys=True, default=str)
+    """The profiles (each as it describes itself, moved or not), the robots they ran on if drawn, and
+    the aggregate a score is for."""
+    robots = {"robots": list(scoring.models)} if scoring.models else {}
+    return json.dumps({"aggregate": scoring.aggregate, "profiles": [s.describe() for s in scoring.scenarios],
+                       **robots}, sort_keys=True, default=str)
 
 
 def add_reuse_option(p: argparse.ArgumentParser) -> None:

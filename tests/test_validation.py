@@ -176,6 +176,7 @@ def test_a_validation_trial_counts_walking_as_the_slope_studies_do():
                                            (CONFIG.with_name("every-claim-drops.toml"), 68),
                                            (CONFIG.with_name("every-claim-updown.toml"), 58),
                                            (CONFIG.with_name("every-claim-updown-f62.toml"), 58),
+                                           (CONFIG.with_name("every-claim-updown-ground.toml"), 58),
                                            (CONFIG.with_name("every-claim-refine.toml"), 58)])
 def test_training_validation_and_claims_profiles_are_apart(config, count):
     cfg = load_config(config)
@@ -242,6 +243,16 @@ def test_every_claim_updown_f62_is_every_claim_updown_but_fs_range_and_the_tie()
     assert (f62["evolution"].pop("validation_tie"), updown["evolution"].pop("validation_tie")) == \
         ("forward", "exudyn-fitness")
     assert f62 == updown
+
+
+def test_every_claim_updown_ground_is_every_claim_updown_but_the_grounds_and_the_tie():
+    ground, updown = (load_config(CONFIG.with_name(n)).to_dict() for n in ("every-claim-updown-ground.toml",
+                                                                            "every-claim-updown.toml"))
+    assert (ground["trial"].pop("model_jitter"), updown["trial"].pop("model_jitter")) == (
+        {"contact": {"damping": [0.5, 2.0], "friction": [0.75, 1.25], "stiffness": [0.5, 2.0]}}, {})
+    assert (ground["evolution"].pop("validation_tie"), updown["evolution"].pop("validation_tie")) == \
+        ("forward", "exudyn-fitness")
+    assert ground == updown
 
 
 def test_a_run_with_the_forward_tie_reports_and_names_its_choice(tmp_path):
