@@ -20,6 +20,7 @@ from typing import Any
 import numpy as np
 
 from tailwalker.evolve import paper_numbers as paper
+from tailwalker.evolve.model_jitter import describe as describe_model_jitter
 from tailwalker.model.scenarios import UNSEEN, get_scenario, spec_name
 from tailwalker.trial.walking import contiguous_limits
 from tailwalker.model.status import OK
@@ -179,8 +180,10 @@ def fitness_claims(run: Path) -> list[Claim]:
     if len(names) > 1:
         jitter = trial.get("timing_jitter", 0.0)
         draws = trial.get("timing_draws", 1)
+        robots = trial.get("model_jitter") or {}
         moved = (f", their slope changes moved by up to {jitter:g} s each generation"
                  + (f" in {draws} draws" if draws > 1 else "")) if jitter else ""
+        moved += f", each draw on a robot with {describe_model_jitter(robots)} drawn" if robots else ""
         what = (f"best fitness: {AGGREGATE_WORDS[trial.get('aggregate', 'mean')]} eq. 15 distance over {len(names)} "
                 f"profiles ({', '.join(names)}), {duration:g} s each{moved}")
         verdict = Verdict("not comparable", "the paper scores one profile")
