@@ -62,6 +62,15 @@ def column_label(run: str, width: int = 14) -> str:
     return "\n".join(textwrap.wrap(run, width, break_on_hyphens=True)) or run
 
 
+def row_labels(whats: list[str], width: int = 60) -> list[str]:
+    """Each claim's label, cut to ``width`` characters at its end; where two would read the same
+    (two runs trained on differently described profiles give two fitness rows that differ at the
+    end), both keep their ends instead, which is where they differ."""
+    head = [w if len(w) <= width else w[:width - 2] + "..." for w in whats]
+    tail = [w if len(w) <= width else w[:width // 2 - 2] + "..." + w[-(width // 2 - 1):] for w in whats]
+    return [t if head.count(h) > 1 else h for h, t in zip(head, tail)]
+
+
 def figure(rows: list[dict[str, Any]], path: Path) -> None:
     """The verdicts as a grid, a row per claim and a column per run."""
     runs = [r["run"] for r in rows[0]["runs"]] if rows else []
@@ -74,8 +83,7 @@ def figure(rows: list[dict[str, Any]], path: Path) -> None:
     ax.set_xlim(0, len(runs))
     ax.set_ylim(len(rows), 0)
     ax.set_xticks([j + 0.5 for j in range(len(runs))], [column_label(r) for r in runs], fontsize=8)
-    ax.set_yticks([i + 0.5 for i in range(len(rows))],
-                  [r["what"] if len(r["what"]) <= 60 else r["what"][:58] + "..." for r in rows], fontsize=7)
+    ax.set_yticks([i + 0.5 for i in range(len(rows))], row_labels([r["what"] for r in rows]), fontsize=7)
     ax.xaxis.tick_top()
     wrapped_title(fig, TITLE, fontsize=9)
     save(fig, path)

@@ -62,6 +62,17 @@ def test_long_run_names_wrap_at_their_hyphens():
     assert column_label("paper-seed1") == "paper-seed1"
 
 
+def test_row_labels_cut_at_the_end_unless_two_would_read_the_same():
+    """A long claim is cut at its end; two claims that differ only past the cut (the fitness rows of
+    runs trained on differently described profiles) keep their ends, so the grid tells them apart."""
+    base = "best fitness: mean eq. 15 distance over 6 profiles (paper, paper-reversed, down-up), 25 s each"
+    whats = ["short claim", base + ", in 2 draws", base + ", on drawn grounds", "x" * 70]
+    labels = claims_table.row_labels(whats)
+    assert labels[0] == "short claim" and labels[3] == "x" * 58 + "..."
+    assert labels[1] != labels[2] and labels[1].endswith("in 2 draws") and labels[2].endswith("drawn grounds")
+    assert all(len(label) <= 61 for label in labels)  # 58 characters and "..."
+
+
 def test_the_grid_states_the_one_sided_rule_and_each_row_its_floor(tmp_path, monkeypatch):
     """A speed of 0.122 m/s on 8 deg holds the paper's 0.08 m/s: the grid's title says the rule is a
     floor at 0.8 times the paper's value, and the row's paper column says "holds from 0.064"."""
