@@ -26,7 +26,7 @@ import dataclasses
 import json
 from pathlib import Path
 
-from tailwalker.evolve.evaluate import _score_one
+from tailwalker.evolve.evaluate import score
 from tailwalker.evolve.evolution import config_of_run
 from tailwalker.model.status import OK
 from tailwalker.trial.processes import worker_pool
@@ -43,7 +43,7 @@ def until_a_fall(genes, scenarios, settings) -> list[tuple[float, str]]:
     """Each profile's (distance, status), one after another until the first that does not end ok."""
     out = []
     for s in scenarios:
-        sc = _score_one(genes, s, settings)
+        sc = score(genes, s, settings)
         out.append((sc.fitness, sc.status))
         if sc.status != OK:
             break

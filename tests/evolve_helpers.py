@@ -24,3 +24,22 @@ def evolved(tmp_path_factory, name, cfg):
     run = tmp_path_factory.mktemp(name)
     evolve(cfg, run, SerialEvaluator(), progress=lambda s: None, export_best=False)
     return run
+
+
+class Recording:
+    """A serial evaluator that keeps ``keep(scoring)`` of each call: what the tests check each
+    generation was scored on (the profiles' change times, the drawn robots)."""
+
+    def __init__(self, keep):
+        from tailwalker.evolve.evaluate import SerialEvaluator
+
+        self.inner, self.keep, self.seen = SerialEvaluator(), keep, []
+        self.description = self.inner.description
+
+    def evaluate(self, genomes, scenario, settings, done=None):
+        """Keep what ``scenario`` (a scoring) holds, then score serially."""
+        self.seen.append(self.keep(scenario))
+        return self.inner.evaluate(genomes, scenario, settings, done)
+
+    def close(self):
+        """Nothing to release."""

@@ -8,6 +8,7 @@ import math
 import numpy as np
 import pytest
 
+import evolve_helpers
 from tailwalker.evolve import evaluate as ev
 from tailwalker.evolve.config import RECORD_VERSION, VERSION_KEY, EvolutionConfig, from_mapping, with_overrides, load_config
 from tailwalker.evolve.evaluate import SerialEvaluator
@@ -71,16 +72,9 @@ def test_a_moved_change_reaches_the_plant():
     assert nominal.fitness != moved.fitness
 
 
-class Recording(SerialEvaluator):
-    """A serial evaluator that keeps the profiles each call scored on."""
-
-    def __init__(self):
-        super().__init__()
-        self.seen = []
-
-    def evaluate(self, genomes, scenario, settings, done=None):
-        self.seen.append(tuple(s.slope.times for s in scenario.scenarios))
-        return super().evaluate(genomes, scenario, settings, done)
+def Recording():
+    """A serial evaluator that keeps the profiles' change times each call scored on."""
+    return evolve_helpers.Recording(lambda scoring: tuple(s.slope.times for s in scoring.scenarios))
 
 
 def jittery(generations=3, draws=1):

@@ -9,6 +9,7 @@ import math
 import numpy as np
 import pytest
 
+import evolve_helpers
 from tailwalker.evolve import evaluate as ev
 from tailwalker.evolve.config import RECORD_VERSION, VERSION_KEY, EvolutionConfig, from_mapping, with_overrides
 from tailwalker.evolve.evaluate import SerialEvaluator
@@ -64,16 +65,9 @@ def test_a_drawn_robot_is_what_the_trial_simulates():
         ev.Scoring((step,), models=(soft, soft))
 
 
-class Recording(SerialEvaluator):
+def Recording():
     """A serial evaluator that keeps the robots each call scored on."""
-
-    def __init__(self):
-        super().__init__()
-        self.seen = []
-
-    def evaluate(self, genomes, scenario, settings, done=None):
-        self.seen.append(scenario.models)
-        return super().evaluate(genomes, scenario, settings, done)
+    return evolve_helpers.Recording(lambda scoring: scoring.models)
 
 
 def grounds(generations=3, draws=2, jitter=0.0):
