@@ -196,7 +196,8 @@ def test_the_paper_study_screened_in_mujoco_replays_to_the_bit(seed, fitness, ex
                                                  ("levers/restarts3-seed1", 3.4084686822097865, 3.5058065464496164),
                                                  ("levers/restarts3-seed2", 3.442866993125715, 3.6473496627071227),
                                                  ("levers/updown-f62-seed1", 3.4076411393822634, 3.476687424934601),
-                                                 ("levers/updown-ground-seed1", 3.44703384325255, 3.5087965202899767)])
+                                                 ("levers/updown-ground-seed1", 3.44703384325255, 3.5087965202899767),
+                                                 ("levers/updown-ground-seed2", 3.6221469703393447, 3.6626923854320235)])
 def test_the_every_claim_controllers_replay_to_the_bit(run, mujoco, exudyn, tmp_path):
     """The every-claim-f65, -select, -jitter, -validated, -draws, -dense, -phase, -updown and -updown-f70 runs and -updown-f70-best3's and -restarts3's (docs/results.md leads
     with them), screened in MuJoCo: each best.json replays on the paper trial in MuJoCo, the engine it records, to the bit; its
@@ -246,7 +247,8 @@ def test_the_every_claim_controllers_replay_to_the_bit(run, mujoco, exudyn, tmp_
                                          ("levers/restarts3-seed1", 3.5058065464496164),
                                          ("levers/restarts3-seed2", 3.6473496627071227),
                                          ("levers/updown-f62-seed1", 3.476687424934601),
-                                         ("levers/updown-ground-seed1", 3.5087965202899767)])
+                                         ("levers/updown-ground-seed1", 3.5087965202899767),
+                                         ("levers/updown-ground-seed2", 3.6626923854320235)])
 def test_the_every_claim_controllers_replay_in_exudyn_to_the_bit(run, exudyn, tmp_path):
     from tailwalker.studies.cli import main
 
@@ -384,11 +386,12 @@ def test_a_validated_run_reports_the_walker_its_validation_chooses(run):
     assert len(walked) == best["selected"]["validation_walked"]
 
 
-def test_the_ground_runs_record_the_robots_their_generation_draws():
+@pytest.mark.parametrize("run", ["updown-ground-seed1", "updown-ground-seed2"])
+def test_the_ground_runs_record_the_robots_their_generation_draws(run):
     """A run scored on drawn grounds (``model_jitter``) records its best genome's generation's robots;
     today's code draws the same ones from the recorded config, so the run's scores are reproducible."""
     from tailwalker.evolve.records import config_of_record
 
-    best = json.loads((RESULTS / "calibrated-foot" / "levers" / "updown-ground-seed1" / "best.json").read_text())
+    best = json.loads((RESULTS / "calibrated-foot" / "levers" / run / "best.json").read_text())
     cfg = config_of_record(best["config"])
     assert cfg.trial.model_jitter and best["scored_on_robots"] == list(cfg.scoring(best["generation"]).models)
