@@ -33,11 +33,16 @@ class Score:
     message: str = ""
 
 
-#: how the distances of several scenarios make one fitness: their mean (each profile weighs the same),
-#: their minimum (the worst profile is the fitness, so a fall on one profile, which cuts its distance,
-#: cannot be outweighed by speed on the others) or the mean with every profile that did not end ok
-#: counted as 0 ("ok-mean")
-AGGREGATES: tuple[str, ...] = ("mean", "min", "ok-mean")
+#: how the distances of several scenarios make one fitness, in the words figures and claims use: their
+#: mean (each profile weighs the same); their minimum (the worst profile is the fitness, so a fall on
+#: one profile, which cuts its distance, cannot be outweighed by speed on the others); the mean with
+#: every profile that did not end ok counted as 0 ("ok-mean"); or the mean of the shorter half of the
+#: distances ("lower-half", the ceil(n/2) smallest of n: a fall weighs twice what it does in the
+#: mean and speed on the profiles walked best counts not at all, while a genome that walks longer
+#: before its falls still scores higher, which the minimum and ok-mean give no credit for)
+AGGREGATE_WORDS: dict[str, str] = {"mean": "mean", "min": "smallest", "ok-mean": "mean (a fall counted 0)",
+                                   "lower-half": "lower-half mean"}
+AGGREGATES: tuple[str, ...] = tuple(AGGREGATE_WORDS)
 
 
 @dataclass(frozen=True)
@@ -68,6 +73,9 @@ class Scoring:
             return min(sc.fitness for sc in scores)
         if self.aggregate == "ok-mean":
             return sum(sc.fitness if sc.status == OK else 0.0 for sc in scores) / len(scores)
+        if self.aggregate == "lower-half":
+            shorter = sorted(sc.fitness for sc in scores)[:(len(scores) + 1) // 2]
+            return sum(shorter) / len(shorter)
         return sum(sc.fitness for sc in scores) / len(scores)
 
 

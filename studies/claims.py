@@ -20,6 +20,7 @@ from typing import Any
 import numpy as np
 
 from tailwalker.evolve import paper_numbers as paper
+from tailwalker.evolve.evaluate import AGGREGATE_WORDS
 from tailwalker.evolve.model_jitter import describe as describe_model_jitter
 from tailwalker.model.scenarios import UNSEEN, get_scenario, spec_name
 from tailwalker.trial.walking import contiguous_limits
@@ -159,10 +160,6 @@ def walked_ranges(rows: list[dict[str, str]]) -> str:
         else:
             runs.append([s])
     return ", ".join(f"{r[0]:g} to {r[-1]:g} deg" if len(r) > 1 else f"{r[0]:g} deg" for r in runs) or "none"
-
-
-#: how a run's fitness aggregates its profiles' distances (``[trial] aggregate``), in words
-AGGREGATE_WORDS = {"mean": "mean", "min": "smallest", "ok-mean": "mean (a fall counted 0)"}
 
 
 def fitness_claims(run: Path) -> list[Claim]:

@@ -336,7 +336,7 @@ def test_the_fitness_figure_is_labelled_with_the_runs_own_trial(monkeypatch, tmp
     assert evolution.paper_plateau(load_config(None)) == 3.0
     refine = load_config(Path(__file__).resolve().parents[1] / "studies" / "configs" / "every-claim-refine.toml")
     assert evolution.fitness_label(refine) == \
-        "fitness: mean (a fall: 0) eq. 15 distance over 5 profiles x 4 draws, 25 s each [m]"
+        "fitness: mean (a fall counted 0) eq. 15 distance over 5 profiles x 4 draws, 25 s each [m]"
 
 
 def test_a_long_fitness_label_fits_in_the_figure(monkeypatch, tmp_path):

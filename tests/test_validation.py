@@ -177,6 +177,7 @@ def test_a_validation_trial_counts_walking_as_the_slope_studies_do():
                                            (CONFIG.with_name("every-claim-updown.toml"), 58),
                                            (CONFIG.with_name("every-claim-updown-f62.toml"), 58),
                                            (CONFIG.with_name("every-claim-updown-ground.toml"), 58),
+                                           (CONFIG.with_name("every-claim-updown-f70-lowerhalf.toml"), 58),
                                            (CONFIG.with_name("every-claim-refine.toml"), 58)])
 def test_training_validation_and_claims_profiles_are_apart(config, count):
     cfg = load_config(config)
@@ -253,6 +254,13 @@ def test_every_claim_updown_ground_is_every_claim_updown_but_the_grounds_and_the
     assert (ground["evolution"].pop("validation_tie"), updown["evolution"].pop("validation_tie")) == \
         ("forward", "exudyn-fitness")
     assert ground == updown
+
+
+def test_every_claim_updown_f70_lowerhalf_is_every_claim_updown_f70_but_the_aggregate():
+    lower, f70 = (load_config(CONFIG.with_name(n)).to_dict() for n in ("every-claim-updown-f70-lowerhalf.toml",
+                                                                       "every-claim-updown-f70.toml"))
+    assert (lower["trial"].pop("aggregate"), f70["trial"].pop("aggregate")) == ("lower-half", "mean")
+    assert lower == f70
 
 
 def test_a_run_with_the_forward_tie_reports_and_names_its_choice(tmp_path):
