@@ -1,8 +1,8 @@
 """``claims``: which of the paper's claims (and the ones beyond it) hold, per run, side by side.
 
 Reads each run folder's results as its report does (:func:`~.claims.claims`; nothing is simulated)
-and writes ``claims.csv`` (one row per claim: what it measures, the paper's number, then per run its
-number and whether it holds), ``claims.json`` and ``claims.png`` (the verdicts as a grid: a row per
+and writes ``claims.csv`` (one row per claim: what it measures, the paper's number, how many of the
+runs that measured it hold it, then per run its number and whether it holds), ``claims.json`` and ``claims.png`` (the verdicts as a grid: a row per
 claim, a column per run; held, not held, not measured). A speed, step length or fitness is a
 one-sided claim, held from 0.8 times the paper's value up (``FLOOR_RULE`` in studies/claims.py): its paper
 column says so (``holds from 0.064``) and the grid's title states the rule. For several seeds of one config this is
@@ -89,15 +89,24 @@ def figure(rows: list[dict[str, Any]], path: Path) -> None:
     save(fig, path)
 
 
+def held_by(row: dict[str, Any]) -> tuple[int, int]:
+    """How many runs hold a claim, of the runs that measured it (a yes or a no, not "-")."""
+    verdicts = [cell["holds"].grid for cell in row["runs"] if cell["holds"]]
+    return verdicts.count("yes"), verdicts.count("yes") + verdicts.count("no")
+
+
 def study(runs: list[Path], out: Path) -> list[dict[str, Any]]:
-    """Read every run, then write the table, its JSON and the grid."""
-    rows = table(runs)
+    """Read every run, then write the table (with how many runs hold each claim), its JSON and the grid."""
+    rows = [{**row, "held_by": held_by(row)} for row in table(runs)]
     out.mkdir(parents=True, exist_ok=True)
     with open(out / "claims.csv", "w", newline="") as fh:
         w = csv.writer(fh)
-        w.writerow(["claim", "paper"] + [f"{r['run']}: {k}" for r in (rows[0]["runs"] if rows else []) for k in ("ours", "holds")])
+        w.writerow(["claim", "paper", "held by"]
+                   + [f"{r['run']}: {k}" for r in (rows[0]["runs"] if rows else []) for k in ("ours", "holds")])
         for row in rows:
-            w.writerow([row["what"], row["paper"]] + [v for cell in row["runs"] for v in (cell["ours"], _text(cell["holds"]))])
+            held, of = row["held_by"]
+            w.writerow([row["what"], row["paper"], f"{held} of {of}" if of else ""]
+                       + [v for cell in row["runs"] for v in (cell["ours"], _text(cell["holds"]))])
     (out / "claims.json").write_text(json.dumps(rows, indent=1, default=str) + "\n")
     figure(rows, out / "claims.png")
     return rows
@@ -118,4 +127,9 @@ def main(args: argparse.Namespace) -> int:
         print(f"{run}: {held} of {len(measured)} claims hold"
               + (f", {other} not measured or without a paper counterpart" if other else "")
               + (f"; not: {'; '.join(failed)}" if failed else ""))
+    if len(args.runs) > 1:
+        missed = sorted((row for row in rows if row["held_by"][0] < row["held_by"][1]),
+                        key=lambda row: row["held_by"][0] / row["held_by"][1])
+        for row in missed:
+            print(f"held by {row['held_by'][0]} of {row['held_by'][1]} runs: {row['what']}")
     return 0

@@ -30,8 +30,12 @@ def test_one_row_per_claim_and_a_column_pair_per_run(tmp_path):
     assert level[0]["holds"].held is True and level[1] == {"run": "seed2", "ours": None, "holds": None}  # not run there
     with open(tmp_path / "out" / "claims.csv", newline="") as fh:
         table = list(csv.reader(fh))
-    assert table[0] == ["claim", "paper", "seed1: ours", "seed1: holds", "seed2: ours", "seed2: holds"]
+    assert table[0] == ["claim", "paper", "held by", "seed1: ours", "seed1: holds", "seed2: ours", "seed2: holds"]
     assert len(table) == 1 + len(rows)
+    held = {r[0].split(" (")[0].split(":")[0]: r[2] for r in table[1:]}
+    assert held["constant slopes walked onto after level ground"] == "1 of 2"
+    assert held["level-60"] == "1 of 1"  # seed2 did not run it: not counted
+    assert by_what["scenario-a"]["held_by"] == (1, 2)
     for name in ("claims.csv", "claims.json", "claims.png"):
         assert (tmp_path / "out" / name).stat().st_size > 0
 
@@ -98,3 +102,12 @@ def test_a_study_rows_walks_column_reads_as_the_bool_it_wrote():
     assert limits(rows) == (4.0, -2.0)
     with pytest.raises(ValueError, match="walks = 'yes', expected True or False"):
         walks({"walks": "yes"})
+
+
+def test_the_command_names_the_claims_fewest_runs_hold(tmp_path, capsys):
+    import argparse
+
+    claims_table.main(argparse.Namespace(runs=runs(tmp_path), out=tmp_path / "out"))
+    said = [line for line in capsys.readouterr().out.splitlines() if line.startswith("held by")]
+    assert said and all(line.startswith("held by 1 of 2 runs: ") for line in said)
+    assert any("constant slopes walked onto after level ground" in line for line in said)
