@@ -199,8 +199,8 @@ def test_the_paper_study_screened_in_mujoco_replays_to_the_bit(seed, fitness, ex
                                                  ("levers/updown-ground-seed1", 3.44703384325255, 3.5087965202899767),
                                                  ("levers/updown-ground-seed2", 3.6221469703393447, 3.6626923854320235)])
 def test_the_every_claim_controllers_replay_to_the_bit(run, mujoco, exudyn, tmp_path):
-    """The every-claim-f65, -select, -jitter, -validated, -draws, -dense, -phase, -updown and -updown-f70 runs and -updown-f70-best3's and -restarts3's (docs/results.md leads
-    with them), screened in MuJoCo: each best.json replays on the paper trial in MuJoCo, the engine it records, to the bit; its
+    """The every-claim-f65, -select, -jitter, -validated, -draws, -dense, -phase, -updown and -updown-f70 runs and -updown-f70-best3's,
+    -restarts3's, -updown-f62's and -updown-ground's (docs/results.md leads with them and its levers table), screened in MuJoCo: each best.json replays on the paper trial in MuJoCo, the engine it records, to the bit; its
     paper-trial study, run in Exudyn, holds the distance an Exudyn replay gives (the slow test replays
     it)."""
     from tailwalker.studies.cli import main
