@@ -8,14 +8,17 @@ one FMU instance) and, should a worker die, starts a new pool and runs the lost 
 :class:`DaskEvaluator` does the same on a Dask cluster (``dask.distributed``, the ``dask`` extra),
 with Dask's retries for lost workers. Results come back in input order, so the GA's outcome does not
 depend on which worker ran what; ``done(n)``, if given, is told each time another genome is scored
-(``n`` so far), for progress reports.
+(``n`` so far), for progress reports. Each evaluator's ``map`` runs any other picklable unit of work
+the same way (the validation's trials, evolve/validation.py), telling ``each(i, result)`` as task
+``i`` ends so that its caller can write results as they come.
 """
 from __future__ import annotations
 
 import concurrent.futures as cf
+import itertools
 import traceback
 from dataclasses import dataclass, replace
-from typing import Callable, Protocol, Sequence
+from typing import Any, Callable, Protocol, Sequence
 
 from tailwalker.model.status import ERROR, OK
 
@@ -107,10 +110,26 @@ def _score_one(genes: Sequence[float], scenario: Scenario, settings: TrialSettin
 
 #: told the number of genomes scored so far, after each one
 Done = Callable[[int], None]
+#: told a task's index and its result as it ends (:meth:`Evaluator.map`)
+Each = Callable[[int, Any], None]
+#: a unit of work for :meth:`Evaluator.map`: a picklable module-level function, called as ``function(*task)``
+Task = tuple
 
 
-def _ignore(n: int) -> None:
+def _ignore_each(i: int, result: Any) -> None:
     pass
+
+
+def _counting(done: Done | None) -> Each:
+    """An ``each`` that tells ``done`` how many tasks have ended so far."""
+    if done is None:
+        return _ignore_each
+    count = itertools.count(1)
+    return lambda i, result: done(next(count))
+
+
+def _died(i: int) -> Score:
+    return Score(0.0, ERROR, "worker died repeatedly while running this trial")
 
 
 class Evaluator(Protocol):
@@ -123,6 +142,10 @@ class Evaluator(Protocol):
                  settings: TrialSettings, done: Done | None = None) -> list[Score]:
         """The scores of ``genomes`` in their order, calling ``done`` with the count scored after each."""
 
+    def map(self, function: Callable[..., Any], tasks: Sequence[Task], each: Each | None = None) -> list[Any]:
+        """``function(*task)`` for each task, in the tasks' order, calling ``each(i, result)`` as task ``i``
+        ends; ``function`` never raises (a failed trial is its result)."""
+
     def close(self) -> None:
         """Release the workers."""
 
@@ -134,12 +157,16 @@ class SerialEvaluator:
 
     def evaluate(self, genomes, scenario, settings, done: Done | None = None) -> list[Score]:
         """Score the genomes one after the other in this process."""
-        done = done or _ignore
-        scores = []
-        for g in genomes:
-            scores.append(score(g, scenario, settings))
-            done(len(scores))
-        return scores
+        return self.map(score, [(list(g), scenario, settings) for g in genomes], _counting(done))
+
+    def map(self, function, tasks, each: Each | None = None) -> list:
+        """Run the tasks one after the other in this process."""
+        each = each or _ignore_each
+        results = []
+        for i, task in enumerate(tasks):
+            results.append(function(*task))
+            each(i, results[-1])
+        return results
 
     def close(self) -> None:
         """Nothing to release: no workers."""
@@ -168,25 +195,34 @@ class PoolEvaluator:
 
     def evaluate(self, genomes, scenario, settings, done: Done | None = None) -> list[Score]:
         """Score the genomes on the process pool; what a dead worker lost runs again on a new pool."""
-        done = done or _ignore
-        results: dict[int, Score] = {}
+        return self.map(self.function, [(list(g), scenario, settings) for g in genomes], _counting(done), _died)
+
+    def map(self, function, tasks, each: Each | None = None, lost: Callable[[int], Any] | None = None) -> list:
+        """Run the tasks on the process pool; what a dead worker lost runs again on a new pool, up to
+        ``max_restarts`` times, after which a task's result is ``lost(i)`` (by default an error)."""
+        each = each or _ignore_each
+        results: dict[int, Any] = {}
         for attempt in range(self.max_restarts + 1):
-            pending = [i for i in range(len(genomes)) if i not in results]
+            pending = [i for i in range(len(tasks)) if i not in results]
             if not pending:
                 break
             pool = self._executor()
-            futures = {pool.submit(self.function, list(genomes[i]), scenario, settings): i for i in pending}
+            futures = {pool.submit(function, *tasks[i]): i for i in pending}
             try:
                 for fut in cf.as_completed(futures):
-                    results[futures[fut]] = fut.result()
-                    done(len(results))
+                    i = futures[fut]
+                    results[i] = fut.result()
+                    each(i, results[i])
             except cf.process.BrokenProcessPool:
                 # a worker died (killed, out of memory): new pool, rerun what was lost
                 self._pool.shutdown(wait=False, cancel_futures=True)
                 self._pool = None
-        for i in range(len(genomes)):
-            results.setdefault(i, Score(0.0, ERROR, "worker died repeatedly while running this trial"))
-        return [results[i] for i in range(len(genomes))]
+        for i in range(len(tasks)):
+            if i not in results:
+                if lost is None:
+                    raise RuntimeError(f"task {i} of {len(tasks)}: its worker died {self.max_restarts + 1} times")
+                results[i] = lost(i)
+        return [results[i] for i in range(len(tasks))]
 
     def close(self) -> None:
         """Shut the process pool down."""
@@ -216,12 +252,17 @@ class DaskEvaluator:
 
     def evaluate(self, genomes, scenario, settings, done: Done | None = None) -> list[Score]:
         """Score the genomes on the Dask cluster (each retried on a lost worker)."""
+        return self.map(score, [(list(g), scenario, settings) for g in genomes], _counting(done))
+
+    def map(self, function, tasks, each: Each | None = None) -> list:
+        """Run the tasks on the Dask cluster, each retried on a lost worker."""
         from dask.distributed import as_completed
 
-        futures = self.client.map(score, [list(g) for g in genomes], scenario=scenario, settings=settings,
-                                  pure=False, retries=self.retries)
-        for n, _ in enumerate(as_completed(futures), 1):
-            (done or _ignore)(n)
+        each = each or _ignore_each
+        futures = [self.client.submit(function, *task, pure=False, retries=self.retries) for task in tasks]
+        index = {f.key: i for i, f in enumerate(futures)}
+        for fut in as_completed(futures):
+            each(index[fut.key], fut.result())
         return list(self.client.gather(futures))
 
     def close(self) -> None:

@@ -314,14 +314,14 @@ def _confirm_generation(state: RunState, new: np.ndarray, cfg: EvolutionConfig, 
     return told
 
 
-def _choose(run: Path, cfg: EvolutionConfig, confirmed: list[dict],
+def _choose(run: Path, cfg: EvolutionConfig, confirmed: list[dict], evaluator: Evaluator,
             progress: Callable[[str], None]) -> tuple[list[dict], dict]:
     """The confirmed rows (with their validation, if the run has a validation set and walkers to
     validate) and the one the run reports: :func:`~.validation.select_validated`'s choice (ties
     broken as ``validation_tie`` says), else :func:`~.confirm.select`'s."""
     if not len(cfg.ga.validation_set()) or not any(r["exudyn_status"] == OK for r in confirmed):
         return confirmed, select(confirmed)
-    rows = validate(run, cfg, confirmed, progress)
+    rows = validate(run, cfg, confirmed, progress, evaluator)
     chosen = select_validated(rows, cfg.ga.validation_tie)
     write_validation(run, cfg, rows, chosen)
     return rows, chosen
@@ -348,7 +348,7 @@ def _finish(run: Path, state: RunState, cfg: EvolutionConfig, evaluator: Evaluat
         best_in = next((h["generation"] for h in state.history if h["best_genes"] == genes), state.generation)
         rows = confirm(run, cfg, [{**r, "generation": best_in if r["source"] == "best" else state.generation}
                                   for r in ends], evaluator, progress)
-    rows, chosen = _choose(run, cfg, rows, progress)
+    rows, chosen = _choose(run, cfg, rows, evaluator, progress)
     write_best(run, chosen["genes"], chosen["fitness_m"], chosen["status"], chosen["generation"], cfg,
                 version, export_best, selected=chosen)
     write_confirmed(run, cfg, rows, chosen)

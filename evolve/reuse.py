@@ -20,14 +20,14 @@ from __future__ import annotations
 import argparse
 import json
 from pathlib import Path
-from typing import Any, Sequence
+from typing import Any, Callable, Sequence
 
 from tailwalker.model.scenarios import Scenario
 
 from .checkpoint import differences
 from .config import EvolutionConfig
 from .records import config_of_record
-from .evaluate import Done, Evaluator, Score, Scoring
+from .evaluate import Done, Each, Evaluator, Score, Scoring
 
 FAILURES = "failures.jsonl"
 #: the config tables a genome's score depends on (the ``[evolution]`` table only chooses the genomes)
@@ -106,6 +106,10 @@ class ReusingEvaluator:
         if done is not None and not todo:
             done(len(found))
         return [found[i] for i in range(len(genomes))]
+
+    def map(self, function: Callable[..., Any], tasks: Sequence[tuple], each: Each | None = None) -> list[Any]:
+        """Any other work: ``inner``'s (there is no record of it)."""
+        return self.inner.map(function, tasks, each)
 
     def close(self) -> None:
         """Release ``inner``'s workers."""

@@ -32,6 +32,7 @@ from tailwalker.trial.walking import Progress, speed_after, start_speed_from, wa
 
 from .config import EvolutionConfig
 from .confirm import reference_settings, walkers
+from .evaluate import Evaluator, SerialEvaluator
 from .parameters import VALIDATION_TIES
 from .validation_set import ValidationSet
 
@@ -80,13 +81,14 @@ def _described(vs: ValidationSet) -> list[dict[str, Any]]:
 
 
 def validate(run: Path, cfg: EvolutionConfig, rows: Sequence[dict],
-             progress: Callable[[str], None] = print) -> list[dict]:
+             progress: Callable[[str], None] = print, evaluator: Evaluator | None = None) -> list[dict]:
     """``rows`` (the confirmed genomes) with each Exudyn walker's validation added
     (``validation_walked``, ``validation_of``, ``validation_fails``: the names of the profiles it did
     not walk, ``validation_forward_m``: its forward progress summed over them, a trial that raised
-    counting 0); the trials run in Exudyn, the reference, one at a time, each written to
-    ``validation.json`` as it ends (the trials a file holds for a profile that is still the same are
-    kept, those of profiles that changed or went are not)."""
+    counting 0); the trials run in Exudyn, the reference, on ``evaluator``'s workers (in this process
+    if none), each written to ``validation.json`` as it ends (the trials a file holds for a profile
+    that is still the same are kept, those of profiles that changed or went are not). Each trial is a
+    pure function of its genome and profile, so the file and the rows do not depend on the workers."""
     run, vs = Path(run), cfg.ga.validation_set()
     profiles, described = vs.profiles(), _described(vs)
     path = run / VALIDATION_JSON
@@ -96,25 +98,45 @@ def validate(run: Path, cfg: EvolutionConfig, rows: Sequence[dict],
         same = {d["name"] for d in held.get("profiles", []) if d in described}
         done = {k: {n: t for n, t in v.items() if n in same} for k, v in held.get("results", {}).items()}
     settings = reference_settings(cfg)
-    found = walkers(rows)
-    todo = sum(1 for r in found for p in profiles if p[0] not in done.get(_key(r["genes"]), {}))
-    progress(f"validation: {len(found)} walker(s) on {len(profiles)} profiles in Exudyn ({todo} trials to run)")
+    found: dict[str, dict] = {}  # one row per genome, its first
+    for r in walkers(rows):
+        found.setdefault(_key(r["genes"]), r)
+    for k in found:
+        done.setdefault(k, {})
+    todo = [(k, p) for k in found for p in profiles if p[0] not in done[k]]
+    progress(f"validation: {len(found)} walker(s) on {len(profiles)} profiles in Exudyn ({len(todo)} trials to run)")
+
+    def write() -> None:  # each walker's trials in the profiles' order, whichever ended first
+        ordered = {k: {p[0]: v[p[0]] for p in profiles if p[0] in v} for k, v in done.items()}
+        path.write_text(json.dumps({"profiles": described, "results": ordered}, indent=1) + "\n")
+
+    def said(k: str) -> None:
+        fails = [p[0] for p in profiles if not done[k][p[0]]["walks"]]
+        progress(f"validation: {found[k]['source']} walks {len(profiles) - len(fails)} of {len(profiles)}"
+                 + (f" (not: {', '.join(fails)})" if fails else ""))
+
+    def ended(i: int, result: dict[str, Any]) -> None:
+        k, p = todo[i]
+        done[k][p[0]] = result
+        write()
+        if all(q[0] in done[k] for q in profiles):
+            said(k)
+
+    for k in found:
+        if all(q[0] in done[k] for q in profiles):  # validated before
+            said(k)
+    (evaluator or SerialEvaluator()).map(validation_trial, [(found[k]["genes"], p, vs.duration_s, settings)
+                                                            for k, p in todo], ended)
     out = []
     for r in rows:
         if r["exudyn_status"] != OK:
             out.append(dict(r))
             continue
-        results = done.setdefault(_key(r["genes"]), {})
-        for p in profiles:
-            if p[0] not in results:
-                results[p[0]] = validation_trial(r["genes"], p, vs.duration_s, settings)
-                path.write_text(json.dumps({"profiles": described, "results": done}, indent=1) + "\n")
+        results = done[_key(r["genes"])]
         fails = [p[0] for p in profiles if not results[p[0]]["walks"]]
         forward = sum(f for f in (results[p[0]]["forward_m"] for p in profiles) if math.isfinite(f))
         out.append({**r, "validation_walked": len(profiles) - len(fails), "validation_of": len(profiles),
                     "validation_fails": fails, "validation_forward_m": forward})
-        progress(f"validation: {r['source']} walks {len(profiles) - len(fails)} of {len(profiles)}"
-                 + (f" (not: {', '.join(fails)})" if fails else ""))
     return out
 
 

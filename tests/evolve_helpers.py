@@ -16,6 +16,11 @@ def die_once(genes, scenario, settings):
     return score(genes, scenario, settings)
 
 
+def die(*task):
+    """Kill this worker process, every time."""
+    os._exit(1)
+
+
 def evolved(tmp_path_factory, name, cfg):
     """A module's shared run: ``cfg`` evolved serially, silently, without its FMU, in a new folder."""
     from tailwalker.evolve.evaluate import SerialEvaluator
@@ -40,6 +45,10 @@ class Recording:
         """Keep what ``scenario`` (a scoring) holds, then score serially."""
         self.seen.append(self.keep(scenario))
         return self.inner.evaluate(genomes, scenario, settings, done)
+
+    def map(self, function, tasks, each=None):
+        """Other work (the validation's trials), serially."""
+        return self.inner.map(function, tasks, each)
 
     def close(self):
         """Nothing to release."""

@@ -232,6 +232,26 @@ def test_a_dead_worker_has_its_trials_run_again(tmp_path, monkeypatch, serial_ru
     assert outcome(tmp_path / "run") == outcome(serial_run)
 
 
+@pytest.mark.parametrize("make", [SerialEvaluator, lambda: PoolEvaluator(2)])
+def test_map_returns_in_the_tasks_order_and_tells_each_task_once(make):
+    evaluator, told = make(), []
+    try:
+        assert evaluator.map(pow, [(2, 3), (3, 2), (5, 1)], lambda i, r: told.append((i, r))) == [8, 9, 5]
+    finally:
+        evaluator.close()
+    assert sorted(told) == [(0, 8), (1, 9), (2, 5)]
+
+
+def test_a_task_whose_worker_always_dies_is_an_error_or_what_lost_says():
+    pool = PoolEvaluator(2, max_restarts=1)
+    try:
+        with pytest.raises(RuntimeError, match="task 0 of 1: its worker died 2 times"):
+            pool.map(evolve_helpers.die, [(1,)])
+        assert pool.map(evolve_helpers.die, [(1,), (2,)], lost=lambda i: -i) == [0, -1]
+    finally:
+        pool.close()
+
+
 def test_a_run_on_a_profile_file_records_it(serial_run, tmp_path):
     """A run scored on a profile file keeps the profile in its checkpoint and best.json: it resumes
     (to the same result as a run never stopped) after the file is gone, and a config whose file was

@@ -12,7 +12,7 @@ from tailwalker.evolve import validation
 from tailwalker.evolve.config import from_mapping, load_config, with_overrides
 from tailwalker.evolve.loading import load_run_config
 from tailwalker.evolve.confirm import reference_settings
-from tailwalker.evolve.evaluate import SerialEvaluator
+from tailwalker.evolve.evaluate import PoolEvaluator, SerialEvaluator
 from tailwalker.evolve.evolution import evolve
 from tailwalker.evolve.validation import scenario, select_validated, validate, validation_trial
 from tailwalker.evolve.validation_set import ValidationSet
@@ -178,6 +178,7 @@ def test_a_validation_trial_counts_walking_as_the_slope_studies_do():
                                            (CONFIG.with_name("every-claim-updown-f62.toml"), 58),
                                            (CONFIG.with_name("every-claim-updown-ground.toml"), 58),
                                            (CONFIG.with_name("every-claim-updown-f70-lowerhalf.toml"), 58),
+                                           (CONFIG.with_name("every-claim-updown-f70-pop30.toml"), 58),
                                            (CONFIG.with_name("every-claim-refine.toml"), 58)])
 def test_training_validation_and_claims_profiles_are_apart(config, count):
     cfg = load_config(config)
@@ -237,6 +238,21 @@ def test_a_validation_leaves_the_search_and_a_validation_added_to_a_finished_run
     assert len(lines) == 1 + 2 * len(walkers) and (fresh / "validation.png").stat().st_size > 0
 
 
+def test_a_validation_on_worker_processes_equals_one_in_this_process(tmp_path):
+    """The same validation.json, byte for byte, and the same choice, whichever worker ran which
+    trial and in whatever order they ended."""
+    serial, pooled = tmp_path / "serial", tmp_path / "pooled"
+    evolve(small(SHORT), serial, SerialEvaluator(), progress=lambda s: None, export_best=False)
+    pool = PoolEvaluator(2)
+    try:
+        evolve(small(SHORT), pooled, pool, progress=lambda s: None, export_best=False)
+    finally:
+        pool.close()
+    assert (pooled / "validation.json").read_bytes() == (serial / "validation.json").read_bytes()
+    assert json.loads((pooled / "best.json").read_text()) == json.loads((serial / "best.json").read_text())
+    assert (pooled / "validation.csv").read_text() == (serial / "validation.csv").read_text()
+
+
 def test_every_claim_updown_f62_is_every_claim_updown_but_fs_range_and_the_tie():
     f62, updown = (load_config(CONFIG.with_name(n)).to_dict() for n in ("every-claim-updown-f62.toml",
                                                                          "every-claim-updown.toml"))
@@ -261,6 +277,15 @@ def test_every_claim_updown_f70_lowerhalf_is_every_claim_updown_f70_but_the_aggr
                                                                        "every-claim-updown-f70.toml"))
     assert (lower["trial"].pop("aggregate"), f70["trial"].pop("aggregate")) == ("lower-half", "mean")
     assert lower == f70
+
+
+def test_every_claim_updown_f70_pop30_is_every_claim_updown_f70_but_the_population_the_budget_and_the_tie():
+    pop30, f70 = (load_config(CONFIG.with_name(n)).to_dict() for n in ("every-claim-updown-f70-pop30.toml",
+                                                                       "every-claim-updown-f70.toml"))
+    changed = ("population", "generations", "validation_tie")
+    assert [pop30["evolution"].pop(k) for k in changed] == [30, 60, "forward"]
+    assert [f70["evolution"].pop(k) for k in changed] == [15, 80, "exudyn-fitness"]
+    assert pop30 == f70
 
 
 def test_a_run_with_the_forward_tie_reports_and_names_its_choice(tmp_path):
