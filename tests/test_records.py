@@ -195,6 +195,7 @@ def test_the_paper_study_screened_in_mujoco_replays_to_the_bit(seed, fitness, ex
                                                  ("levers/updown-f70-best3-g120-seed3", 2.5170919717649234, 3.4477943271348472),
                                                  ("levers/restarts3-seed1", 3.4084686822097865, 3.5058065464496164),
                                                  ("levers/restarts3-seed2", 3.442866993125715, 3.6473496627071227),
+                                                 ("levers/restarts3-seed3", 3.5698249289141932, 3.652399147730815),
                                                  ("levers/updown-f62-seed1", 3.4076411393822634, 3.476687424934601),
                                                  ("levers/updown-ground-seed1", 3.44703384325255, 3.5087965202899767),
                                                  ("levers/updown-ground-seed2", 3.6221469703393447, 3.6626923854320235)])
@@ -246,6 +247,7 @@ def test_the_every_claim_controllers_replay_to_the_bit(run, mujoco, exudyn, tmp_
                                          ("levers/updown-f70-best3-g120-seed3", 3.4477943271348472),
                                          ("levers/restarts3-seed1", 3.5058065464496164),
                                          ("levers/restarts3-seed2", 3.6473496627071227),
+                                         ("levers/restarts3-seed3", 3.652399147730815),
                                          ("levers/updown-f62-seed1", 3.476687424934601),
                                          ("levers/updown-ground-seed1", 3.5087965202899767),
                                          ("levers/updown-ground-seed2", 3.6626923854320235)])
@@ -363,7 +365,7 @@ def test_the_committed_slope_reader_is_what_its_command_makes_and_replays(folder
                                  "levers/updown-seed1-g100", "levers/updown-seed3",
                                  "every-claim-updown-f70-seed1", "every-claim-updown-f70-seed2",
                                  "levers/updown-f70-best3-seed1", "levers/updown-f70-best3-seed2",
-                                 "levers/updown-f70-best3-g120-seed3", "levers/restarts3-seed1"])
+                                 "levers/updown-f70-best3-g120-seed3", "levers/restarts3-seed1", "levers/restarts3-seed3"])
 def test_a_validated_run_reports_the_walker_its_validation_chooses(run):
     """Each committed validated run's best.json (every-claim-validated, -draws, -dense, -phase, -drops, -phase-down,
     -updown, -updown-f70, -updown-f70-best3, -updown-f70-restarts3) is, from its own record and with no
