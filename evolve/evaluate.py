@@ -114,6 +114,8 @@ Done = Callable[[int], None]
 Each = Callable[[int, Any], None]
 #: a unit of work for :meth:`Evaluator.map`: a picklable module-level function, called as ``function(*task)``
 Task = tuple
+#: the result of task ``i`` when the workers that ran it died (:meth:`Evaluator.map`)
+Lost = Callable[[int], Any]
 
 
 def _ignore_each(i: int, result: Any) -> None:
@@ -142,9 +144,11 @@ class Evaluator(Protocol):
                  settings: TrialSettings, done: Done | None = None) -> list[Score]:
         """The scores of ``genomes`` in their order, calling ``done`` with the count scored after each."""
 
-    def map(self, function: Callable[..., Any], tasks: Sequence[Task], each: Each | None = None) -> list[Any]:
+    def map(self, function: Callable[..., Any], tasks: Sequence[Task], each: Each | None = None,
+            lost: Lost | None = None) -> list[Any]:
         """``function(*task)`` for each task, in the tasks' order, calling ``each(i, result)`` as task ``i``
-        ends; ``function`` never raises (a failed trial is its result)."""
+        ends; ``function`` never raises (a failed trial is its result), but a worker can die: a task
+        lost for good is ``lost(i)``, or without ``lost`` an error."""
 
     def close(self) -> None:
         """Release the workers."""
@@ -159,8 +163,8 @@ class SerialEvaluator:
         """Score the genomes one after the other in this process."""
         return self.map(score, [(list(g), scenario, settings) for g in genomes], _counting(done))
 
-    def map(self, function, tasks, each: Each | None = None) -> list:
-        """Run the tasks one after the other in this process."""
+    def map(self, function, tasks, each: Each | None = None, lost: Lost | None = None) -> list:
+        """Run the tasks one after the other in this process (no worker to lose)."""
         each = each or _ignore_each
         results = []
         for i, task in enumerate(tasks):
@@ -197,7 +201,7 @@ class PoolEvaluator:
         """Score the genomes on the process pool; what a dead worker lost runs again on a new pool."""
         return self.map(self.function, [(list(g), scenario, settings) for g in genomes], _counting(done), _died)
 
-    def map(self, function, tasks, each: Each | None = None, lost: Callable[[int], Any] | None = None) -> list:
+    def map(self, function, tasks, each: Each | None = None, lost: Lost | None = None) -> list:
         """Run the tasks on the process pool; what a dead worker lost runs again on a new pool, up to
         ``max_restarts`` times, after which a task's result is ``lost(i)`` (by default an error)."""
         each = each or _ignore_each
@@ -252,18 +256,26 @@ class DaskEvaluator:
 
     def evaluate(self, genomes, scenario, settings, done: Done | None = None) -> list[Score]:
         """Score the genomes on the Dask cluster (each retried on a lost worker)."""
-        return self.map(score, [(list(g), scenario, settings) for g in genomes], _counting(done))
+        return self.map(score, [(list(g), scenario, settings) for g in genomes], _counting(done), _died)
 
-    def map(self, function, tasks, each: Each | None = None) -> list:
-        """Run the tasks on the Dask cluster, each retried on a lost worker."""
+    def map(self, function, tasks, each: Each | None = None, lost: Lost | None = None) -> list:
+        """Run the tasks on the Dask cluster, each retried on a lost worker ``retries`` times."""
         from dask.distributed import as_completed
 
         each = each or _ignore_each
         futures = [self.client.submit(function, *task, pure=False, retries=self.retries) for task in tasks]
         index = {f.key: i for i, f in enumerate(futures)}
+        results: dict[int, Any] = {}
         for fut in as_completed(futures):
-            each(index[fut.key], fut.result())
-        return list(self.client.gather(futures))
+            i = index[fut.key]
+            try:
+                results[i] = fut.result()
+            except Exception as exc:  # the task's workers died (KilledWorker): ``function`` itself never raises
+                if lost is None:
+                    raise RuntimeError(f"task {i} of {len(tasks)}: {type(exc).__name__}: {exc}") from exc
+                results[i] = lost(i)
+            each(i, results[i])
+        return [results[i] for i in range(len(tasks))]
 
     def close(self) -> None:
         """Close the client, and the local cluster if this evaluator started one."""

@@ -27,7 +27,7 @@ from tailwalker.model.scenarios import Scenario
 from .checkpoint import differences
 from .config import EvolutionConfig
 from .records import config_of_record
-from .evaluate import Done, Each, Evaluator, Score, Scoring
+from .evaluate import Done, Each, Evaluator, Lost, Score, Scoring
 
 FAILURES = "failures.jsonl"
 #: the config tables a genome's score depends on (the ``[evolution]`` table only chooses the genomes)
@@ -107,9 +107,10 @@ class ReusingEvaluator:
             done(len(found))
         return [found[i] for i in range(len(genomes))]
 
-    def map(self, function: Callable[..., Any], tasks: Sequence[tuple], each: Each | None = None) -> list[Any]:
+    def map(self, function: Callable[..., Any], tasks: Sequence[tuple], each: Each | None = None,
+            lost: Lost | None = None) -> list[Any]:
         """Any other work: ``inner``'s (there is no record of it)."""
-        return self.inner.map(function, tasks, each)
+        return self.inner.map(function, tasks, each, lost)
 
     def close(self) -> None:
         """Release ``inner``'s workers."""

@@ -64,12 +64,17 @@ def validation_trial(genes: Sequence[float], profile: tuple[str, str, float, flo
     try:
         r = run_trial(list(genes), trial_scenario, settings)
     except Exception as exc:  # a diverging solver is a result, not a crash
-        return {"status": ERROR, "message": traceback.format_exception_only(type(exc), exc)[-1].strip(),
-                "time_s": math.nan, "speed_mps": math.nan, "forward_m": math.nan, "walks": False}
+        return _error(traceback.format_exception_only(type(exc), exc)[-1].strip())
     speed = speed_after(r.series, at if kind in ("step", "moved") else start_speed_from(trial_scenario.duration))
     forward = Progress.of(r.series).forward
     return {"status": r.status, "message": r.message, "time_s": float(r.series["t"][-1]), "speed_mps": speed,
             "forward_m": forward, "walks": walks_on(r.status, speed, forward)}
+
+
+def _error(message: str) -> dict[str, Any]:
+    """A validation trial that could not run to its end: an error, which walks nothing."""
+    return {"status": ERROR, "message": message, "time_s": math.nan, "speed_mps": math.nan, "forward_m": math.nan,
+            "walks": False}
 
 
 def _key(genes: Sequence[float]) -> str:
@@ -126,7 +131,8 @@ def validate(run: Path, cfg: EvolutionConfig, rows: Sequence[dict],
         if all(q[0] in done[k] for q in profiles):  # validated before
             said(k)
     (evaluator or SerialEvaluator()).map(validation_trial, [(found[k]["genes"], p, vs.duration_s, settings)
-                                                            for k, p in todo], ended)
+                                                            for k, p in todo], ended,
+                                         lambda i: _error("the worker running this trial died repeatedly"))
     out = []
     for r in rows:
         if r["exudyn_status"] != OK:

@@ -46,9 +46,9 @@ class Recording:
         self.seen.append(self.keep(scenario))
         return self.inner.evaluate(genomes, scenario, settings, done)
 
-    def map(self, function, tasks, each=None):
+    def map(self, function, tasks, each=None, lost=None):
         """Other work (the validation's trials), serially."""
-        return self.inner.map(function, tasks, each)
+        return self.inner.map(function, tasks, each, lost)
 
     def close(self):
         """Nothing to release."""

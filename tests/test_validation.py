@@ -253,6 +253,24 @@ def test_a_validation_on_worker_processes_equals_one_in_this_process(tmp_path):
     assert (pooled / "validation.csv").read_text() == (serial / "validation.csv").read_text()
 
 
+def test_a_validation_trial_whose_workers_die_is_an_error_that_walks_nothing(tmp_path):
+    """A trial lost with its workers is recorded (status error, not walked); the run goes on to its choice."""
+    class Losing(SerialEvaluator):
+        def map(self, function, tasks, each=None, lost=None):
+            if function is not validation_trial:  # the search's scores
+                return super().map(function, tasks, each, lost)
+            results = [lost(i) for i in range(len(tasks))]
+            for i, r in enumerate(results):
+                each(i, r)
+            return results
+
+    evolve(small(SHORT), tmp_path, Losing(), progress=lambda s: None, export_best=False)
+    trials = [t for v in json.loads((tmp_path / "validation.json").read_text())["results"].values()
+              for t in v.values()]
+    assert trials and all(t["status"] == "error" and not t["walks"] and "died" in t["message"] for t in trials)
+    assert json.loads((tmp_path / "best.json").read_text())["selected"]["validation_walked"] == 0
+
+
 def test_every_claim_updown_f62_is_every_claim_updown_but_fs_range_and_the_tie():
     f62, updown = (load_config(CONFIG.with_name(n)).to_dict() for n in ("every-claim-updown-f62.toml",
                                                                          "every-claim-updown.toml"))
