@@ -249,8 +249,10 @@ class DaskEvaluator:
             self.description = f"the Dask scheduler at {address}"
         else:
             self.description = f"a local Dask cluster of {local or 1} workers"
+            # the scheduler's HTTP server on a free port: on its default one (8787) a second cluster
+            # on the machine warns that the port is taken
             self._cluster = LocalCluster(n_workers=local or 1, threads_per_worker=1, processes=True,
-                                         dashboard_address=None)
+                                         dashboard_address=":0")
             self.client = Client(self._cluster)
         self.retries = retries
 
