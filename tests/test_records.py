@@ -198,7 +198,8 @@ def test_the_paper_study_screened_in_mujoco_replays_to_the_bit(seed, fitness, ex
                                                  ("levers/restarts3-seed3", 3.5698249289141932, 3.652399147730815),
                                                  ("levers/updown-f62-seed1", 3.4076411393822634, 3.476687424934601),
                                                  ("levers/updown-ground-seed1", 3.44703384325255, 3.5087965202899767),
-                                                 ("levers/updown-ground-seed2", 3.6221469703393447, 3.6626923854320235)])
+                                                 ("levers/updown-ground-seed2", 3.6221469703393447, 3.6626923854320235),
+                                                 ("levers/updown-f70-pop30-seed1", 3.307966033370977, 3.382922098614104)])
 def test_the_every_claim_controllers_replay_to_the_bit(run, mujoco, exudyn, tmp_path):
     """The every-claim-f65, -select, -jitter, -validated, -draws, -dense, -phase, -updown and -updown-f70 runs and -updown-f70-best3's,
     -restarts3's, -updown-f62's and -updown-ground's (docs/results.md leads with them and its levers table), screened in MuJoCo: each best.json replays on the paper trial in MuJoCo, the engine it records, to the bit; its
@@ -250,7 +251,8 @@ def test_the_every_claim_controllers_replay_to_the_bit(run, mujoco, exudyn, tmp_
                                          ("levers/restarts3-seed3", 3.652399147730815),
                                          ("levers/updown-f62-seed1", 3.476687424934601),
                                          ("levers/updown-ground-seed1", 3.5087965202899767),
-                                         ("levers/updown-ground-seed2", 3.6626923854320235)])
+                                         ("levers/updown-ground-seed2", 3.6626923854320235),
+                                         ("levers/updown-f70-pop30-seed1", 3.382922098614104)])
 def test_the_every_claim_controllers_replay_in_exudyn_to_the_bit(run, exudyn, tmp_path):
     from tailwalker.studies.cli import main
 
