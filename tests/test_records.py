@@ -202,7 +202,7 @@ def test_the_paper_study_screened_in_mujoco_replays_to_the_bit(seed, fitness, ex
                                                  ("levers/updown-f70-pop30-seed1", 3.307966033370977, 3.382922098614104)])
 def test_the_every_claim_controllers_replay_to_the_bit(run, mujoco, exudyn, tmp_path):
     """The every-claim-f65, -select, -jitter, -validated, -draws, -dense, -phase, -updown and -updown-f70 runs and -updown-f70-best3's,
-    -restarts3's, -updown-f62's and -updown-ground's (docs/results.md leads with them and its levers table), screened in MuJoCo: each best.json replays on the paper trial in MuJoCo, the engine it records, to the bit; its
+    -restarts3's, -updown-f62's, -updown-ground's and -updown-f70-pop30's (docs/results.md leads with them and its levers table), screened in MuJoCo: each best.json replays on the paper trial in MuJoCo, the engine it records, to the bit; its
     paper-trial study, run in Exudyn, holds the distance an Exudyn replay gives (the slow test replays
     it)."""
     from tailwalker.studies.cli import main
