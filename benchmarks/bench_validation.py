@@ -8,10 +8,9 @@ every-claim-dense.toml, 58 in every-claim-phase.toml, 68 in every-claim-drops.to
 every-claim-phase-down.toml) for the run's ``best.json`` (or ``--genome``), one after another in one
 process, as a one-worker run validates (a run with more workers spreads the trials over them), and
 prints per profile the simulated time, the wall and CPU seconds and the simulated seconds per CPU
-second, then the total. A walker that falls early costs less than
-one that walks every profile; the run's best.json is its most-walking walker, so the total is about
-the dearest a walker gets. Not a test: run it on an idle core and record the output in
-docs/performance.md.
+second, then the total. A walker that falls early costs less than one that walks every profile;
+the run's best.json is its most-walking walker, so the total is about the dearest a walker gets.
+Not a test: run it on an idle core and record the output in docs/performance.md.
 """
 from __future__ import annotations
 

@@ -77,6 +77,11 @@ def _error(message: str) -> dict[str, Any]:
             "walks": False}
 
 
+def _fails(results: dict[str, dict], profiles: Sequence[tuple]) -> list[str]:
+    """The names of the profiles a walker's trials (``results``, by profile name) did not walk, in the profiles' order."""
+    return [p[0] for p in profiles if not results[p[0]]["walks"]]
+
+
 def _key(genes: Sequence[float]) -> str:
     return json.dumps([float(g) for g in genes])
 
@@ -116,7 +121,7 @@ def validate(run: Path, cfg: EvolutionConfig, rows: Sequence[dict],
         path.write_text(json.dumps({"profiles": described, "results": ordered}, indent=1) + "\n")
 
     def said(k: str) -> None:
-        fails = [p[0] for p in profiles if not done[k][p[0]]["walks"]]
+        fails = _fails(done[k], profiles)
         progress(f"validation: {found[k]['source']} walks {len(profiles) - len(fails)} of {len(profiles)}"
                  + (f" (not: {', '.join(fails)})" if fails else ""))
 
@@ -139,7 +144,7 @@ def validate(run: Path, cfg: EvolutionConfig, rows: Sequence[dict],
             out.append(dict(r))
             continue
         results = done[_key(r["genes"])]
-        fails = [p[0] for p in profiles if not results[p[0]]["walks"]]
+        fails = _fails(results, profiles)
         forward = sum(f for f in (results[p[0]]["forward_m"] for p in profiles) if math.isfinite(f))
         out.append({**r, "validation_walked": len(profiles) - len(fails), "validation_of": len(profiles),
                     "validation_fails": fails, "validation_forward_m": forward})

@@ -4,10 +4,10 @@ Reads each run folder's results as its report does (:func:`~.claims.claims`; not
 and writes ``claims.csv`` (one row per claim: what it measures, the paper's number, how many of the
 runs that measured it hold it, then per run its number and whether it holds), ``claims.json`` and
 ``claims.png`` (the verdicts as a grid: a row per claim, a column per run; held, not held, not
-measured). A speed, step length or fitness is a
-one-sided claim, held from 0.8 times the paper's value up (``FLOOR_RULE`` in studies/claims.py): its paper
-column says so (``holds from 0.064``) and the grid's title states the rule. For several seeds of one config this is
-the table of which claims each seed's controller holds.
+measured). A speed, step length or fitness is a one-sided claim, held from 0.8 times the paper's
+value up (``FLOOR_RULE`` in studies/claims.py): its paper column says so (``holds from 0.064``) and
+the grid's title states the rule. For several seeds of one config this is the table of which
+claims each seed's controller holds.
 """
 from __future__ import annotations
 
