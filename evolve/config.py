@@ -40,7 +40,7 @@ LOOP_KEYS = ("controller", "fmi_version", "communication_step")
 CONTROLLER_KEYS = ("internal_step", "integrator", "slope_unit", "tau_map")
 #: the form of the record :meth:`EvolutionConfig.to_dict` writes (its ``record_version``); a record
 #: of an earlier form is read through :mod:`.records`, which upgrades it to this one
-RECORD_VERSION = 10
+RECORD_VERSION = 11
 VERSION_KEY = "record_version"
 
 
@@ -64,6 +64,8 @@ class TrialConfig:
     #: each draw scores its scenarios on a robot whose named parameters are drawn around the nominal
     #: ones: ``{group: {name: [low, high]}}``, spans of factors (evolve/model_jitter.py); empty: the nominal robot
     model_jitter: dict = field(default_factory=dict)
+    #: each scenario's distance counts in the fitness up to this speed times its duration [m/s]; 0: no cap
+    speed_cap: float = 0.0
 
     def __post_init__(self) -> None:
         d = self.duration
@@ -73,7 +75,7 @@ class TrialConfig:
             raise ValueError(f"trial.scenario = {self.scenario!r}: expected a scenario name or file")
         if not (isinstance(self.extra_scenarios, tuple) and all(isinstance(x, (str, dict)) for x in self.extra_scenarios)):
             raise ValueError(f"trial.extra_scenarios = {self.extra_scenarios!r}: expected a list of scenario names or files")
-        Scoring((), self.aggregate)  # names a bad aggregate
+        Scoring((), self.aggregate, speed_cap=self.speed_cap)  # names a bad aggregate or cap
         check_jitter(self.timing_jitter, ())  # names a bad number; the scenarios' bound is checked by the config
         check_model_jitter(self.model_jitter)  # names a bad table; the model's ranges are checked by the config
         check_draws(self.timing_draws, self.timing_jitter, bool(self.model_jitter))
@@ -130,11 +132,11 @@ class EvolutionConfig:
         evolve/model_jitter.py)."""
         scenarios = self.scenarios()
         if generation is None:
-            return Scoring(scenarios, self.trial.aggregate)
+            return Scoring(scenarios, self.trial.aggregate, speed_cap=self.trial.speed_cap)
         robots = drawn_models(self.trial.model_jitter, self.model, self.ga.seed, generation, self.trial.timing_draws)
         models = tuple(robot for robot in robots for _ in scenarios)
         moved = jittered(scenarios, self.trial.timing_jitter, self.ga.seed, generation, self.trial.timing_draws)
-        return Scoring(moved, self.trial.aggregate, models)
+        return Scoring(moved, self.trial.aggregate, models, self.trial.speed_cap)
 
     def trials_per_genome(self) -> int:
         """How many trials the search gives each genome: every scenario, once per draw (more than one
@@ -149,6 +151,7 @@ class EvolutionConfig:
                 "timing_jitter": self.trial.timing_jitter, "timing_draws": self.trial.timing_draws,
                 "model_jitter": {g: {n: [float(v) for v in span] for n, span in sorted(fields.items())}
                                  for g, fields in sorted(self.trial.model_jitter.items())},
+                "speed_cap": self.trial.speed_cap,
                 **{k: getattr(loop, k) for k in LOOP_KEYS},
                 "internal_step": cs.internal_step, "integrator": cs.integrator.name.lower(),
                 "slope_unit": cs.slope_unit, "tau_map": cs.tau_map}

@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import concurrent.futures as cf
 import itertools
+import math
 import traceback
 from dataclasses import dataclass, replace
 from typing import Any, Callable, Protocol, Sequence
@@ -48,6 +49,18 @@ AGGREGATE_WORDS: dict[str, str] = {"mean": "mean", "min": "smallest", "ok-mean":
 AGGREGATES: tuple[str, ...] = tuple(AGGREGATE_WORDS)
 
 
+def check_speed_cap(cap: Any) -> None:
+    """``[trial] speed_cap`` is a finite speed of 0 (no cap) or more [m/s]; else an error naming it."""
+    if isinstance(cap, bool) or not isinstance(cap, (int, float)) or not math.isfinite(cap) or cap < 0:
+        raise ValueError(f"trial.speed_cap = {cap!r}: expected a speed of 0 (no cap) or more [m/s]")
+
+
+def aggregate_words(aggregate: str, speed_cap: float = 0.0) -> str:
+    """How a fitness aggregates, in the words figures and claims use; with the speed cap if one is set."""
+    words = AGGREGATE_WORDS[aggregate]
+    return f"{words} (each distance up to {speed_cap:g} m/s x its duration)" if speed_cap > 0 else words
+
+
 @dataclass(frozen=True)
 class Scoring:
     """What a genome is scored on: the scenarios and how their distances aggregate (:data:`AGGREGATES`)."""
@@ -57,10 +70,14 @@ class Scoring:
     #: the robot each scenario runs on, as changes of the trial settings' model (``{group: {name:
     #: value}}``, evolve/model_jitter.py), one per scenario; empty: every scenario on the settings' own
     models: tuple[dict, ...] = ()
+    #: each scenario's distance counts up to this speed times its duration [m/s]; 0: no cap. A walker
+    #: faster than the cap gains nothing by its speed, so a fall is not outweighed by speed elsewhere
+    speed_cap: float = 0.0
 
     def __post_init__(self) -> None:
         if self.aggregate not in AGGREGATES:
             raise ValueError(f"trial.aggregate = {self.aggregate!r}: expected one of {', '.join(AGGREGATES)}")
+        check_speed_cap(self.speed_cap)
         if self.models and len(self.models) != len(self.scenarios):
             raise ValueError(f"{len(self.models)} robots for {len(self.scenarios)} scenarios: expected one per scenario")
 
@@ -71,7 +88,12 @@ class Scoring:
         return replace(settings, model=settings.model.replace(**self.models[i]))
 
     def fitness(self, scores: Sequence[Score]) -> float:
-        """The aggregate of the scenarios' scores."""
+        """The aggregate of the scenarios' scores (one per scenario, in order, when a speed cap is set)."""
+        if self.speed_cap > 0:
+            if len(scores) != len(self.scenarios):
+                raise ValueError(f"{len(scores)} scores for {len(self.scenarios)} scenarios: a speed cap needs one per scenario")
+            scores = [replace(sc, fitness=min(sc.fitness, self.speed_cap * s.duration))
+                      for sc, s in zip(scores, self.scenarios)]
         if self.aggregate == "min":
             return min(sc.fitness for sc in scores)
         if self.aggregate == "ok-mean":

@@ -34,7 +34,7 @@ from .confirm import (REFERENCE, candidates, confirm, generation_candidates, ref
                       select, write_confirmed)
 from .config import EvolutionConfig
 from .records import config_of_record
-from .evaluate import AGGREGATE_WORDS, Evaluator, Score
+from .evaluate import Evaluator, Score, aggregate_words
 from .model_jitter import describe as describe_model_jitter
 from . import paper_numbers
 
@@ -77,7 +77,7 @@ def fitness_label(cfg: EvolutionConfig) -> str:
     draws = cfg.trial.timing_draws
     if len(scenarios) == 1 and draws == 1:
         return f"fitness: eq. 15 distance in {length} [m]"
-    how = AGGREGATE_WORDS[cfg.trial.aggregate]
+    how = aggregate_words(cfg.trial.aggregate, cfg.trial.speed_cap)
     over = f"{len(scenarios)} profiles" + (f" x {draws} draws" if draws > 1 else "")
     return f"fitness: {how} eq. 15 distance over {over}, {length} each [m]"
 

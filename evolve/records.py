@@ -142,9 +142,18 @@ def _v9_to_v10(record: dict[str, Any]) -> dict[str, Any]:
     return record
 
 
+def _v10_to_v11(record: dict[str, Any]) -> dict[str, Any]:
+    """Version 11 adds [trial] ``speed_cap``, the speed up to which each profile's distance counts in
+    the fitness. Every run of version 10 counted each distance whole, which is a cap of 0 (none):
+    the record gets ``speed_cap = 0.0`` and replays, resumes and reuses its scores as it did."""
+    _fill(record, {"trial": {"speed_cap": 0.0}})
+    return record
+
+
 #: ``UPGRADES[v]`` brings a config of version ``v`` to version ``v + 1``: one step per version
 UPGRADES: tuple[Callable[[dict[str, Any]], dict[str, Any]], ...] = (
-    _v0_to_v1, _v1_to_v2, _v2_to_v3, _v3_to_v4, _v4_to_v5, _v5_to_v6, _v6_to_v7, _v7_to_v8, _v8_to_v9, _v9_to_v10)
+    _v0_to_v1, _v1_to_v2, _v2_to_v3, _v3_to_v4, _v4_to_v5, _v5_to_v6, _v6_to_v7, _v7_to_v8, _v8_to_v9, _v9_to_v10,
+    _v10_to_v11)
 
 
 def version_of(record: Mapping[str, Any]) -> int:

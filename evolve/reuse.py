@@ -119,10 +119,11 @@ class ReusingEvaluator:
 
 def scoring_key(scoring: Scoring) -> str:
     """The profiles (each as it describes itself, moved or not), the robots they ran on if drawn, and
-    the aggregate a score is for."""
+    the aggregate (with its speed cap, if one is set) a score is for."""
     robots = {"robots": list(scoring.models)} if scoring.models else {}
+    cap = {"speed_cap": scoring.speed_cap} if scoring.speed_cap > 0 else {}
     return json.dumps({"aggregate": scoring.aggregate, "profiles": [s.describe() for s in scoring.scenarios],
-                       **robots}, sort_keys=True, default=str)
+                       **robots, **cap}, sort_keys=True, default=str)
 
 
 def add_reuse_option(p: argparse.ArgumentParser) -> None:

@@ -20,7 +20,7 @@ from typing import Any
 import numpy as np
 
 from tailwalker.evolve import paper_numbers as paper
-from tailwalker.evolve.evaluate import AGGREGATE_WORDS
+from tailwalker.evolve.evaluate import aggregate_words
 from tailwalker.evolve.model_jitter import describe as describe_model_jitter
 from tailwalker.model.scenarios import UNSEEN, get_scenario, spec_name
 from tailwalker.trial.walking import contiguous_limits
@@ -181,7 +181,7 @@ def fitness_claims(run: Path) -> list[Claim]:
         moved = (f", their slope changes moved by up to {jitter:g} s each generation"
                  + (f" in {draws} draws" if draws > 1 else "")) if jitter else ""
         moved += f", each draw on a robot with {describe_model_jitter(robots)} drawn" if robots else ""
-        what = (f"best fitness: {AGGREGATE_WORDS[trial.get('aggregate', 'mean')]} eq. 15 distance over {len(names)} "
+        what = (f"best fitness: {aggregate_words(trial.get('aggregate', 'mean'), trial.get('speed_cap', 0.0))} eq. 15 distance over {len(names)} "
                 f"profiles ({', '.join(names)}), {duration:g} s each{moved}")
         verdict = Verdict("not comparable", "the paper scores one profile")
     else:
