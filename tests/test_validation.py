@@ -179,6 +179,7 @@ def test_a_validation_trial_counts_walking_as_the_slope_studies_do():
                                            (CONFIG.with_name("every-claim-updown-ground.toml"), 58),
                                            (CONFIG.with_name("every-claim-updown-f70-lowerhalf.toml"), 58),
                                            (CONFIG.with_name("every-claim-updown-f70-pop30.toml"), 58),
+                                           (CONFIG.with_name("every-claim-updown-f70-capped.toml"), 58),
                                            (CONFIG.with_name("every-claim-refine.toml"), 58)])
 def test_training_validation_and_claims_profiles_are_apart(config, count):
     cfg = load_config(config)
