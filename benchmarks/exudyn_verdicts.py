@@ -85,21 +85,19 @@ def counts(rows: list[dict]) -> dict:
             "down_up_fall_distance_m": dict(sorted(at.items()))}
 
 
-def half_step_trial(genes, scenario, settings) -> tuple[float, str]:
-    """One profile in Exudyn at the settings' step size (a worker's task)."""
-    s = score(genes, scenario, settings)
-    return s.fitness, s.status
-
-
 def half_step(rows: list[dict], n: int, out: Path, workers: int) -> dict:
     """``down-up`` at half the step size in Exudyn for up to ``n`` of its fallers and ``n`` of the
     genomes that walk it; the counts of each group that walk it so."""
     record = out / "half_step.jsonl"
     lines = [json.loads(x) for x in record.read_text().splitlines()] if record.is_file() else []
     done = {tuple(x["genes"]) for x in lines}
-    def walked(r: dict) -> bool:  # walks down-up in Exudyn: walks all, or falls on a later profile
-        later = r["first_fall"] and r["profiles"].index(r["first_fall"]) > r["profiles"].index(HALF_STEP_PROFILE)
-        return HALF_STEP_PROFILE in r["profiles"] and (r["exudyn_walks"] or bool(later))
+
+    def walked(r: dict) -> bool:
+        """Walks down-up in Exudyn: walks every profile, or falls first on one after down-up."""
+        names = r["profiles"]
+        if HALF_STEP_PROFILE not in names:
+            return False
+        return r["exudyn_walks"] or (bool(r["first_fall"]) and names.index(r["first_fall"]) > names.index(HALF_STEP_PROFILE))
 
     groups = {"fell": [r for r in rows if r["first_fall"] == HALF_STEP_PROFILE], "walked": [r for r in rows if walked(r)]}
     rng = random.Random(SAMPLE_SEED)
@@ -114,14 +112,14 @@ def half_step(rows: list[dict], n: int, out: Path, workers: int) -> dict:
             settings = dataclasses.replace(cfg.settings, model=cfg.model.replace(
                 solver={"engine": "exudyn", "step_size": solver.step_size / 2}))
             scenario = next(s for s in cfg.scenarios() if s.name == HALF_STEP_PROFILE)
-            futures[pool.submit(half_step_trial, r["genes"], scenario, settings)] = (name, r)
+            futures[pool.submit(score, r["genes"], scenario, settings)] = (name, r)
     print(f"half step: {len(futures)} Exudyn trials to run", flush=True)
     with open(record, "a") as fh:
         for k, fut in enumerate(cf.as_completed(futures), 1):
             name, r = futures[fut]
-            distance, status = fut.result()
+            result = fut.result()
             line = {"group": name, "run": r["run"], "source": r["source"], "genes": r["genes"],
-                    "distance_m": distance, "status": status}
+                    "distance_m": result.fitness, "status": result.status}
             lines.append(line)
             fh.write(json.dumps(line) + "\n")
             fh.flush()
