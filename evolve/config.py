@@ -195,6 +195,11 @@ class EvolutionConfig:
                 get_scenario(spec)
             elif kind == "moved":
                 get_scenario(spec["scenario"]).with_change_at(spec["change"], at)
+        for h in self.ga.validation_set().step_sizes_s:
+            try:
+                self.model.replace(solver={"step_size": h})
+            except ValueError as exc:
+                raise ValueError(f"evolution.validation.step_sizes_s: {exc}") from None
         return self
 
 
@@ -319,10 +324,12 @@ def load_config(path: Path | None) -> EvolutionConfig:
 
 
 def with_overrides(cfg: EvolutionConfig, **kw: Any) -> EvolutionConfig:
-    """Command-line overrides: generations, population, seed (GA), duration (trial) and engine (model)."""
-    if kw.get("engine") is not None:
+    """Command-line overrides: generations, population, seed (GA), duration (trial), and engine and
+    solver step (``step_size`` [s], the model's solver)."""
+    solver = {k: kw[k] for k in ("engine", "step_size") if kw.get(k) is not None}
+    if solver:
         cfg = dataclasses.replace(cfg, settings=dataclasses.replace(
-            cfg.settings, model=cfg.settings.model.replace(solver={"engine": kw["engine"]})))
+            cfg.settings, model=cfg.settings.model.replace(solver=solver)))
     ga = {k: v for k, v in kw.items() if k in ("generations", "population", "seed") and v is not None}
     trial = {k: v for k, v in kw.items() if k in ("duration",) and v is not None}
     if ga.get("population") is not None and cfg.ga.elites >= ga["population"]:

@@ -159,8 +159,11 @@ def header(cfg: EvolutionConfig, run: Path, evaluator: Evaluator, generation: in
         [f"the robot's {describe_model_jitter(robots)} drawn"] if robots else [])
     moved = (f" (each generation {' and '.join(drawn)}" + (f", in {draws} draws" if draws > 1 else "") + ")"
              if drawn else "")
-    checked = len(ga.validation_set())
-    validated = f"; at the end its Exudyn walkers run {checked} validation profiles each" if checked else ""
+    vs = ga.validation_set()
+    steps = (f" at {len(vs.step_sizes_s)} solver step(s) ({', '.join(f'{h * 1e3:g}' for h in vs.step_sizes_s)} ms)"
+             if vs.step_sizes_s else "")
+    validated = (f"; at the end its Exudyn walkers run {len(vs.profiles())} validation profiles each{steps}"
+                 if len(vs) else "")
     told = "; CMA-ES is told the lower of each confirmed genome's two engines' scores" if ga.tell == "lower" else ""
     return (f"evolve {run}: generations 0-{ga.generations - 1} of {who}, each genome "
             f"scored on {per_genome}{moved}{told}{validated}; {start}: {left} trials to run on {where}")

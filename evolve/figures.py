@@ -11,6 +11,7 @@ from tailwalker.model.scenarios import spec_name
 from tailwalker.model.plotting import finish, legend_outside, plt, save, span_axis, wrapped_ylabel
 
 from .paper_numbers import TABLE_2
+from .validation_set import trial_name
 
 
 def _slope_background(ax, series: dict[str, np.ndarray]) -> None:
@@ -115,25 +116,33 @@ def _column_groups(profiles: Sequence[tuple]) -> list[tuple[str, list[str]]]:
     return groups
 
 
-def validation_figure(path: Path, walkers: Sequence[dict], vs, selected: dict | None, run: str) -> None:
-    """The validation grid (evolve/validation.py): one row per confirmed walker, one column per
-    validation profile, green where it walks and red where it does not; the reported walker's row
-    is marked; ``run`` names the run in the title ("seed 3"). Columns come in groups
-    (:func:`_column_groups`), labelled along the top, so that many step times stay narrow columns."""
-    profiles = vs.profiles()
-    grid = np.array([[name not in r["validation_fails"] for name, *_ in profiles] for r in walkers], dtype=float)
+def validation_figure(path: Path, walkers: Sequence[dict], vs, selected: dict | None, run: str,
+                      own_step: float = 1e-3) -> None:
+    """The validation grid (evolve/validation.py): one row per confirmed walker (and, when the set
+    runs several solver steps, one per walker and step, the steps of a walker together), one column
+    per validation profile, green where it walks and red where it does not; the reported walker's
+    row is marked; ``run`` names the run in the title ("seed 3"), ``own_step`` is the run's own
+    solver step [s]. Columns come in groups (:func:`_column_groups`), labelled along the top, so that
+    many step times stay narrow columns."""
+    profiles, steps = vs.profiles(), vs.steps(own_step)
+    grid = np.array([[trial_name(p[0], h, own_step) not in r["validation_fails"] for p in profiles]
+                     for r in walkers for h in steps], dtype=float)
+    labels = [(f"{'> ' if r is selected else ''}{r['source']} ({r['validation_walked']}/"
+               f"{r['validation_of']}, {r['exudyn_fitness_m']:.3f} m)" if i == 0 else "")
+              + (f"{' ' if i == 0 else ''}{h * 1e3:g} ms" if len(steps) > 1 else "")
+              for r in walkers for i, h in enumerate(steps)]
+    rows = len(labels)
     groups = _column_groups(profiles)
     named = sum(len(ticks) for label, ticks in groups if label == "profiles")
     width = 0.24 * (len(profiles) - named) + 0.45 * named + 3.5
-    fig, ax = plt.subplots(figsize=(max(6.0, width), max(2.6, 0.4 * len(walkers) + 2.4)))
-    ax.imshow(grid.reshape(len(walkers), len(profiles)), cmap="RdYlGn", vmin=0, vmax=1, aspect="auto")
+    fig, ax = plt.subplots(figsize=(max(6.0, width), max(2.6, 0.4 * rows + 2.4)))
+    ax.imshow(grid.reshape(rows, len(profiles)), cmap="RdYlGn", vmin=0, vmax=1, aspect="auto")
     ax.set_xticks(range(len(profiles)))
     ax.set_xticklabels([t for _, ticks in groups for t in ticks], rotation=90, fontsize=7)
-    ax.set_yticks(range(len(walkers)))
-    ax.set_yticklabels([f"{'> ' if r is selected else ''}{r['source']} ({r['validation_walked']}/"
-                        f"{r['validation_of']}, {r['exudyn_fitness_m']:.3f} m)" for r in walkers], fontsize=8)
+    ax.set_yticks(range(rows))
+    ax.set_yticklabels(labels, fontsize=8)
     ax.set_xticks(np.arange(len(profiles) + 1) - 0.5, minor=True)
-    ax.set_yticks(np.arange(len(walkers) + 1) - 0.5, minor=True)
+    ax.set_yticks(np.arange(rows + 1) - 0.5, minor=True)
     ax.grid(which="minor", color="white", lw=1.0)
     ax.tick_params(which="minor", length=0)
     edges = np.cumsum([0] + [len(ticks) for _, ticks in groups])

@@ -14,11 +14,14 @@ A profile counts as walked as the slope studies count it (:func:`~tailwalker.tri
 the trial ends ok, the torso makes at least 0.01 m/s forward on the test slope (after the step, or
 after the first 5 s of a start) and ends ahead of where it began. Each result is written to
 ``validation.json`` as it comes, so a run stopped while validating resumes with the trials it lacks;
-``validation.csv`` holds one row per walker and profile, ``validation.png`` the grid of them.
+``validation.csv`` holds one row per walker and trial, ``validation.png`` the grid of them. With
+several solver steps (``step_sizes_s``) every profile runs at each: a walker's verdicts that differ
+between steps mark a knife edge, and each trial counts.
 """
 from __future__ import annotations
 
 import csv
+import dataclasses
 import json
 import math
 import traceback
@@ -77,66 +80,80 @@ def _error(message: str) -> dict[str, Any]:
             "walks": False}
 
 
-def _fails(results: dict[str, dict], profiles: Sequence[tuple]) -> list[str]:
-    """The names of the profiles a walker's trials (``results``, by profile name) did not walk, in the profiles' order."""
-    return [p[0] for p in profiles if not results[p[0]]["walks"]]
+def _fails(results: dict[str, dict], names: Sequence[str]) -> list[str]:
+    """The names of the trials a walker's results (by trial name) did not walk, in the trials' order."""
+    return [n for n in names if not results[n]["walks"]]
 
 
 def _key(genes: Sequence[float]) -> str:
     return json.dumps([float(g) for g in genes])
 
 
-def _described(vs: ValidationSet) -> list[dict[str, Any]]:
-    return [scenario(p, vs.duration_s).describe() for p in vs.profiles()]
+def _trials(vs: ValidationSet, settings: TrialSettings) -> list[tuple[str, tuple, TrialSettings, dict[str, Any]]]:
+    """Each validation trial (:meth:`~.validation_set.ValidationSet.trials`) as its name, its profile,
+    its settings (``settings`` at the trial's solver step) and its description as validation.json
+    records it: the profile's, with the trial's name and step where the step is not the run's own."""
+    own = settings.model.solver.step_size
+    at = {h: settings if h == own else dataclasses.replace(settings, model=settings.model.replace(
+        solver={"step_size": h})) for h in vs.steps(own)}
+    out = []
+    for name, p, h in vs.trials(own):
+        described = scenario(p, vs.duration_s).describe()
+        out.append((name, p, at[h], described if h == own else {**described, "name": name, "step_size_s": h}))
+    return out
 
 
 def validate(run: Path, cfg: EvolutionConfig, rows: Sequence[dict],
              progress: Callable[[str], None] = print, evaluator: Evaluator | None = None) -> list[dict]:
     """``rows`` (the confirmed genomes) with each Exudyn walker's validation added
-    (``validation_walked``, ``validation_of``, ``validation_fails``: the names of the profiles it did
+    (``validation_walked``, ``validation_of``, ``validation_fails``: the names of the trials it did
     not walk, ``validation_forward_m``: its forward progress summed over them, a trial that raised
-    counting 0); the trials run in Exudyn, the reference, on ``evaluator``'s workers (in this process
-    if none), each written to ``validation.json`` as it ends (the trials a file holds for a profile
-    that is still the same are kept, those of profiles that changed or went are not). Each trial is a
-    pure function of its genome and profile, so the file and the rows do not depend on the workers."""
+    counting 0); the trials (every profile at every solver step of the set) run in Exudyn, the
+    reference, on ``evaluator``'s workers (in this process if none), each written to
+    ``validation.json`` as it ends (the trials a file holds for a profile and step that are still the
+    same are kept, those that changed or went are not). Each trial is a pure function of its genome,
+    profile and step, so the file and the rows do not depend on the workers."""
     run, vs = Path(run), cfg.ga.validation_set()
-    profiles, described = vs.profiles(), _described(vs)
+    trials = _trials(vs, reference_settings(cfg))
+    names, described = [t[0] for t in trials], [t[3] for t in trials]
     path = run / VALIDATION_JSON
     done: dict[str, dict[str, dict]] = {}
-    if path.is_file():  # keep the trials of the profiles that are still the same
+    if path.is_file():  # keep the trials that are still the same
         held = json.loads(path.read_text())
         same = {d["name"] for d in held.get("profiles", []) if d in described}
         done = {k: {n: t for n, t in v.items() if n in same} for k, v in held.get("results", {}).items()}
-    settings = reference_settings(cfg)
     found: dict[str, dict] = {}  # one row per genome, its first
     for r in walkers(rows):
         found.setdefault(_key(r["genes"]), r)
     for k in found:
         done.setdefault(k, {})
-    todo = [(k, p) for k in found for p in profiles if p[0] not in done[k]]
-    progress(f"validation: {len(found)} walker(s) on {len(profiles)} profiles in Exudyn ({len(todo)} trials to run)")
+    todo = [(k, t) for k in found for t in trials if t[0] not in done[k]]
+    steps = vs.steps(reference_settings(cfg).model.solver.step_size)
+    at = f" at {', '.join(f'{h * 1e3:g}' for h in steps)} ms" if vs.step_sizes_s else ""
+    progress(f"validation: {len(found)} walker(s) on {len(vs.profiles())} profiles{at} in Exudyn "
+             f"({len(todo)} trials to run)")
 
-    def write() -> None:  # each walker's trials in the profiles' order, whichever ended first
-        ordered = {k: {p[0]: v[p[0]] for p in profiles if p[0] in v} for k, v in done.items()}
+    def write() -> None:  # each walker's trials in the trials' order, whichever ended first
+        ordered = {k: {n: v[n] for n in names if n in v} for k, v in done.items()}
         path.write_text(json.dumps({"profiles": described, "results": ordered}, indent=1) + "\n")
 
     def said(k: str) -> None:
-        fails = _fails(done[k], profiles)
-        progress(f"validation: {found[k]['source']} walks {len(profiles) - len(fails)} of {len(profiles)}"
+        fails = _fails(done[k], names)
+        progress(f"validation: {found[k]['source']} walks {len(names) - len(fails)} of {len(names)}"
                  + (f" (not: {', '.join(fails)})" if fails else ""))
 
     def ended(i: int, result: dict[str, Any]) -> None:
-        k, p = todo[i]
-        done[k][p[0]] = result
+        k, t = todo[i]
+        done[k][t[0]] = result
         write()
-        if all(q[0] in done[k] for q in profiles):
+        if all(n in done[k] for n in names):
             said(k)
 
     for k in found:
-        if all(q[0] in done[k] for q in profiles):  # validated before
+        if all(n in done[k] for n in names):  # validated before
             said(k)
-    (evaluator or SerialEvaluator()).map(validation_trial, [(found[k]["genes"], p, vs.duration_s, settings)
-                                                            for k, p in todo], ended,
+    (evaluator or SerialEvaluator()).map(validation_trial, [(found[k]["genes"], t[1], vs.duration_s, t[2])
+                                                            for k, t in todo], ended,
                                          lambda i: _error("the worker running this trial died repeatedly"))
     out = []
     for r in rows:
@@ -144,9 +161,9 @@ def validate(run: Path, cfg: EvolutionConfig, rows: Sequence[dict],
             out.append(dict(r))
             continue
         results = done[_key(r["genes"])]
-        fails = _fails(results, profiles)
-        forward = sum(f for f in (results[p[0]]["forward_m"] for p in profiles) if math.isfinite(f))
-        out.append({**r, "validation_walked": len(profiles) - len(fails), "validation_of": len(profiles),
+        fails = _fails(results, names)
+        forward = sum(f for f in (results[n]["forward_m"] for n in names) if math.isfinite(f))
+        out.append({**r, "validation_walked": len(names) - len(fails), "validation_of": len(names),
                     "validation_fails": fails, "validation_forward_m": forward})
     return out
 
@@ -171,23 +188,26 @@ def select_validated(rows: Sequence[dict], tie: str = "exudyn-fitness") -> dict:
 
 
 def write_validation(run: Path, cfg: EvolutionConfig, rows: Sequence[dict], selected: dict | None) -> None:
-    """``validation.csv`` (one row per walker and profile) and ``validation.png`` (the grid)."""
+    """``validation.csv`` (one row per walker and trial: a profile at a solver step) and
+    ``validation.png`` (the grid)."""
     run, vs = Path(run), cfg.ga.validation_set()
     results = json.loads((run / VALIDATION_JSON).read_text())["results"]
     validated = [r for r in rows if "validation_walked" in r]
+    own = reference_settings(cfg).model.solver.step_size
     with open(run / VALIDATION_CSV, "w", newline="") as fh:
         w = csv.writer(fh)
         w.writerow(["source", "selected", "exudyn_fitness_m", "profile", "kind", "slope_deg", "step_time_s",
-                    "walks", "status", "time_s", "speed_mps", "forward_m"])
+                    "walks", "status", "time_s", "speed_mps", "forward_m", "step_size_s"])
         for r in validated:
-            for name, kind, slope, at in vs.profiles():
-                t = results[_key(r["genes"])][name]
+            for trial, (name, kind, slope, at), h in vs.trials(own):
+                t = results[_key(r["genes"])][trial]
                 w.writerow([r["source"], str(r is selected).lower(), f"{r['exudyn_fitness_m']:.6f}", name, kind,
                             "" if kind in ("scenario", "moved") else f"{math.degrees(slope):g}",
                             "" if at is None else f"{at:g}",
                             str(t["walks"]).lower(),
-                            t["status"], f"{t['time_s']:.3f}", f"{t['speed_mps']:.4f}", f"{t['forward_m']:.4f}"])
+                            t["status"], f"{t['time_s']:.3f}", f"{t['speed_mps']:.4f}", f"{t['forward_m']:.4f}",
+                            f"{h:g}"])
     from .figures import validation_figure
 
     searches = f" ({cfg.ga.restarts} searches)" if cfg.ga.restarts > 1 else ""
-    validation_figure(run / VALIDATION_PNG, validated, vs, selected, f"seed {cfg.ga.seed}{searches}")
+    validation_figure(run / VALIDATION_PNG, validated, vs, selected, f"seed {cfg.ga.seed}{searches}", own)

@@ -10,8 +10,11 @@ constant slopes (``starts_deg``), each ``duration_s`` long, any further profiles
 built-in names or profile files, recorded as tables like the training profiles), and profiles with
 one slope change moved to several times (``moved``: a list of tables ``{scenario = ..., change = K,
 times_s = [...]}``, the K-th change of that profile at each time, the rest of it as it is; a step
-that comes after other steps, met at several phases of the stride). The run reports the walker that
-walks the most of them in Exudyn (evolve/validation.py).
+that comes after other steps, met at several phases of the stride). Each profile runs at each of
+``step_sizes_s``, Exudyn's solver steps (by default the run's own step alone): a walker that walks a
+profile at one step and falls at another walks on a knife edge, and counting both verdicts ranks
+the walkers with a margin first. The run reports the walker that walks the most of these trials in
+Exudyn (evolve/validation.py).
 
 Degrees and seconds at the user's edge, as the table is written; the trials run in radians. This
 module only reads and checks the table (no physics), so the ``[evolution]`` table can hold it.
@@ -30,7 +33,8 @@ KEYS = {"steps_deg": "slopes met after level ground [deg]",
         "starts_deg": "slopes started on at rest [deg]",
         "scenarios": "further profiles: built-in names or profile files, as [trial] extra_scenarios",
         "moved": "profiles with one slope change moved: tables {scenario, change, times_s}",
-        "duration_s": "each trial's length [s]"}
+        "duration_s": "each trial's length [s]",
+        "step_sizes_s": "Exudyn's solver steps each profile runs at [s] (default: the run's own)"}
 #: the keys of a ``moved`` table, and what each holds
 MOVED_KEYS = {"scenario": "the profile: a built-in name or a profile file",
               "change": "which of its slope changes moves, counted from 1",
@@ -52,6 +56,8 @@ class ValidationSet:
     scenarios: tuple[Any, ...] = ()
     #: moved changes, each ``{"scenario": spec, "change": K, "times_s": [...]}`` (spec as in ``scenarios``)
     moved: tuple[Mapping[str, Any], ...] = ()
+    #: the solver steps every profile runs at [s]; empty: the run's own step alone
+    step_sizes_s: tuple[float, ...] = ()
 
     @classmethod
     def from_table(cls, table: Any) -> "ValidationSet":
@@ -92,8 +98,14 @@ class ValidationSet:
         moved = table.get("moved", [])
         if not isinstance(moved, (list, tuple)):
             raise ValueError(f"{where}.moved = {moved!r}: expected a list of tables with {', '.join(MOVED_KEYS)}")
+        steps = table.get("step_sizes_s", [])
+        if (not isinstance(steps, (list, tuple)) or not all(_number(h) and h > 0 for h in steps)
+                or len(set(map(float, steps))) != len(steps)):
+            raise ValueError(f"{where}.step_sizes_s = {steps!r}: expected a list of distinct solver steps "
+                             f"above 0 s ({KEYS['step_sizes_s']})")
         return cls(lists["steps_deg"], lists["step_times_s"], lists["starts_deg"], float(duration), tuple(scenarios),
-                   tuple(_moved(m, f"{where}.moved[{i}]") for i, m in enumerate(moved)))
+                   tuple(_moved(m, f"{where}.moved[{i}]") for i, m in enumerate(moved)),
+                   tuple(float(h) for h in steps))
 
     def table(self) -> dict[str, Any]:
         """The set as a run records it: every key, numbers as floats; an empty set as an empty
@@ -106,12 +118,23 @@ class ValidationSet:
                    if self.scenarios else {}),
                 **({"moved": [{**m, "scenario": dict(m["scenario"]) if isinstance(m["scenario"], Mapping)
                                else m["scenario"], "times_s": list(m["times_s"])} for m in self.moved]}
-                   if self.moved else {})}
+                   if self.moved else {}),
+                **({"step_sizes_s": list(self.step_sizes_s)} if self.step_sizes_s else {})}
 
     def __len__(self) -> int:
-        """How many trials a genome's validation runs."""
-        return (len(self.steps_deg) * len(self.step_times_s) + len(self.starts_deg) + len(self.scenarios)
-                + sum(len(m["times_s"]) for m in self.moved))
+        """How many trials a genome's validation runs: every profile at every step."""
+        return len(self.profiles()) * max(len(self.step_sizes_s), 1)
+
+    def steps(self, own: float) -> tuple[float, ...]:
+        """The solver steps the profiles run at [s], given the run's own step ``own``."""
+        return self.step_sizes_s or (own,)
+
+    def trials(self, own: float) -> tuple[tuple[str, tuple[str, str, Any, float | None], float], ...]:
+        """Each validation trial as (its name, its profile (:meth:`profiles`), its solver step [s]):
+        every profile at the first step, then at the next. A trial at the run's own step ``own`` is
+        named as its profile; one at another step has the step appended (``...@0.5ms``), so the
+        trials of a set without ``step_sizes_s`` keep their names when steps are added."""
+        return tuple((trial_name(p[0], h, own), p, h) for h in self.steps(own) for p in self.profiles())
 
     def profiles(self) -> tuple[tuple[str, str, Any, float | None], ...]:
         """Each validation trial as (name, kind, slope [rad], the step's time [s] or None): every
@@ -125,6 +148,11 @@ class ValidationSet:
         moved = tuple((f"{spec_name(m['scenario'])}-change-{m['change']}-at-{t:g}s", "moved", m, t)
                       for m in self.moved for t in m["times_s"])
         return steps + starts + further + moved
+
+
+def trial_name(profile: str, step: float, own: float) -> str:
+    """The name of ``profile``'s trial at solver step ``step`` [s] in a run whose own step is ``own``."""
+    return profile if step == own else f"{profile}@{step * 1e3:g}ms"
 
 
 def _moved(table: Any, where: str) -> dict[str, Any]:

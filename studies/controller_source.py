@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import argparse
 import dataclasses
+import math
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -43,6 +44,9 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--config", type=Path, help="with --genome: evolution config (TOML) for the trial settings "
                                                "(default: the one the genome file records, else the paper's)")
     add_engine_option(p, "the run's or genome file's, else exudyn")
+    p.add_argument("--step-size", type=float, metavar="S",
+                   help="the solver's step [s] (default: the run's or genome file's config, else 0.001): a "
+                        "verdict that changes with it is one on a knife edge")
 
 
 def of_run(run: Path) -> ControllerSource:
@@ -52,14 +56,14 @@ def of_run(run: Path) -> ControllerSource:
 
 def from_args(args: argparse.Namespace) -> ControllerSource:
     """The controller the options chose; a ``--genome`` gets ``--config``, else the config it records, else
-    the paper's; ``--engine`` replaces the engine of either."""
+    the paper's; ``--engine`` and ``--step-size`` replace the engine and the solver's step of either."""
     if args.run is not None:
         if not args.run.is_dir():
             raise FileNotFoundError(f"run folder {args.run} does not exist")
         source = of_run(args.run)
     else:
         source = of_genome_file(args.genome, args.config)
-    return in_engine(source, getattr(args, "engine", None))
+    return in_engine(source, getattr(args, "engine", None), getattr(args, "step_size", None))
 
 
 def of_genome_file(genome: Path, config: Path | None = None) -> ControllerSource:
@@ -69,9 +73,16 @@ def of_genome_file(genome: Path, config: Path | None = None) -> ControllerSource
     return ControllerSource(genes, cfg or load_config(None), f"genome {_name(genome)}")
 
 
-def in_engine(source: ControllerSource, engine: str | None) -> ControllerSource:
-    """The source with its config's engine replaced by ``engine`` (None: as it is)."""
-    return dataclasses.replace(source, config=with_overrides(source.config, engine=engine)) if engine else source
+def in_engine(source: ControllerSource, engine: str | None, step_size: float | None = None) -> ControllerSource:
+    """The source with its config's engine replaced by ``engine`` and its solver's step by
+    ``step_size`` [s] (None: as it is); a step out of the solver's range is an error naming it."""
+    if engine is None and step_size is None:
+        return source
+    if step_size is not None and not (math.isfinite(step_size) and step_size > 0):
+        raise ValueError(f"--step-size {step_size:g}: expected a solver step above 0 s")
+    origin = source.origin if step_size is None else f"{source.origin}, solver step {step_size * 1e3:g} ms"
+    return dataclasses.replace(source, config=with_overrides(source.config, engine=engine, step_size=step_size),
+                               origin=origin)
 
 
 def _name(path: Path) -> str:

@@ -2,6 +2,7 @@
 it chooses, that it leaves the search as it is, that its trials count walking as the slope studies
 do, and that every-claim-validated.toml's three sets of profiles (training, validation, claims) are
 apart."""
+import csv
 import json
 import math
 from pathlib import Path
@@ -395,3 +396,84 @@ def test_a_moved_change_is_the_step_timing_studys_trial_and_keeps_the_rest_of_it
     v = validation_trial(genes, profile, vs.duration_s, settings)
     s = profile_trial(genes, settings, str(tmp_path / "hop.toml"), 2, 0.7, 1.2)
     assert (v["status"], v["speed_mps"], v["forward_m"]) == (s["status"], s["speed_on_slope_mps"], s["forward_m"])
+
+
+def test_step_sizes_run_every_profile_at_each_step_and_keep_the_trials_at_the_runs_own(tmp_path, monkeypatch):
+    """``step_sizes_s``: every profile at each solver step, the run's own step's trials named as
+    before (so a finished validation keeps them, and only the new step's run), each trial at its step."""
+    ran = []
+
+    def fake(genes, profile, duration, settings):
+        ran.append((genes[0], profile[0], settings.model.solver.step_size))
+        walks = not (profile[1] == "start" and settings.model.solver.step_size == 5e-4)
+        return {"status": "ok" if walks else "fell", "message": "", "time_s": 25.0, "speed_mps": 0.1,
+                "forward_m": 2.0, "walks": walks}
+
+    monkeypatch.setattr(validation, "validation_trial", fake)
+    plain = from_mapping({"evolution": {"confirm": "each-generation", "validation": TABLE}})
+    validate(tmp_path, plain, confirmed_rows(), progress=lambda s: None)
+    assert len(ran) == 10 and {h for *_, h in ran} == {1e-3}
+    ran.clear()
+    both = from_mapping({"evolution": {"confirm": "each-generation",
+                                       "validation": {**TABLE, "step_sizes_s": [1e-3, 5e-4]}}})
+    vs = both.ga.validation_set()
+    assert len(vs) == 10 and both.to_dict()["evolution"]["validation"]["step_sizes_s"] == [1e-3, 5e-4]
+    assert [t[0] for t in vs.trials(1e-3)][4:6] == ["validation-start-on--2.5", "validation-level-then-5.5-at-4.4s@0.5ms"]
+    out = validate(tmp_path, both, confirmed_rows(), progress=lambda s: None)
+    assert sorted(ran) == sorted((g, p[0], 5e-4) for g in (0.1, 0.3) for p in vs.profiles())
+    assert [r.get("validation_walked") for r in out] == [9, None, 9] and out[0]["validation_of"] == 10
+    assert out[0]["validation_fails"] == ["validation-start-on--2.5@0.5ms"]
+    held = json.loads((tmp_path / "validation.json").read_text())
+    assert held["profiles"][-1]["step_size_s"] == 5e-4 and "step_size_s" not in held["profiles"][0]
+    ran.clear()
+    only = from_mapping({"evolution": {"confirm": "each-generation", "validation": {**TABLE, "step_sizes_s": [5e-4]}}})
+    assert validate(tmp_path, only, confirmed_rows(), progress=lambda s: None)[0]["validation_of"] == 5 and ran == []
+
+
+@pytest.mark.parametrize("steps, message", [
+    (0.001, r"step_sizes_s = 0.001: expected a list of distinct solver steps above 0 s"),
+    ([0.001, "x"], r"step_sizes_s = \[0.001, 'x'\]: expected a list"),
+    ([0.001, 0.001], r"step_sizes_s = \[0.001, 0.001\]: expected a list of distinct"),
+    ([-1e-3], r"step_sizes_s = \[-0.001\]: expected"),
+    ([float("nan")], r"step_sizes_s = \[nan\]: expected"),
+    ([0.05], r"validation.step_sizes_s: solver.step_size = 0.05: expected a value in \[1e-05, 0.01\] s"),
+])
+def test_a_bad_step_size_is_named(steps, message):
+    with pytest.raises(ValueError, match=message):
+        from_mapping({"evolution": {"confirm": "each-generation", "validation": {**TABLE, "step_sizes_s": steps}}})
+
+
+def test_a_run_validated_at_two_steps_writes_each_trial_and_its_grid(tmp_path):
+    """A short MuJoCo run validated in Exudyn at its own step and at half of it: each walker's
+    trials at both steps in validation.csv (its step a column), the same search as without the steps."""
+    plain, both = tmp_path / "plain", tmp_path / "both"
+    evolve(small(SHORT), plain, SerialEvaluator(), progress=lambda s: None, export_best=False)
+    evolve(small({**SHORT, "step_sizes_s": [1e-3, 5e-4]}), both, SerialEvaluator(), progress=lambda s: None,
+           export_best=False)
+    a, b = (json.loads((r / "checkpoint.json").read_text()) for r in (plain, both))
+    assert a["population"] == b["population"] and a["fitness"] == b["fitness"]
+    best = json.loads((both / "best.json").read_text())
+    assert best["selected"]["validation_of"] == 4
+    with open(both / "validation.csv", newline="") as fh:
+        rows = list(csv.DictReader(fh))
+    walkers = {r["source"] for r in rows}
+    assert walkers and len(rows) == 4 * len(walkers) and {r["step_size_s"] for r in rows} == {"0.001", "0.0005"}
+    held = json.loads((both / "validation.json").read_text())["results"]
+    plain_held = json.loads((plain / "validation.json").read_text())["results"]
+    for k, trials in plain_held.items():  # the run's own step: the same trials to the bit
+        assert {n: t for n, t in held[k].items() if "@" not in n} == trials
+        for n, t in trials.items():  # the half step ran at its step: another number, close to the own step's
+            half = held[k][f"{n}@0.5ms"]
+            assert half["forward_m"] != t["forward_m"] and abs(half["forward_m"] - t["forward_m"]) < 0.002
+    assert (both / "validation.png").stat().st_size > 0
+
+
+def test_every_claim_updown_f70_margin_is_restarts3_but_the_validations_steps_and_the_tie():
+    """The same searches (restarts3's, to the bit), the same 58 profiles, each also at half the step."""
+    margin, restarts3 = (load_config(CONFIG.with_name(n)).to_dict() for n in ("every-claim-updown-f70-margin.toml",
+                                                                              "every-claim-updown-f70-restarts3.toml"))
+    assert margin["evolution"]["validation"].pop("step_sizes_s") == [0.001, 0.0005]
+    assert (margin["evolution"].pop("validation_tie"), restarts3["evolution"].pop("validation_tie")) == \
+        ("forward", "exudyn-fitness")
+    assert margin == restarts3
+    assert load_config(CONFIG.with_name("every-claim-updown-f70-margin.toml")).settings.model.solver.step_size == 1e-3
