@@ -148,6 +148,8 @@ def validation_figure(path: Path, walkers: Sequence[dict], vs, selected: dict | 
     edges = np.cumsum([0] + [len(ticks) for _, ticks in groups])
     for x in edges[1:-1]:
         ax.axvline(x - 0.5, color="white", lw=4)
+    for y in range(len(steps), rows, len(steps)) if len(steps) > 1 else ():  # between walkers
+        ax.axhline(y - 0.5, color="white", lw=4)
     top = ax.secondary_xaxis("top")
     top.set_xticks((edges[:-1] + edges[1:]) / 2 - 0.5, [label for label, _ in groups], fontsize=8)
     top.tick_params(length=0)

@@ -477,3 +477,12 @@ def test_every_claim_updown_f70_margin_is_restarts3_but_the_validations_steps_an
         ("forward", "exudyn-fitness")
     assert margin == restarts3
     assert load_config(CONFIG.with_name("every-claim-updown-f70-margin.toml")).settings.model.solver.step_size == 1e-3
+
+
+def test_every_claim_updown_f70_margin_g120_is_margin_but_the_generations():
+    """The same searches for their first 80 generations (CMA-ES has no budget-dependent setting), so a
+    finished margin or restarts3 run continues into it."""
+    g120, margin = (load_config(CONFIG.with_name(n)).to_dict() for n in ("every-claim-updown-f70-margin-g120.toml",
+                                                                         "every-claim-updown-f70-margin.toml"))
+    assert (g120["evolution"].pop("generations"), margin["evolution"].pop("generations")) == (120, 80)
+    assert g120 == margin
