@@ -201,6 +201,8 @@ def test_the_paper_study_screened_in_mujoco_replays_to_the_bit(seed, fitness, ex
                                                  ("levers/updown-ground-seed2", 3.6221469703393447, 3.6626923854320235),
                                                  ("levers/updown-f70-pop30-seed1", 3.307966033370977, 3.382922098614104),
                                                  ("levers/updown-f70-capped-seed1", 3.27328891671954, 3.307299658942768),
+                                                 ("levers/margin-seed1", 3.4084686822097865, 3.5058065464496164),
+                                                 ("levers/margin-seed2", 3.442866993125715, 3.6473496627071227),
                                                  ("levers/margin-seed3", 3.4733868995473283, 3.637938622746823)])
 def test_the_every_claim_controllers_replay_to_the_bit(run, mujoco, exudyn, tmp_path):
     """The every-claim-f65, -select, -jitter, -validated, -draws, -dense, -phase, -updown and -updown-f70 runs and -updown-f70-best3's,
@@ -256,6 +258,8 @@ def test_the_every_claim_controllers_replay_to_the_bit(run, mujoco, exudyn, tmp_
                                          ("levers/updown-ground-seed2", 3.6626923854320235),
                                          ("levers/updown-f70-pop30-seed1", 3.382922098614104),
                                          ("levers/updown-f70-capped-seed1", 3.307299658942768),
+                                         ("levers/margin-seed1", 3.5058065464496164),
+                                         ("levers/margin-seed2", 3.6473496627071227),
                                          ("levers/margin-seed3", 3.637938622746823)])
 def test_the_every_claim_controllers_replay_in_exudyn_to_the_bit(run, exudyn, tmp_path):
     from tailwalker.studies.cli import main
@@ -372,7 +376,8 @@ def test_the_committed_slope_reader_is_what_its_command_makes_and_replays(folder
                                  "every-claim-updown-f70-seed1", "every-claim-updown-f70-seed2",
                                  "levers/updown-f70-best3-seed1", "levers/updown-f70-best3-seed2",
                                  "levers/updown-f70-best3-g120-seed3", "levers/restarts3-seed1", "levers/restarts3-seed3",
-                                 "levers/updown-f70-capped-seed1", "levers/margin-seed3"])
+                                 "levers/updown-f70-capped-seed1", "levers/margin-seed1",
+                                 "levers/margin-seed3"])
 def test_a_validated_run_reports_the_walker_its_validation_chooses(run):
     """Each committed validated run's best.json (every-claim-validated, -draws, -dense, -phase, -drops, -phase-down,
     -updown, -updown-f70, -updown-f70-best3, -updown-f70-restarts3, -updown-f70-capped, -updown-f70-margin) is, from its own record and with no
