@@ -40,6 +40,7 @@ from . import paper_numbers
 
 from .figures import fitness_figure
 from .validation import RULES, select_validated, validate, write_validation
+from .validation_set import milliseconds
 from .ga import ranking
 from .optimizers import Optimizer, fresh, restored
 from .progress import minutes
@@ -160,8 +161,7 @@ def header(cfg: EvolutionConfig, run: Path, evaluator: Evaluator, generation: in
     moved = (f" (each generation {' and '.join(drawn)}" + (f", in {draws} draws" if draws > 1 else "") + ")"
              if drawn else "")
     vs = ga.validation_set()
-    steps = (f" at {len(vs.step_sizes_s)} solver step(s) ({', '.join(f'{h * 1e3:g}' for h in vs.step_sizes_s)} ms)"
-             if vs.step_sizes_s else "")
+    steps = f" at {len(vs.step_sizes_s)} solver step(s) ({milliseconds(vs.step_sizes_s)} ms)" if vs.step_sizes_s else ""
     validated = (f"; at the end its Exudyn walkers run {len(vs.profiles())} validation profiles each{steps}"
                  if len(vs) else "")
     told = "; CMA-ES is told the lower of each confirmed genome's two engines' scores" if ga.tell == "lower" else ""

@@ -11,7 +11,7 @@ from tailwalker.model.scenarios import spec_name
 from tailwalker.model.plotting import finish, legend_outside, plt, save, span_axis, wrapped_ylabel
 
 from .paper_numbers import TABLE_2
-from .validation_set import trial_name
+from .validation_set import milliseconds, trial_name
 
 
 def _slope_background(ax, series: dict[str, np.ndarray]) -> None:
@@ -129,7 +129,7 @@ def validation_figure(path: Path, walkers: Sequence[dict], vs, selected: dict | 
                      for r in walkers for h in steps], dtype=float)
     labels = [(f"{'> ' if r is selected else ''}{r['source']} ({r['validation_walked']}/"
                f"{r['validation_of']}, {r['exudyn_fitness_m']:.3f} m)" if i == 0 else "")
-              + (f"{' ' if i == 0 else ''}{h * 1e3:g} ms" if len(steps) > 1 else "")
+              + (f"{' ' if i == 0 else ''}{milliseconds((h,))} ms" if len(steps) > 1 else "")
               for r in walkers for i, h in enumerate(steps)]
     rows = len(labels)
     groups = _column_groups(profiles)

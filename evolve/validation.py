@@ -37,7 +37,7 @@ from .config import EvolutionConfig
 from .confirm import reference_settings, walkers
 from .evaluate import Evaluator, SerialEvaluator
 from .parameters import VALIDATION_TIES
-from .validation_set import ValidationSet
+from .validation_set import ValidationSet, milliseconds
 
 VALIDATION_JSON, VALIDATION_CSV, VALIDATION_PNG = "validation.json", "validation.csv", "validation.png"
 #: what each ``validation_tie`` (:data:`~.parameters.VALIDATION_TIES`) ranks the tied walkers by (a row's key)
@@ -114,7 +114,8 @@ def validate(run: Path, cfg: EvolutionConfig, rows: Sequence[dict],
     same are kept, those that changed or went are not). Each trial is a pure function of its genome,
     profile and step, so the file and the rows do not depend on the workers."""
     run, vs = Path(run), cfg.ga.validation_set()
-    trials = _trials(vs, reference_settings(cfg))
+    settings = reference_settings(cfg)
+    trials = _trials(vs, settings)
     names, described = [t[0] for t in trials], [t[3] for t in trials]
     path = run / VALIDATION_JSON
     done: dict[str, dict[str, dict]] = {}
@@ -128,8 +129,7 @@ def validate(run: Path, cfg: EvolutionConfig, rows: Sequence[dict],
     for k in found:
         done.setdefault(k, {})
     todo = [(k, t) for k in found for t in trials if t[0] not in done[k]]
-    steps = vs.steps(reference_settings(cfg).model.solver.step_size)
-    at = f" at {', '.join(f'{h * 1e3:g}' for h in steps)} ms" if vs.step_sizes_s else ""
+    at = f" at {milliseconds(vs.steps(settings.model.solver.step_size))} ms" if vs.step_sizes_s else ""
     progress(f"validation: {len(found)} walker(s) on {len(vs.profiles())} profiles{at} in Exudyn "
              f"({len(todo)} trials to run)")
 

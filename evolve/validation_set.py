@@ -150,9 +150,14 @@ class ValidationSet:
         return steps + starts + further + moved
 
 
+def milliseconds(steps: tuple[float, ...]) -> str:
+    """Solver steps [s] as the progress lines and figures write them: "1, 0.5" (in ms)."""
+    return ", ".join(f"{h * 1e3:g}" for h in steps)
+
+
 def trial_name(profile: str, step: float, own: float) -> str:
     """The name of ``profile``'s trial at solver step ``step`` [s] in a run whose own step is ``own``."""
-    return profile if step == own else f"{profile}@{step * 1e3:g}ms"
+    return profile if step == own else f"{profile}@{milliseconds((step,))}ms"
 
 
 def _moved(table: Any, where: str) -> dict[str, Any]:
