@@ -21,6 +21,8 @@ Covered:
 - docs/results.md, the every-claim-centre runs' paper trial (speeds per step, steps, first and last)
   and theta0 per step on paper / paper-reversed <- each run's studies/paper-trial/segments.csv and
   studies/scenarios/paper-reversed_segments.csv; their level-ground claim speed <- claims/claims.csv
+- docs/results.md, the claims of the four every-claim controllers at 1, 0.75, 0.5 and 0.25 ms <-
+  levers/claims-step-size/claims/claims.csv
 """
 from __future__ import annotations
 
@@ -276,3 +278,25 @@ def test_the_every_claim_centre_runs_level_ground_speed_is_the_claims():
         assert said, cells[seed - 1]
         ours = level[f"every-claim-centre-seed{seed}: ours"]
         assert ours == f"{said.group(1)} m/s", f"results.md seed {seed}: {said.group(1)} m/s, claims.csv {ours}"
+
+
+#: the step-size table's controllers: each row's label, and its folders' names in claims.csv at 1 ms and at another step
+STEP_TABLE_CONTROLLERS = {"hand-made reader": ("slope-reader", "slope-reader"),
+                          "every-claim-updown-f70 seed 1": ("every-claim-updown-f70-seed1", "f70-seed1"),
+                          "every-claim-updown seed 2": ("updown-seed2", "updown-seed2"),
+                          "every-claim-validated seed 3": ("every-claim-validated-seed3", "validated-seed3")}
+
+
+def test_the_claims_at_other_solver_steps_table_is_its_claims_csv():
+    """results.md's table of the claims at 1, 0.75, 0.5 and 0.25 ms: each cell's count is the number
+    of claims levers/claims-step-size/claims/claims.csv holds for that controller and step."""
+    rows = read_csv("results/calibrated-foot/levers/claims-step-size/claims/claims.csv")
+    table = doc_table("results.md", "| controller | claims at 1 ms |")
+    steps = [re.search(r"([\d.]+) ms", h).group(1) for h in table[0][1:]]
+    assert steps == ["1", "0.75", "0.5", "0.25"]
+    for label, *cells in table[1:]:
+        own, other = STEP_TABLE_CONTROLLERS[label]
+        for step, cell in zip(steps, cells):
+            column = own if step == "1" else f"{other}-{step.replace('.', 'p')}ms"
+            held = sum(r[f"{column}: holds"].startswith("yes") for r in rows)
+            assert int(re.match(r"\d+", cell).group()) == held, f"{label} at {step} ms: {cell} against {held}"
