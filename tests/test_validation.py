@@ -486,3 +486,12 @@ def test_every_claim_updown_f70_margin_g120_is_margin_but_the_generations():
                                                                          "every-claim-updown-f70-margin.toml"))
     assert (g120["evolution"].pop("generations"), margin["evolution"].pop("generations")) == (120, 80)
     assert g120 == margin
+
+
+def test_every_claim_updown_f70_draws4_is_margin_as_one_search_of_four_draws():
+    """One search a seed, each genome on four draws of the moved profiles; the validation margin's."""
+    draws4, margin = (load_config(CONFIG.with_name(n)).to_dict() for n in ("every-claim-updown-f70-draws4.toml",
+                                                                           "every-claim-updown-f70-margin.toml"))
+    assert (draws4["evolution"].pop("restarts"), margin["evolution"].pop("restarts")) == (1, 3)
+    assert (draws4["trial"].pop("timing_draws"), margin["trial"].pop("timing_draws")) == (4, 2)
+    assert draws4 == margin
