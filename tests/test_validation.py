@@ -495,3 +495,11 @@ def test_every_claim_updown_f70_draws4_is_margin_as_one_search_of_four_draws():
     assert (draws4["evolution"].pop("restarts"), margin["evolution"].pop("restarts")) == (1, 3)
     assert (draws4["trial"].pop("timing_draws"), margin["trial"].pop("timing_draws")) == (4, 2)
     assert draws4 == margin
+
+
+def test_every_claim_updown_f70_draws4_best3_is_draws4_but_the_genomes_confirmed():
+    """The same search (confirmation never changes it), so a draws4 run's scores repeat it."""
+    best3, draws4 = (load_config(CONFIG.with_name(n)).to_dict() for n in ("every-claim-updown-f70-draws4-best3.toml",
+                                                                          "every-claim-updown-f70-draws4.toml"))
+    assert (best3["evolution"].pop("confirm_best"), draws4["evolution"].pop("confirm_best")) == (3, 1)
+    assert best3 == draws4
