@@ -2,19 +2,19 @@
 
 Run: python benchmarks/exudyn_neighbours.py RUN [RUN ...] --out DIR [--sigmas 0.01,0.03] [--count 8] [--seed 7]
 
-Each RUN is a finished run (its ``best.json``, and its ``config.json``, or with restarts the
-``config.json`` of the search that found it). Around the genome it reports, ``--count`` neighbours
-per step size sigma are drawn, each gene moved by sigma times a standard normal draw and clipped to
-its span [0, 1] (sigma in units of a gene's span, as CMA-ES's ``sigma0``), and each runs the run's
-training profiles as given in Exudyn until its first fall, as the run's own confirmation does
-(evolve/confirm.py); the reported genome runs them too. If the searches' walkers sat on a ridge
-wider than their last generations' steps (0.05-0.2), their neighbours would walk; refining a walker
-in either engine (every-claim-refine) is then no way to a margin. The draws are a function of
-``--seed`` and each run's place in the list alone.
+Each RUN is a finished run: its ``best.json``, whose config (with restarts, that of the search
+that found it) names the training profiles and settings. Around the genome it reports, ``--count``
+neighbours per step size sigma are drawn, each gene moved by sigma times a standard normal draw and
+clipped to its span [0, 1] (sigma in units of a gene's span, as CMA-ES's ``sigma0``), and each runs
+the run's training profiles as given in Exudyn until its first fall, as the run's own confirmation
+does (evolve/confirm.py); the reported genome runs them too. If the walkers sat on a ridge wider
+than their searches' last steps (0.05-0.2), their neighbours would walk; where they do not,
+refining a walker in either engine (every-claim-refine) gives it no margin. The draws are a
+function of ``--seed`` and each run's place in the list alone.
 
 Writes ``neighbours.csv`` (one row per genome: run, sigma, index, Exudyn fitness and status, the
-profiles run before the fall), ``neighbours.json`` (the same with every genome's genes, so each row
-replays) and ``neighbours.png``. Not a test: it reads run folders; each genome costs up to one
+profiles run, the last the one it fell on), ``neighbours.json`` (the same with every genome's
+genes, so each row replays) and ``neighbours.png``. Not a test: it reads run folders; each genome costs up to one
 Exudyn trial per training profile.
 """
 from __future__ import annotations

@@ -10,6 +10,7 @@ from pathlib import Path
 import pytest
 
 from tailwalker.evolve import validation
+from tailwalker.evolve.checkpoint import differences
 from tailwalker.evolve.config import from_mapping, load_config, with_overrides
 from tailwalker.evolve.loading import load_run_config
 from tailwalker.evolve.confirm import reference_settings
@@ -488,18 +489,20 @@ def test_every_claim_updown_f70_margin_g120_is_margin_but_the_generations():
     assert g120 == margin
 
 
+
+def config_differences(name: str, other: str) -> list[str]:
+    """The dotted keys (and both values) in which two configs of studies/configs differ, as a resumed
+    run names them (evolve/checkpoint.py)."""
+    return differences(*(load_config(CONFIG.with_name(n)).to_dict() for n in (name, other)))
+
+
 def test_every_claim_updown_f70_draws4_is_margin_as_one_search_of_four_draws():
     """One search a seed, each genome on four draws of the moved profiles; the validation margin's."""
-    draws4, margin = (load_config(CONFIG.with_name(n)).to_dict() for n in ("every-claim-updown-f70-draws4.toml",
-                                                                           "every-claim-updown-f70-margin.toml"))
-    assert (draws4["evolution"].pop("restarts"), margin["evolution"].pop("restarts")) == (1, 3)
-    assert (draws4["trial"].pop("timing_draws"), margin["trial"].pop("timing_draws")) == (4, 2)
-    assert draws4 == margin
+    assert config_differences("every-claim-updown-f70-draws4.toml", "every-claim-updown-f70-margin.toml") == \
+        ["evolution.restarts: 1 -> 3", "trial.timing_draws: 4 -> 2"]
 
 
 def test_every_claim_updown_f70_draws4_best3_is_draws4_but_the_genomes_confirmed():
     """The same search (confirmation never changes it), so a draws4 run's scores repeat it."""
-    best3, draws4 = (load_config(CONFIG.with_name(n)).to_dict() for n in ("every-claim-updown-f70-draws4-best3.toml",
-                                                                          "every-claim-updown-f70-draws4.toml"))
-    assert (best3["evolution"].pop("confirm_best"), draws4["evolution"].pop("confirm_best")) == (3, 1)
-    assert best3 == draws4
+    assert config_differences("every-claim-updown-f70-draws4-best3.toml", "every-claim-updown-f70-draws4.toml") == \
+        ["evolution.confirm_best: 3 -> 1"]
