@@ -506,3 +506,9 @@ def test_every_claim_updown_f70_draws4_best3_is_draws4_but_the_genomes_confirmed
     """The same search (confirmation never changes it), so a draws4 run's scores repeat it."""
     assert config_differences("every-claim-updown-f70-draws4-best3.toml", "every-claim-updown-f70-draws4.toml") == \
         ["evolution.confirm_best: 3 -> 1"]
+
+
+def test_every_claim_updown_f70_theta25_is_margin_as_one_search_with_theta0_to_025():
+    """One search a seed with theta0's range topped at 0.25 rad; everything else margin's."""
+    assert config_differences("every-claim-updown-f70-theta25.toml", "every-claim-updown-f70-margin.toml") == \
+        ["evolution.restarts: 1 -> 3", "ranges.theta0: [0.0, 0.25] -> [0.0, 0.2]"]
