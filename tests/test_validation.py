@@ -489,7 +489,6 @@ def test_every_claim_updown_f70_margin_g120_is_margin_but_the_generations():
     assert g120 == margin
 
 
-
 def config_differences(name: str, other: str) -> list[str]:
     """The dotted keys (and both values) in which two configs of studies/configs differ, as a resumed
     run names them (evolve/checkpoint.py)."""
