@@ -23,6 +23,8 @@ Covered:
   studies/scenarios/paper-reversed_segments.csv; their level-ground claim speed <- claims/claims.csv
 - docs/results.md, the claims of the four every-claim controllers at 1, 0.75, 0.5 and 0.25 ms <-
   levers/claims-step-size/claims/claims.csv
+- docs/results.md, the settings that walk 10-13 degrees per theta0 <- the walking rows of
+  levers/theta0-top/exudyn-12deg/ and mujoco-10-13deg/parameter_ranges.csv
 """
 from __future__ import annotations
 
@@ -300,3 +302,34 @@ def test_the_claims_at_other_solver_steps_table_is_its_claims_csv():
             column = own if step == "1" else f"{other}-{step.replace('.', 'p')}ms"
             held = sum(r[f"{column}: holds"].startswith("yes") for r in rows)
             assert int(re.match(r"\d+", cell).group()) == held, f"{label} at {step} ms: {cell} against {held}"
+
+
+def test_the_theta0_top_table_counts_its_parameter_ranges_csvs():
+    """results.md's table of the settings that walk 10-13 degrees per theta0: each cell is the count
+    of walking rows (of 12) in levers/theta0-top/<engine>/parameter_ranges.csv at that slope and
+    theta0; a span of theta0 columns gives the counts' min-max, and a blank cell a theta0 not run."""
+    folders = {"Exudyn": "exudyn-12deg", "MuJoCo": "mujoco-10-13deg"}
+    counts: dict[tuple[str, float, float], list[int]] = {}
+    for engine, folder in folders.items():
+        for row in read_csv(f"results/calibrated-foot/levers/theta0-top/{folder}/parameter_ranges.csv"):
+            tally = counts.setdefault((engine, float(row["slope_deg"]), float(row["theta0"])), [0, 0])
+            tally[0] += row["walks"] == "True"
+            tally[1] += 1
+    table = doc_table("results.md", "[levers/theta0-top/exudyn-12deg/]")
+    assert table[0][0] == "theta0 [rad]"
+    columns = [[float(v) for v in h.split("-")] for h in table[0][1:]]
+    for label, *cells in table[1:]:
+        slope = float(re.match(r"(\d+) deg", label).group(1))
+        engine = next(e for e in folders if e in label)
+        for span, cell in zip(columns, cells):
+            found = {t: c for (e, s, t), c in counts.items() if e == engine and s == slope and span[0] <= t <= span[-1]}
+            at = f"results.md theta0-top, {label}, theta0 {span}"
+            if not cell:
+                assert not found, f"{at}: blank, but the CSV has {found}"
+                continue
+            assert found and all(runs == 12 for _, runs in found.values()), f"{at}: {found}"
+            walking = [walks for _, (walks, _) in sorted(found.items())]
+            shown = [int(v) for v in re.match(r"(\d+)(?:-(\d+))?", cell).groups() if v is not None]
+            assert shown == sorted({min(walking), max(walking)}), f"{at}: {cell} against {walking}"
+            for theta0, walks in re.findall(r"([\d.]+): (\d+)", cell):
+                assert found[float(theta0)][0] == int(walks), f"{at}: {theta0}: {walks} against {found[float(theta0)]}"
