@@ -25,6 +25,8 @@ Covered:
   levers/claims-step-size/claims/claims.csv
 - docs/results.md, the settings that walk 10-13 degrees per theta0 <- the walking rows of
   levers/theta0-top/exudyn-12deg/ and mujoco-10-13deg/parameter_ranges.csv
+- docs/results.md, the claims every-claim-updown-f70-theta25 seed 1's walkers hold <-
+  walkers/theta25-seed1/claims/claims.csv
 """
 from __future__ import annotations
 
@@ -333,3 +335,15 @@ def test_the_theta0_top_table_counts_its_parameter_ranges_csvs():
             assert shown == sorted({min(walking), max(walking)}), f"{at}: {cell} against {walking}"
             for theta0, walks in re.findall(r"([\d.]+): (\d+)", cell):
                 assert found[float(theta0)][0] == int(walks), f"{at}: {theta0}: {walks} against {found[float(theta0)]}"
+
+
+def test_the_theta25_walkers_claims_are_their_claims_csv():
+    """results.md's "hold 12, 12 and 10 of 14" for every-claim-updown-f70-theta25 seed 1's three
+    walkers that walk 9-12 degrees after level ground, and its choice's 13: the claims each holds in
+    walkers/theta25-seed1/claims/claims.csv."""
+    rows = read_csv("results/calibrated-foot/walkers/theta25-seed1/claims/claims.csv")
+    held = {c[:-len(": holds")]: sum(r[c].startswith("yes") for r in rows) for c in rows[0] if c.endswith(": holds")}
+    said = re.search(r"but hold (\d+), (\d+) and (\d+) of 14", doc_text("results.md"))
+    assert said, "results.md: no 'but hold N, N and N of 14'"
+    assert [int(v) for v in said.groups()] == [held[w] for w in ("generation-58-best", "generation-67-best", "generation-24-best")]
+    assert held["theta25-seed1"] == 13
