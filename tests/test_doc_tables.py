@@ -25,8 +25,8 @@ Covered:
   levers/claims-step-size/claims/claims.csv
 - docs/results.md, the settings that walk 10-13 degrees per theta0 <- the walking rows of
   levers/theta0-top/exudyn-12deg/ and mujoco-10-13deg/parameter_ranges.csv
-- docs/results.md, the claims every-claim-updown-f70-theta25 seed 1's walkers hold <-
-  walkers/theta25-seed1/claims/claims.csv
+- docs/results.md, the claims every-claim-updown-f70-theta25 seeds 1 and 2's walkers hold <-
+  walkers/theta25-seed1/ and -seed2/claims/claims.csv
 """
 from __future__ import annotations
 
@@ -337,13 +337,25 @@ def test_the_theta0_top_table_counts_its_parameter_ranges_csvs():
                 assert found[float(theta0)][0] == int(walks), f"{at}: {theta0}: {walks} against {found[float(theta0)]}"
 
 
+def theta25_held(seed: int) -> dict[str, int]:
+    """The claims each controller of walkers/theta25-seed<seed>/claims/claims.csv holds."""
+    rows = read_csv(f"results/calibrated-foot/walkers/theta25-seed{seed}/claims/claims.csv")
+    return {c[:-len(": holds")]: sum(r[c].startswith("yes") for r in rows) for c in rows[0] if c.endswith(": holds")}
+
+
 def test_the_theta25_walkers_claims_are_their_claims_csv():
-    """results.md's "hold 12, 12 and 10 of 14" for every-claim-updown-f70-theta25 seed 1's three
-    walkers that walk 9-12 degrees after level ground, and its choice's 13: the claims each holds in
-    walkers/theta25-seed1/claims/claims.csv."""
-    rows = read_csv("results/calibrated-foot/walkers/theta25-seed1/claims/claims.csv")
-    held = {c[:-len(": holds")]: sum(r[c].startswith("yes") for r in rows) for c in rows[0] if c.endswith(": holds")}
-    said = re.search(r"but hold (\d+), (\d+) and (\d+) of 14", doc_text("results.md"))
+    """results.md's claims of every-claim-updown-f70-theta25's walkers: seed 1's "hold 12, 12 and 10
+    of 14" for its three walkers that walk 9-12 degrees after level ground (its choice 13), seed 2's
+    "its choice holds 10, and its other two walkers ... 13 each": the claims each holds in
+    walkers/theta25-seed<seed>/claims/claims.csv."""
+    text = doc_text("results.md")
+    held = theta25_held(1)
+    said = re.search(r"but hold (\d+), (\d+) and (\d+) of 14", text)
     assert said, "results.md: no 'but hold N, N and N of 14'"
     assert [int(v) for v in said.groups()] == [held[w] for w in ("generation-58-best", "generation-67-best", "generation-24-best")]
     assert held["theta25-seed1"] == 13
+    held = theta25_held(2)
+    said = re.search(r"In seed 2 its choice holds (\d+), and its other two walkers, [^,]+, (\d+) each", text)
+    assert said, "results.md: no 'In seed 2 its choice holds N, and its other two walkers, ..., N each'"
+    assert int(said.group(1)) == held["theta25-seed2"]
+    assert {int(said.group(2))} == {held["generation-31-best"], held["generation-65-best"]}
