@@ -27,10 +27,13 @@ Covered:
   levers/theta0-top/exudyn-12deg/ and mujoco-10-13deg/parameter_ranges.csv
 - docs/results.md, the claims every-claim-updown-f70-theta25 seeds 1 and 2's walkers hold <-
   walkers/theta25-seed1/ and -seed2/claims/claims.csv
+- docs/results.md, the levers row of the validation ranked by its groups' mean <-
+  levers/validation-groups/validation_groups.json and claims/claims.csv
 """
 from __future__ import annotations
 
 import csv
+import json
 import math
 import re
 from decimal import ROUND_HALF_EVEN, ROUND_HALF_UP, Decimal
@@ -359,3 +362,25 @@ def test_the_theta25_walkers_claims_are_their_claims_csv():
     assert said, "results.md: no 'In seed 2 its choice holds N, and its other two walkers, ..., N each'"
     assert int(said.group(1)) == held["theta25-seed2"]
     assert {int(said.group(2))} == {held["generation-31-best"], held["generation-65-best"]}
+
+
+def test_the_group_mean_row_is_its_validation_groups_and_claims_csv():
+    """The levers row of the validation ranked by its groups' mean: "13 of the 38 runs choose another
+    walker" <- levers/validation-groups/validation_groups.json, and each "RUN: new (own)" pair the
+    claims csv beside it measured <- its claims.csv (the run's column and its new choice's)."""
+    here = "results/calibrated-foot/levers/validation-groups"
+    choices = json.loads((FIGURES / here / "validation_groups.json").read_text())
+    row = next(cells for cells in doc_table("results.md", "| config | what changes | genomes that walk all five |") if cells[0].startswith("the validation ranked by the mean"))
+    said = re.search(r"(\d+) of the (\d+) runs choose another walker", row[3])
+    assert said and [int(v) for v in said.groups()] == [sum(c["changes"] for c in choices.values()), len(choices)]
+    rows = read_csv(f"{here}/claims/claims.csv")
+    held = {c[:-len(": holds")]: sum(r[c].startswith("yes") for r in rows) for c in rows[0] if c.endswith(": holds")}
+    pairs = {"f70 seed 1, restarts3 seed 1 and margin seed 1": ("every-claim-updown-f70-seed1-generation-49-best", "every-claim-updown-f70-seed1"),
+             "margin seed 3": ("margin-seed3-search-1-generation-78-10", "margin-seed3"),
+             "restarts3 seed 3": ("restarts3-seed3-search-2-generation-68-best", "restarts3-seed3"),
+             "draws4 seed 2": ("draws4-seed2-generation-67-5", "draws4-seed2"),
+             "theta25 seed 2": ("generation-31-best", "theta25-seed2")}
+    for label, (new, own) in pairs.items():
+        shown = re.search(re.escape(label) + r": \**(\d+)\** \((\d+)\)", row[4])
+        assert shown, f"results.md group-mean row: no '{label}: N (N)'"
+        assert [int(v) for v in shown.groups()] == [held[new], held[own]], f"{label}: {shown.group(0)}"

@@ -304,13 +304,42 @@ def test_the_forward_ties_walker_is_the_one_it_chooses_from_the_runs_record(run,
     assert json.loads(summary.read_text())["fitness_m"] == exudyn
 
 
+#: levers/validation-groups/: the run, the walker folder of its group-mean choice, and its paper trial in Exudyn
+GROUP_CHOICES = [("every-claim-updown-f70-seed1", "every-claim-updown-f70-seed1-generation-49-best", 3.2832540481080987),
+                 ("levers/margin-seed3", "margin-seed3-search-1-generation-78-10", 3.6775326488452773),
+                 ("levers/restarts3-seed3", "restarts3-seed3-search-2-generation-68-best", 3.646982521300491),
+                 ("levers/draws4-seed2", "draws4-seed2-generation-67-5", 3.5086942651291895)]
+
+
+@pytest.mark.parametrize("run, name, exudyn", GROUP_CHOICES)
+def test_the_group_means_walkers_are_their_runs_confirmed_walkers(run, name, exudyn):
+    """levers/validation-groups/NAME/best.json is the walker validation_groups.json names as RUN's
+    group-mean choice, not RUN's own, with the genes RUN confirmed for it; its paper-trial study holds
+    the distance the slow test replays in Exudyn."""
+    folder = RESULTS / "calibrated-foot" / run
+    here = RESULTS / "calibrated-foot" / "levers" / "validation-groups"
+    genome = json.loads((here / name / "best.json").read_text())
+    choice = json.loads((here / "validation_groups.json").read_text())[folder.name]
+    assert choice["changes"] and genome["source"] == choice["group_choice"] != choice["run_choice"]
+    confirmed = [r["genes"] for r in json.loads((folder / "confirm.json").read_text())["rows"]]
+    assert genome["genes"] in confirmed and genome["genes"] != json.loads((folder / "best.json").read_text())["genes"]
+    fitness = json.loads((here / name / "studies" / "paper-trial" / "summary.json").read_text())["fitness_m"]
+    assert fitness == exudyn
+
+
+#: the walkers another choice rule picks from a committed run (levers/tie-forward/, levers/validation-groups/):
+#: each genome file and its paper trial in Exudyn
+OTHER_CHOICES = ([(f"levers/tie-forward/{name}/genome.json", exudyn) for _, name, exudyn in TIE_FORWARD]
+                 + [(f"levers/validation-groups/{name}/best.json", exudyn) for _, name, exudyn in GROUP_CHOICES])
+
+
 @pytest.mark.slow
-@pytest.mark.parametrize("run, name, exudyn", TIE_FORWARD)
-def test_the_forward_ties_walkers_replay_in_exudyn_to_the_bit(run, name, exudyn, tmp_path):
+@pytest.mark.parametrize("genome, exudyn", OTHER_CHOICES)
+def test_the_other_rules_walkers_replay_in_exudyn_to_the_bit(genome, exudyn, tmp_path):
     from tailwalker.studies.cli import main
 
-    genome = RESULTS / "calibrated-foot" / "levers" / "tie-forward" / name / "genome.json"
-    assert main(["trial", "--genome", str(genome), "--engine", "exudyn", "--out", str(tmp_path)]) == 0
+    path = RESULTS / "calibrated-foot" / genome
+    assert main(["trial", "--genome", str(path), "--engine", "exudyn", "--out", str(tmp_path)]) == 0
     assert json.loads((tmp_path / "summary.json").read_text())["fitness_m"] == exudyn
 
 
