@@ -4,11 +4,11 @@ Run: python benchmarks/validation_groups.py RUN [RUN ...] --out DIR
 
 A validated run (evolve/validation.py) reports the walker that walks the most validation trials.
 Its trials come in groups of unequal size: a step to one slope at ten times and two solver steps is
-20 trials, a start on one slope 2, a further scenario 2. The claims count kinds, not trials: the slope
+20 trials, a start on one slope 2, a scenario 2 (or 10-20 with its change moved to ten times). The claims count kinds, not trials: the slope
 range after level ground is one claim, each scenario another. This reads each RUN's
 ``validation.csv`` and scores every walker both ways: the count of trials walked (the run's rule),
-and the mean over its groups (a step or a start to one slope, a scenario by name, every solver step
-in the group) of the fraction walked, ties going to the count and then the Exudyn fitness. Where the
+and the mean over its groups (a step or a start to one slope, a scenario by name, each at all its
+times and solver steps) of the fraction walked, ties going to the count and then the Exudyn fitness. Where the
 two choose different walkers, the claims of both (``tailwalker study claims``) say which rule is the
 better guide.
 
@@ -28,11 +28,11 @@ from pathlib import Path
 
 
 def group(row: dict[str, str]) -> str:
-    """The validation group a trial belongs to: a step or start to one slope, or a scenario by name
-    (its solver step, ``@0.5ms``, left out: one group holds every step)."""
+    """The validation group a trial belongs to: a step or start to one slope, or a scenario by name,
+    its time and solver step (``-at-14.1s``, ``@0.5ms``) left out: one group holds every time and step."""
     if row["kind"] in ("step", "start"):
         return f"{row['kind']} {row['slope_deg']} deg"
-    return re.sub(r"@.*$", "", row["profile"])
+    return re.sub(r"-at-[\d.]+s$", "", re.sub(r"@.*$", "", row["profile"]))
 
 
 def score_walkers(rows: list[dict[str, str]]) -> list[dict]:

@@ -379,7 +379,8 @@ def test_the_group_mean_row_is_its_validation_groups_and_claims_csv():
              "margin seed 3": ("margin-seed3-search-1-generation-78-10", "margin-seed3"),
              "restarts3 seed 3": ("restarts3-seed3-search-2-generation-68-best", "restarts3-seed3"),
              "draws4 seed 2": ("draws4-seed2-generation-67-5", "draws4-seed2"),
-             "theta25 seed 2": ("generation-31-best", "theta25-seed2")}
+             "theta25 seed 2": ("generation-31-best", "theta25-seed2"),
+             "every-claim-draws seed 1": ("every-claim-draws-seed1-generation-77-best", "every-claim-draws-seed1")}
     for label, (new, own) in pairs.items():
         shown = re.search(re.escape(label) + r": \**(\d+)\** \((\d+)\)", row[4])
         assert shown, f"results.md group-mean row: no '{label}: N (N)'"

@@ -308,19 +308,25 @@ def test_the_forward_ties_walker_is_the_one_it_chooses_from_the_runs_record(run,
 GROUP_CHOICES = [("every-claim-updown-f70-seed1", "every-claim-updown-f70-seed1-generation-49-best", 3.2832540481080987),
                  ("levers/margin-seed3", "margin-seed3-search-1-generation-78-10", 3.6775326488452773),
                  ("levers/restarts3-seed3", "restarts3-seed3-search-2-generation-68-best", 3.646982521300491),
-                 ("levers/draws4-seed2", "draws4-seed2-generation-67-5", 3.5086942651291895)]
+                 ("levers/draws4-seed2", "draws4-seed2-generation-67-5", 3.5086942651291895),
+                 ("every-claim-draws-seed1", "every-claim-draws-seed1-generation-77-best", 3.5129427297057085)]
+#: levers/validation-groups/: a walker neither rule chooses, measured for its claims
+UNCHOSEN = [("every-claim-phase-seed2", "phase-seed2-generation-65-4", 3.441960271246148)]
 
 
-@pytest.mark.parametrize("run, name, exudyn", GROUP_CHOICES)
+@pytest.mark.parametrize("run, name, exudyn", GROUP_CHOICES + UNCHOSEN)
 def test_the_group_means_walkers_are_their_runs_confirmed_walkers(run, name, exudyn):
     """levers/validation-groups/NAME/best.json is the walker validation_groups.json names as RUN's
-    group-mean choice, not RUN's own, with the genes RUN confirmed for it; its paper-trial study holds
-    the distance the slow test replays in Exudyn."""
+    group-mean choice, not RUN's own (an unchosen walker: neither), with the genes RUN confirmed for
+    it; its paper-trial study holds the distance the slow test replays in Exudyn."""
     folder = RESULTS / "calibrated-foot" / run
     here = RESULTS / "calibrated-foot" / "levers" / "validation-groups"
     genome = json.loads((here / name / "best.json").read_text())
     choice = json.loads((here / "validation_groups.json").read_text())[folder.name]
-    assert choice["changes"] and genome["source"] == choice["group_choice"] != choice["run_choice"]
+    if (run, name, exudyn) in UNCHOSEN:
+        assert genome["source"] not in (choice["group_choice"], choice["run_choice"])
+    else:
+        assert choice["changes"] and genome["source"] == choice["group_choice"] != choice["run_choice"]
     confirmed = [r["genes"] for r in json.loads((folder / "confirm.json").read_text())["rows"]]
     assert genome["genes"] in confirmed and genome["genes"] != json.loads((folder / "best.json").read_text())["genes"]
     fitness = json.loads((here / name / "studies" / "paper-trial" / "summary.json").read_text())["fitness_m"]
@@ -330,7 +336,7 @@ def test_the_group_means_walkers_are_their_runs_confirmed_walkers(run, name, exu
 #: the walkers another choice rule picks from a committed run (levers/tie-forward/, levers/validation-groups/):
 #: each genome file and its paper trial in Exudyn
 OTHER_CHOICES = ([(f"levers/tie-forward/{name}/genome.json", exudyn) for _, name, exudyn in TIE_FORWARD]
-                 + [(f"levers/validation-groups/{name}/best.json", exudyn) for _, name, exudyn in GROUP_CHOICES])
+                 + [(f"levers/validation-groups/{name}/best.json", exudyn) for _, name, exudyn in GROUP_CHOICES + UNCHOSEN])
 
 
 @pytest.mark.slow
