@@ -25,8 +25,8 @@ Covered:
   levers/claims-step-size/claims/claims.csv
 - docs/results.md, the settings that walk 10-13 degrees per theta0 <- the walking rows of
   levers/theta0-top/exudyn-12deg/ and mujoco-10-13deg/parameter_ranges.csv
-- docs/results.md, the claims every-claim-updown-f70-theta25 seeds 1 and 2's walkers hold <-
-  walkers/theta25-seed1/ and -seed2/claims/claims.csv
+- docs/results.md, the claims every-claim-updown-f70-theta25 seeds 1-3's walkers hold <-
+  walkers/theta25-seed1/, -seed2/ and -seed3/claims/claims.csv
 - docs/results.md, the levers row of the validation ranked by its groups' mean <-
   levers/validation-groups/validation_groups.json and claims/claims.csv
 """
@@ -362,6 +362,10 @@ def test_the_theta25_walkers_claims_are_their_claims_csv():
     assert said, "results.md: no 'In seed 2 its choice holds N, and its other two walkers, ..., N each'"
     assert int(said.group(1)) == held["theta25-seed2"]
     assert {int(said.group(2))} == {held["generation-31-best"], held["generation-65-best"]}
+    held = theta25_held(3)
+    said = re.search(r"Seed 3's choice holds (\d+) .*?, its other two walkers (\d+) and (\d+)", text)
+    assert said, "results.md: no 'Seed 3's choice holds N ..., its other two walkers N and N'"
+    assert [int(v) for v in said.groups()] == [held[w] for w in ("theta25-seed3", "generation-53-best", "generation-70-best")]
 
 
 def test_the_group_mean_row_is_its_validation_groups_and_claims_csv():
