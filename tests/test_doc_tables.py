@@ -349,8 +349,8 @@ def theta25_held(seed: int) -> dict[str, int]:
 def test_the_theta25_walkers_claims_are_their_claims_csv():
     """results.md's claims of every-claim-updown-f70-theta25's walkers: seed 1's "hold 12, 12 and 10
     of 14" for its three walkers that walk 9-12 degrees after level ground (its choice 13), seed 2's
-    "its choice holds 10, and its other two walkers ... 13 each": the claims each holds in
-    walkers/theta25-seed<seed>/claims/claims.csv."""
+    "its choice holds 10, and its other two walkers ... 13 each", seed 3's "choice holds 13 ..., its
+    other two walkers 11 and 8": the claims each holds in walkers/theta25-seed<seed>/claims/claims.csv."""
     text = doc_text("results.md")
     held = theta25_held(1)
     said = re.search(r"but hold (\d+), (\d+) and (\d+) of 14", text)
