@@ -4,13 +4,13 @@ Run: python benchmarks/validation_groups.py RUN [RUN ...] --out DIR
 
 A validated run (evolve/validation.py) reports the walker that walks the most validation trials.
 Its trials come in groups of unequal size: a step to one slope at ten times and two solver steps is
-20 trials, a start on one slope 2, a scenario 2 (or 10-20 with its change moved to ten times). The claims count kinds, not trials: the slope
-range after level ground is one claim, each scenario another. This reads each RUN's
-``validation.csv`` and scores every walker both ways: the count of trials walked (the run's rule),
-and the mean over its groups (a step or a start to one slope, a scenario by name, each at all its
-times and solver steps) of the fraction walked, ties going to the count and then the Exudyn fitness. Where the
-two choose different walkers, the claims of both (``tailwalker study claims``) say which rule is the
-better guide.
+20 trials, a start on one slope 2, a scenario 2 (or 10-20 with its change moved to ten times). The
+claims count kinds, not trials: the slope range after level ground is one claim, each scenario
+another. This reads each RUN's ``validation.csv`` and scores every walker both ways: the count of
+trials walked (the run's rule), and the mean over its groups (a step or a start to one slope, a
+scenario by name, each at all its times and solver steps) of the fraction walked, ties going to the
+count and then the Exudyn fitness. Where the two choose different walkers, the claims of both
+(``tailwalker study claims``) say which rule is the better guide.
 
 Writes ``validation_groups.csv`` (one row per run and walker: the count, the group mean, its worst
 group, and which rule chooses it), ``validation_groups.json`` (per run, the two choices) and

@@ -340,10 +340,15 @@ def test_the_theta0_top_table_counts_its_parameter_ranges_csvs():
                 assert found[float(theta0)][0] == int(walks), f"{at}: {theta0}: {walks} against {found[float(theta0)]}"
 
 
+def claims_held(relative: str) -> dict[str, int]:
+    """How many claims each controller (column) of a committed ``study claims`` claims.csv holds."""
+    rows = read_csv(relative)
+    return {c[:-len(": holds")]: sum(r[c].startswith("yes") for r in rows) for c in rows[0] if c.endswith(": holds")}
+
+
 def theta25_held(seed: int) -> dict[str, int]:
     """The claims each controller of walkers/theta25-seed<seed>/claims/claims.csv holds."""
-    rows = read_csv(f"results/calibrated-foot/walkers/theta25-seed{seed}/claims/claims.csv")
-    return {c[:-len(": holds")]: sum(r[c].startswith("yes") for r in rows) for c in rows[0] if c.endswith(": holds")}
+    return claims_held(f"results/calibrated-foot/walkers/theta25-seed{seed}/claims/claims.csv")
 
 
 def test_the_theta25_walkers_claims_are_their_claims_csv():
@@ -369,7 +374,7 @@ def test_the_theta25_walkers_claims_are_their_claims_csv():
 
 
 def test_the_group_mean_row_is_its_validation_groups_and_claims_csv():
-    """The levers row of the validation ranked by its groups' mean: "13 of the 38 runs choose another
+    """The levers row of the validation ranked by its groups' mean: "N of the 38 runs choose another
     walker" <- levers/validation-groups/validation_groups.json, and each "RUN: new (own)" pair the
     claims csv beside it measured <- its claims.csv (the run's column and its new choice's)."""
     here = "results/calibrated-foot/levers/validation-groups"
@@ -377,8 +382,7 @@ def test_the_group_mean_row_is_its_validation_groups_and_claims_csv():
     row = next(cells for cells in doc_table("results.md", "| config | what changes | genomes that walk all five |") if cells[0].startswith("the validation ranked by the mean"))
     said = re.search(r"(\d+) of the (\d+) runs choose another walker", row[3])
     assert said and [int(v) for v in said.groups()] == [sum(c["changes"] for c in choices.values()), len(choices)]
-    rows = read_csv(f"{here}/claims/claims.csv")
-    held = {c[:-len(": holds")]: sum(r[c].startswith("yes") for r in rows) for c in rows[0] if c.endswith(": holds")}
+    held = claims_held(f"{here}/claims/claims.csv")
     pairs = {"f70 seed 1, restarts3 seed 1 and margin seed 1": ("every-claim-updown-f70-seed1-generation-49-best", "every-claim-updown-f70-seed1"),
              "margin seed 3": ("margin-seed3-search-1-generation-78-10", "margin-seed3"),
              "restarts3 seed 3": ("restarts3-seed3-search-2-generation-68-best", "restarts3-seed3"),
