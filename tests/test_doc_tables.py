@@ -374,7 +374,7 @@ def test_the_theta25_walkers_claims_are_their_claims_csv():
 
 
 def test_the_group_mean_row_is_its_validation_groups_and_claims_csv():
-    """The levers row of the validation ranked by its groups' mean: "N of the 38 runs choose another
+    """The levers row of the validation ranked by its groups' mean: "N of the 39 runs choose another
     walker" <- levers/validation-groups/validation_groups.json, and each "RUN: new (own)" pair the
     claims csv beside it measured <- its claims.csv (the run's column and its new choice's)."""
     here = "results/calibrated-foot/levers/validation-groups"
