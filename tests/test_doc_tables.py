@@ -27,6 +27,9 @@ Covered:
   levers/theta0-top/exudyn-12deg/ and mujoco-10-13deg/parameter_ranges.csv
 - docs/results.md, the claims every-claim-updown-f70-theta25 seeds 1-3's walkers hold <-
   walkers/theta25-seed1/, -seed2/ and -seed3/claims/claims.csv
+- docs/results.md, the levers row of every-claim-updown-f70-steep125: its walkers' claims <-
+  walkers/steep125-seed<seed>/claims/claims.csv, their falls on 11.5 degrees after level ground <-
+  levers/steep125-seed<seed>/validation.csv
 - docs/results.md, the levers row of the validation ranked by its groups' mean <-
   levers/validation-groups/validation_groups.json and claims/claims.csv
 """
@@ -371,6 +374,33 @@ def test_the_theta25_walkers_claims_are_their_claims_csv():
     said = re.search(r"Seed 3's choice holds (\d+) .*?, its other two walkers (\d+) and (\d+)", text)
     assert said, "results.md: no 'Seed 3's choice holds N ..., its other two walkers N and N'"
     assert [int(v) for v in said.groups()] == [held[w] for w in ("theta25-seed3", "generation-53-best", "generation-70-best")]
+
+
+STEEP125_WALKERS = {1: ("generation-68-best", "generation-69-best")}
+
+
+def test_the_steep125_row_is_its_walkers_claims_and_validation_csv():
+    """The levers row of every-claim-updown-f70-steep125, seed by seed: "the choice holds N of 14 ...
+    its other two walkers hold N and N" <- walkers/steep125-seed<seed>/claims/claims.csv, and "falls
+    on 11.5 degrees after level ground at N to N of its 20 validation steps there" <- the fewest and
+    most of each walker's 11.5-degree validation steps (all times, both solver steps) that do not
+    walk in levers/steep125-seed<seed>/validation.csv."""
+    row = next(cells for cells in doc_table("results.md", "| config | what changes | genomes that walk all five |")
+               if cells[0].startswith("every-claim-updown-f70-steep125.toml"))
+    falls = []
+    for seed, others in STEEP125_WALKERS.items():
+        held = claims_held(f"results/calibrated-foot/walkers/steep125-seed{seed}/claims/claims.csv")
+        said = re.search(rf"seed {seed}: the choice holds (\d+) of 14: .*?its other two walkers hold (\d+) and (\d+)", row[4])
+        assert said, f"results.md steep125 row: no 'seed {seed}: the choice holds N of 14 ... hold N and N'"
+        assert [int(v) for v in said.groups()] == [held[f"steep125-seed{seed}"], *(held[w] for w in others)]
+        steps = [r for r in read_csv(f"results/calibrated-foot/levers/steep125-seed{seed}/validation.csv")
+                 if r["kind"] == "step" and float(r["slope_deg"]) == 11.5]
+        for source in {r["source"] for r in steps}:
+            mine = [r for r in steps if r["source"] == source]
+            assert len(mine) == 20
+            falls.append(sum(r["walks"] != "true" for r in mine))
+    said = re.search(r"falls on 11.5 degrees after level ground at (\d+) to (\d+) of its 20 validation steps", row[6])
+    assert said and [int(v) for v in said.groups()] == [min(falls), max(falls)], (said and said.group(0), falls)
 
 
 def test_the_group_mean_row_is_its_validation_groups_and_claims_csv():

@@ -511,3 +511,15 @@ def test_every_claim_updown_f70_theta25_is_margin_as_one_search_with_theta0_to_0
     """One search a seed with theta0's range topped at 0.25 rad; everything else margin's."""
     assert config_differences("every-claim-updown-f70-theta25.toml", "every-claim-updown-f70-margin.toml") == \
         ["evolution.restarts: 1 -> 3", "ranges.theta0: [0.0, 0.25] -> [0.0, 0.2]"]
+
+
+def test_every_claim_updown_f70_steep125_is_theta25_with_its_steep_step_at_125_degrees():
+    """One training profile changes: level-steep's step from level ground, 11.5 degrees at 6 s, to
+    12.5 degrees at 6 s; the search's other profiles, the validation and the ranges are theta25's."""
+    steep, theta25 = (load_config(CONFIG.with_name(n)).to_dict() for n in
+                      ("every-claim-updown-f70-steep125.toml", "every-claim-updown-f70-theta25.toml"))
+    assert [d.split(":")[0] for d in differences(steep, theta25)] == ["trial.extra_scenarios"]
+    new, old = (cfg["trial"]["extra_scenarios"] for cfg in (steep, theta25))
+    changed = [(a, b) for a, b in zip(new, old, strict=True) if a != b]
+    assert [(a["name"], a["times"], a["slopes_deg"], b["name"], b["times"], b["slopes_deg"]) for a, b in changed] == \
+        [("level-steep-125", [0.0, 6.0], [0.0, 12.5], "level-steep", [0.0, 6.0], [0.0, 11.5])]
