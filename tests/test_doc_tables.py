@@ -376,23 +376,30 @@ def test_the_theta25_walkers_claims_are_their_claims_csv():
     assert [int(v) for v in said.groups()] == [held[w] for w in ("theta25-seed3", "generation-53-best", "generation-70-best")]
 
 
-STEEP125_WALKERS = {1: ("generation-68-best", "generation-69-best")}
+#: counts as the rows write them in words
+WORDS = ("no", "one", "two", "three", "four", "five", "six", "seven", "eight", "nine", "ten", "eleven", "twelve")
+STEEP125_WALKERS = {1: ("generation-68-best", "generation-69-best"),
+                    2: ("generation-63-best", "generation-39-best", "generation-50-best", "generation-64-2",
+                        "generation-66-best")}
 
 
 def test_the_steep125_row_is_its_walkers_claims_and_validation_csv():
     """The levers row of every-claim-updown-f70-steep125, seed by seed: "the choice holds N of 14 ...
-    its other two walkers hold N and N" <- walkers/steep125-seed<seed>/claims/claims.csv, and "falls
-    on 11.5 degrees after level ground at N to N of its 20 validation steps there" <- the fewest and
-    most of each walker's 11.5-degree validation steps (all times, both solver steps) that do not
-    walk in levers/steep125-seed<seed>/validation.csv."""
+    walkers hold N, ... and N" <- walkers/steep125-seed<seed>/claims/claims.csv (the walkers of
+    :data:`STEEP125_WALKERS` in its order); "ten of its twelve walkers ... (walkers.csv: A-B m/s)" <-
+    seed 2's walkers.csv, those under the claim's floor and their range; and "falls on 11.5 degrees
+    after level ground at N to N of its 20 validation steps there" <- the fewest and most of each
+    walker's 11.5-degree validation steps (all times, both solver steps) that do not walk in
+    levers/steep125-seed<seed>/validation.csv."""
     row = next(cells for cells in doc_table("results.md", "| config | what changes | genomes that walk all five |")
                if cells[0].startswith("every-claim-updown-f70-steep125.toml"))
     falls = []
     for seed, others in STEEP125_WALKERS.items():
         held = claims_held(f"results/calibrated-foot/walkers/steep125-seed{seed}/claims/claims.csv")
-        said = re.search(rf"seed {seed}: the choice holds (\d+) of 14: .*?its other two walkers hold (\d+) and (\d+)", row[4])
-        assert said, f"results.md steep125 row: no 'seed {seed}: the choice holds N of 14 ... hold N and N'"
-        assert [int(v) for v in said.groups()] == [held[f"steep125-seed{seed}"], *(held[w] for w in others)]
+        said = re.search(rf"seed {seed}: the choice holds (\d+) of 14: .*?walkers hold ((?:\d+, )*\d+ and \d+)", row[4])
+        assert said, f"results.md steep125 row: no 'seed {seed}: the choice holds N of 14 ... walkers hold N, ... and N'"
+        assert [int(v) for v in re.findall(r"\d+", " ".join(said.groups()))] == [
+            held[f"steep125-seed{seed}"], *(held[w] for w in others)]
         steps = [r for r in read_csv(f"results/calibrated-foot/levers/steep125-seed{seed}/validation.csv")
                  if r["kind"] == "step" and float(r["slope_deg"]) == 11.5]
         for source in {r["source"] for r in steps}:
@@ -401,6 +408,13 @@ def test_the_steep125_row_is_its_walkers_claims_and_validation_csv():
             falls.append(sum(r["walks"] != "true" for r in mine))
     said = re.search(r"falls on 11.5 degrees after level ground at (\d+) to (\d+) of its 20 validation steps", row[6])
     assert said and [int(v) for v in said.groups()] == [min(falls), max(falls)], (said and said.group(0), falls)
+    speeds = [float(r["speed_first_segment_mps"])
+              for r in read_csv("results/calibrated-foot/walkers/steep125-seed2/walkers.csv")]
+    slow = [v for v in speeds if v < 0.136]
+    said = re.search(r"as (\w+) of its (\w+) walkers do in the paper trial \(walkers.csv: ([\d.]+)-([\d.]+) m/s\)", row[6])
+    assert said, "results.md steep125 row: no 'as N of its N walkers do in the paper trial (walkers.csv: A-B m/s)'"
+    assert [WORDS.index(said.group(1)), WORDS.index(said.group(2))] == [len(slow), len(speeds)]
+    assert [float(said.group(3)), float(said.group(4))] == [round(min(slow), 3), round(max(slow), 3)]
 
 
 def test_the_group_mean_row_is_its_validation_groups_and_claims_csv():
