@@ -437,3 +437,48 @@ def test_the_group_mean_row_is_its_validation_groups_and_claims_csv():
         shown = re.search(re.escape(label) + r": \**(\d+)\** \((\d+)\)", row[4])
         assert shown, f"results.md group-mean row: no '{label}: N (N)'"
         assert [int(v) for v in shown.groups()] == [held[new], held[own]], f"{label}: {shown.group(0)}"
+
+
+#: the step-timing table's walkers, and the prefix of their scans under step-timing/ (``<prefix>-<slope>deg-<engine>``)
+STEP_TIMING_SCANS = {"every-claim-dense seed 1": "dense-seed1", "every-claim-dense seed 2": "dense-seed2",
+                     "every-claim-validated seed 3": "validated-seed3", "every-claim-updown-f70 seed 1": "updown-f70-seed1",
+                     "every-claim-updown seed 2": "updown-seed2",
+                     "every-claim-phase seed 2, generation 65 #4": "phase-seed2-g65-4",
+                     "restarts3 seed 3, search 2's generation 68 best": "restarts3-seed3-g68",
+                     "steep125 seed 2 (generation 44's best)": "steep125-seed2",
+                     "steep125 seed 2, generation 63's best": "steep125-seed2-g63"}
+
+
+def scan_words(relative: str, engine: str) -> str:
+    """A step-timing.csv as the table writes it: "N of M (falls at 4.2-4.4, 5.1 s)" in Exudyn
+    (neighbouring times 0.1 s apart as one window; "N of M" alone when every time walks), "N" in
+    MuJoCo."""
+    rows = read_csv(relative)
+    walked = sum(r["walks"] == "True" for r in rows)
+    if engine == "mujoco":
+        return str(walked)
+    windows: list[list[float]] = []
+    for t in (float(r["step_s"]) for r in rows if r["walks"] != "True"):
+        if windows and abs(t - windows[-1][-1] - 0.1) < 1e-6:
+            windows[-1].append(t)
+        else:
+            windows.append([t])
+    falls = ", ".join(f"{w[0]:.1f}" if len(w) == 1 else f"{w[0]:.1f}-{w[-1]:.1f}" for w in windows)
+    return f"{walked} of {len(rows)}" + (f" (falls at {falls} s)" if falls else "")
+
+
+def test_the_step_timing_table_is_its_scans_csv():
+    """Each cell of results.md's step-timing table, "N of 31 (falls at ... s) / M" <- the walker's
+    step-timing.csv in Exudyn and in MuJoCo (step-timing/<prefix>-<slope>deg-<engine>/); an empty
+    cell has no scan."""
+    rows = doc_table("results.md", "| walker | 7 degrees after level ground: walks, in Exudyn / MuJoCo |")
+    assert [r[0] for r in rows[1:]] == list(STEP_TIMING_SCANS)
+    for row in rows[1:]:
+        prefix = STEP_TIMING_SCANS[row[0]]
+        for slope, cell in zip((7, 12), row[1:3]):
+            folder = f"results/calibrated-foot/step-timing/{prefix}-{slope}deg"
+            if not cell:
+                assert not (FIGURES / f"{folder}-exudyn").exists(), f"{row[0]}: {slope} degrees scanned, not shown"
+                continue
+            words = [scan_words(f"{folder}-{engine}/step-timing.csv", engine) for engine in ("exudyn", "mujoco")]
+            assert cell == " / ".join(words), (row[0], slope)
