@@ -390,7 +390,9 @@ def test_the_steep125_row_is_its_walkers_claims_and_validation_csv():
     seed 2's walkers.csv, those under the claim's floor and their range; and "falls on 11.5 degrees
     after level ground at N to N of its 20 validation steps there" <- the fewest and most of each
     walker's 11.5-degree validation steps (all times, both solver steps) that do not walk in
-    levers/steep125-seed<seed>/validation.csv."""
+    levers/steep125-seed<seed>/validation.csv; seed 3 (no walker) and the verdict, "not kept: N of 3
+    seeds hold every claim (N, N and N of 14" <- claims-updown-f70-steep125/claims.csv, the three runs
+    side by side (seeds 1 and 2 as their walkers' claims.csv count them)."""
     row = next(cells for cells in doc_table("results.md", "| config | what changes | genomes that walk all five |")
                if cells[0].startswith("every-claim-updown-f70-steep125.toml"))
     falls = []
@@ -406,6 +408,14 @@ def test_the_steep125_row_is_its_walkers_claims_and_validation_csv():
             mine = [r for r in steps if r["source"] == source]
             assert len(mine) == 20
             falls.append(sum(r["walks"] != "true" for r in mine))
+    runs = claims_held("results/calibrated-foot/claims-updown-f70-steep125/claims.csv")
+    said = re.search(r"seed 3: the choice holds (\d+) of 14", row[4])
+    assert said and int(said.group(1)) == runs["steep125-seed3"]
+    said = re.search(r"not kept: (\d+) of 3 seeds hold every claim \((\d+), (\d+) and (\d+) of 14", row[6])
+    held = [runs[f"steep125-seed{seed}"] for seed in (1, 2, 3)]
+    assert said and [int(v) for v in said.groups()] == [held.count(14), *held]
+    assert held[:2] == [claims_held(f"results/calibrated-foot/walkers/steep125-seed{seed}/claims/claims.csv")[f"steep125-seed{seed}"]
+                        for seed in (1, 2)]
     said = re.search(r"falls on 11.5 degrees after level ground at (\d+) to (\d+) of its 20 validation steps", row[6])
     assert said and [int(v) for v in said.groups()] == [min(falls), max(falls)], (said and said.group(0), falls)
     speeds = [float(r["speed_first_segment_mps"])

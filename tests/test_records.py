@@ -211,7 +211,8 @@ def test_the_paper_study_screened_in_mujoco_replays_to_the_bit(seed, fitness, ex
                                                  ("levers/theta25-seed2", 3.5659450153674133, 3.6437865524249053),
                                                  ("levers/theta25-seed3", 3.450361073614996, 3.6537245878535587),
                                                  ("levers/steep125-seed1", 3.365107621936303, 3.432470563770364),
-                                                 ("levers/steep125-seed2", 3.3992589366777146, 3.4647725606551507)])
+                                                 ("levers/steep125-seed2", 3.3992589366777146, 3.4647725606551507),
+                                                 ("levers/steep125-seed3", 3.6748989767342364, 3.842067962189499)])
 def test_the_every_claim_controllers_replay_to_the_bit(run, mujoco, exudyn, tmp_path):
     """The every-claim-f65, -select, -jitter, -validated, -draws, -dense, -phase, -updown and -updown-f70 runs and -updown-f70-best3's,
     -restarts3's, -updown-f62's, -updown-ground's, -updown-f70-pop30's, -updown-f70-capped's, -updown-f70-margin's, -updown-f70-draws4's, -updown-f70-theta25's and -updown-f70-steep125's (docs/results.md leads with them and its levers table), screened in MuJoCo: each best.json replays on the paper trial in MuJoCo, the engine it records, to the bit; its
@@ -276,7 +277,8 @@ def test_the_every_claim_controllers_replay_to_the_bit(run, mujoco, exudyn, tmp_
                                          ("levers/theta25-seed2", 3.6437865524249053),
                                          ("levers/theta25-seed3", 3.6537245878535587),
                                          ("levers/steep125-seed1", 3.432470563770364),
-                                         ("levers/steep125-seed2", 3.4647725606551507)])
+                                         ("levers/steep125-seed2", 3.4647725606551507),
+                                         ("levers/steep125-seed3", 3.842067962189499)])
 def test_the_every_claim_controllers_replay_in_exudyn_to_the_bit(run, exudyn, tmp_path):
     from tailwalker.studies.cli import main
 
