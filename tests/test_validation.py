@@ -523,3 +523,17 @@ def test_every_claim_updown_f70_steep125_is_theta25_with_its_steep_step_at_125_d
     changed = [(a, b) for a, b in zip(new, old, strict=True) if a != b]
     assert [(a["name"], a["times"], a["slopes_deg"], b["name"], b["times"], b["slopes_deg"]) for a, b in changed] == \
         [("level-steep-125", [0.0, 6.0], [0.0, 12.5], "level-steep", [0.0, 6.0], [0.0, 11.5])]
+
+
+def test_every_claim_updown_f70_steep3_is_steep125_with_two_more_steep_steps():
+    """Two training profiles are added after steep125's level-steep-125: the same step to 12.5
+    degrees from level ground at 6.25 and 6.5 s; everything else, the validation and the ranges
+    among it, is steep125's."""
+    three, steep = (load_config(CONFIG.with_name(n)).to_dict() for n in
+                    ("every-claim-updown-f70-steep3.toml", "every-claim-updown-f70-steep125.toml"))
+    assert [d.split(":")[0] for d in differences(three, steep)] == ["trial.extra_scenarios"]
+    new, old = (cfg["trial"]["extra_scenarios"] for cfg in (three, steep))
+    assert [p for p in new if p not in old] == [
+        {**next(p for p in old if isinstance(p, dict) and p["name"] == "level-steep-125"), "name": name,
+         "times": [0.0, at]} for name, at in (("level-steep-125-b", 6.25), ("level-steep-125-c", 6.5))]
+    assert [p for p in new if p in old] == old
