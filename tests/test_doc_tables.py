@@ -44,6 +44,8 @@ from pathlib import Path
 
 import pytest
 
+from tailwalker.evolve.paper_numbers import SPEED_LEVEL, TOLERANCE
+
 ROOT = Path(__file__).resolve().parent.parent
 DOCS = ROOT / "docs"
 FIGURES = DOCS / "figures"
@@ -395,9 +397,10 @@ def test_the_steep125_row_is_its_walkers_claims_and_validation_csv():
     side by side (seeds 1 and 2 as their walkers' claims.csv count them)."""
     row = next(cells for cells in doc_table("results.md", "| config | what changes | genomes that walk all five |")
                if cells[0].startswith("every-claim-updown-f70-steep125.toml"))
-    falls = []
+    falls, choices = [], []
     for seed, others in STEEP125_WALKERS.items():
         held = claims_held(f"results/calibrated-foot/walkers/steep125-seed{seed}/claims/claims.csv")
+        choices.append(held[f"steep125-seed{seed}"])
         said = re.search(rf"seed {seed}: the choice holds (\d+) of 14: .*?walkers hold ((?:\d+, )*\d+ and \d+)", row[4])
         assert said, f"results.md steep125 row: no 'seed {seed}: the choice holds N of 14 ... walkers hold N, ... and N'"
         assert [int(v) for v in re.findall(r"\d+", " ".join(said.groups()))] == [
@@ -412,15 +415,14 @@ def test_the_steep125_row_is_its_walkers_claims_and_validation_csv():
     said = re.search(r"seed 3: the choice holds (\d+) of 14", row[4])
     assert said and int(said.group(1)) == runs["steep125-seed3"]
     said = re.search(r"not kept: (\d+) of 3 seeds hold every claim \((\d+), (\d+) and (\d+) of 14", row[6])
-    held = [runs[f"steep125-seed{seed}"] for seed in (1, 2, 3)]
-    assert said and [int(v) for v in said.groups()] == [held.count(14), *held]
-    assert held[:2] == [claims_held(f"results/calibrated-foot/walkers/steep125-seed{seed}/claims/claims.csv")[f"steep125-seed{seed}"]
-                        for seed in (1, 2)]
+    side_by_side = [runs[f"steep125-seed{seed}"] for seed in (1, 2, 3)]
+    assert said and [int(v) for v in said.groups()] == [side_by_side.count(14), *side_by_side]
+    assert side_by_side[:2] == choices
     said = re.search(r"falls on 11.5 degrees after level ground at (\d+) to (\d+) of its 20 validation steps", row[6])
     assert said and [int(v) for v in said.groups()] == [min(falls), max(falls)], (said and said.group(0), falls)
     speeds = [float(r["speed_first_segment_mps"])
               for r in read_csv("results/calibrated-foot/walkers/steep125-seed2/walkers.csv")]
-    slow = [v for v in speeds if v < 0.136]
+    slow = [v for v in speeds if v < SPEED_LEVEL.value * (1 - TOLERANCE)]  # under the claim's floor
     said = re.search(r"as (\w+) of its (\w+) walkers do in the paper trial \(walkers.csv: ([\d.]+)-([\d.]+) m/s\)", row[6])
     assert said, "results.md steep125 row: no 'as N of its N walkers do in the paper trial (walkers.csv: A-B m/s)'"
     assert [WORDS.index(said.group(1)), WORDS.index(said.group(2))] == [len(slow), len(speeds)]
