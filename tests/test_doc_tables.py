@@ -429,6 +429,47 @@ def test_the_steep125_row_is_its_walkers_claims_and_validation_csv():
     assert [float(said.group(3)), float(said.group(4))] == [round(min(slow), 3), round(max(slow), 3)]
 
 
+STEEP3_SEEDS = (1,)  # the seeds of every-claim-updown-f70-steep3 committed as levers/steep3-seed<seed>
+
+
+def test_the_steep3_row_is_its_runs_claims_and_scans_csv():
+    """The levers row of every-claim-updown-f70-steep3, seed by seed: "in MuJoCo N of M walk all 16
+    trials, in Exudyn N of the M confirmed" <- the run's generations.csv and confirm.csv; "N of 116
+    validation trials (the other two N and N)" <- its validation.csv, the choice first; "the choice
+    holds N of 14" <- claims-updown-f70-steep3/claims.csv; seed 1's scans, "12 degrees after level
+    ground at N of 31 step times (N in MuJoCo" and "9 degrees at N of 31 (falls at ... s)" <-
+    step-timing/steep3-seed1-*/step-timing.csv; "falls on 11.5 degrees after level ground at N of its
+    20 validation steps" <- the choice's 11.5-degree steps in validation.csv."""
+    row = next(cells for cells in doc_table("results.md", "| config | what changes | genomes that walk all five |")
+               if cells[0].startswith("every-claim-updown-f70-steep3.toml"))
+    held = claims_held("results/calibrated-foot/claims-updown-f70-steep3/claims.csv")
+    for seed in STEEP3_SEEDS:
+        run = f"results/calibrated-foot/levers/steep3-seed{seed}"
+        generations, confirmed = read_csv(f"{run}/generations.csv"), read_csv(f"{run}/confirm.csv")
+        said = re.search(rf"seed {seed}: in MuJoCo (\d+) of (\d+) walk all 16 trials, in Exudyn (\d+) of the (\d+) confirmed", row[2])
+        assert said and [int(v) for v in said.groups()] == [
+            sum(int(r["ok_trials"]) for r in generations), 15 * len(generations),
+            sum(r["exudyn_status"] == "ok" for r in confirmed), len(confirmed)]
+        trials = read_csv(f"{run}/validation.csv")
+        walked = {}
+        for r in trials:
+            walked.setdefault(r["source"], []).append(r["walks"] == "true")
+        choice = next(r["source"] for r in trials if r["selected"] == "true")
+        others = sorted((sum(w) for source, w in walked.items() if source != choice), reverse=True)
+        said = re.search(rf"seed {seed}: generation [^,]+, [\d.]+ / [\d.]+ m, (\d+) of (\d+) validation trials \(the other two (\d+) and (\d+)\)", row[3])
+        assert said and [int(v) for v in said.groups()] == [sum(walked[choice]), len(walked[choice]), *others]
+        said = re.search(rf"seed {seed}: the choice holds (\d+) of 14", row[4])
+        assert said and int(said.group(1)) == held[f"steep3-seed{seed}"]
+    assert re.search(rf"seed 1 holds {held['steep3-seed1']} of 14", row[6])
+    scans = "results/calibrated-foot/step-timing/steep3-seed1"
+    twelve = [scan_words(f"{scans}-12deg-{engine}/step-timing.csv", engine) for engine in ("exudyn", "mujoco")]
+    assert f"12 degrees after level ground at {twelve[0].split(' (')[0]} step times ({twelve[1]} in MuJoCo" in row[6]
+    assert f"9 degrees at {scan_words(f'{scans}-9deg-exudyn/step-timing.csv', 'exudyn')}" in row[6]
+    trials = read_csv("results/calibrated-foot/levers/steep3-seed1/validation.csv")
+    steps = [r for r in trials if r["selected"] == "true" and r["kind"] == "step" and float(r["slope_deg"]) == 11.5]
+    assert f"falls on 11.5 degrees after level ground at {sum(r['walks'] != 'true' for r in steps)} of its {len(steps)} validation steps" in row[6]
+
+
 def test_the_group_mean_row_is_its_validation_groups_and_claims_csv():
     """The levers row of the validation ranked by its groups' mean: "N of the 39 runs choose another
     walker" <- levers/validation-groups/validation_groups.json, and each "RUN: new (own)" pair the
@@ -458,7 +499,8 @@ STEP_TIMING_SCANS = {"every-claim-dense seed 1": "dense-seed1", "every-claim-den
                      "every-claim-phase seed 2, generation 65 #4": "phase-seed2-g65-4",
                      "restarts3 seed 3, search 2's generation 68 best": "restarts3-seed3-g68",
                      "steep125 seed 2 (generation 44's best)": "steep125-seed2",
-                     "steep125 seed 2, generation 63's best": "steep125-seed2-g63"}
+                     "steep125 seed 2, generation 63's best": "steep125-seed2-g63",
+                     "steep3 seed 1 (generation 78 #13)": "steep3-seed1"}
 
 
 def scan_words(relative: str, engine: str) -> str:
