@@ -436,7 +436,8 @@ def test_the_steep3_row_is_its_runs_claims_and_scans_csv():
     """The levers row of every-claim-updown-f70-steep3, seed by seed: "in MuJoCo N of M walk all 16
     trials, in Exudyn N of the M confirmed" <- the run's generations.csv and confirm.csv; "N of 116
     validation trials (the other two N and N)" <- its validation.csv, the choice first; "the choice
-    holds N of 14" <- claims-updown-f70-steep3/claims.csv; seed 1's scans, "12 degrees after level
+    holds N of 14" <- claims-updown-f70-steep3/claims.csv, "its other two walkers hold N and N" <-
+    walkers/steep3-seed<seed>/claims/claims.csv (the choice there as in the side by side); seed 1's scans, "12 degrees after level
     ground at N of 31 step times (N in MuJoCo" and "9 degrees at N of 31 (falls at ... s)" <-
     step-timing/steep3-seed1-*/step-timing.csv; "falls on 11.5 degrees after level ground at N of its
     20 validation steps" <- the choice's 11.5-degree steps in validation.csv."""
@@ -458,8 +459,11 @@ def test_the_steep3_row_is_its_runs_claims_and_scans_csv():
         others = sorted((sum(w) for source, w in walked.items() if source != choice), reverse=True)
         said = re.search(rf"seed {seed}: generation [^,]+, [\d.]+ / [\d.]+ m, (\d+) of (\d+) validation trials \(the other two (\d+) and (\d+)\)", row[3])
         assert said and [int(v) for v in said.groups()] == [sum(walked[choice]), len(walked[choice]), *others]
-        said = re.search(rf"seed {seed}: the choice holds (\d+) of 14", row[4])
-        assert said and int(said.group(1)) == held[f"steep3-seed{seed}"]
+        said = re.search(rf"seed {seed}: the choice holds (\d+) of 14: .*?other two walkers hold (\d+) and (\d+)", row[4])
+        walkers = claims_held(f"results/calibrated-foot/walkers/steep3-seed{seed}/claims/claims.csv")
+        assert said and [int(v) for v in said.groups()] == [held[f"steep3-seed{seed}"], *sorted(
+            (n for name, n in walkers.items() if name != f"steep3-seed{seed}"), reverse=True)]
+        assert walkers[f"steep3-seed{seed}"] == held[f"steep3-seed{seed}"]
     assert re.search(rf"seed 1 holds {held['steep3-seed1']} of 14", row[6])
     scans = "results/calibrated-foot/step-timing/steep3-seed1"
     twelve = [scan_words(f"{scans}-12deg-{engine}/step-timing.csv", engine) for engine in ("exudyn", "mujoco")]
