@@ -525,6 +525,58 @@ def scan_words(relative: str, engine: str) -> str:
     return f"{walked} of {len(rows)}" + (f" (falls at {falls} s)" if falls else "")
 
 
+TAU_COLUMNS = {"halved": "tau0.5", "0.1 s both": "tau0.1s", "x1.5": "tau1.5", "x2": "tau2.0", "x3": "tau3.0"}
+
+
+def walks_of(relative: str) -> int:
+    """How many step times of a committed step-timing.csv walk."""
+    return sum(r["walks"] == "True" for r in read_csv(relative))
+
+
+def test_the_tau_scaled_table_is_its_genomes_and_scans_csv():
+    """results.md's table of walkers with their time constants scaled: each genome file under
+    step-timing/tau-scaled/genomes/ is the genome it names with only tau_1 and tau_2 changed, to the
+    column's factor times the evolved value (0.1 s at least; 0.1 s both in that column); the evolved
+    time constants in the walker's cell are that genome's; each count is its MuJoCo scan's walks
+    ("as evolved": the step-timing table's scan); and "halving them moves the six walkers by A to +B
+    of 31, and in Exudyn steep3 seed 1's from N to M" <- the same csvs."""
+    from tailwalker.controller.genome import GENE_INDEX, GENES
+
+    here = "results/calibrated-foot/step-timing"
+    labels = {**STEP_TIMING_SCANS, "steep3 seed 1": "steep3-seed1", "steep125 seed 2": "steep125-seed2"}
+    table = doc_table("results.md", "| walker (tau_1, tau_2 as evolved) | as evolved |")
+    assert table[0][1:] == ["as evolved", *TAU_COLUMNS]
+    taus = [GENE_INDEX["tau_1"], GENE_INDEX["tau_2"]]
+    moves = []
+    for row in table[1:]:
+        label, evolved = re.fullmatch(r"(.+) \(([\d.]+), ([\d.]+) s\)", row[0]).group(1), row[0]
+        prefix = labels[label]
+        assert int(row[1]) == walks_of(f"{here}/{prefix}-12deg-mujoco/step-timing.csv")
+        for column, cell in zip(TAU_COLUMNS.values(), row[2:]):
+            genome = FIGURES / here / "tau-scaled" / "genomes" / f"{prefix}-{column}.json"
+            if not cell:
+                assert not genome.exists(), f"{prefix}-{column}: measured, not shown"
+                continue
+            scaled = json.loads(genome.read_text())
+            source = json.loads((FIGURES / "results" / "calibrated-foot" / scaled["scaled_from"]).read_text())["genes"]
+            assert [g for i, g in enumerate(scaled["genes"]) if i not in taus] == [
+                g for i, g in enumerate(source) if i not in taus]
+            was = [GENES[i].decode(source[i]) for i in taus]
+            assert evolved.endswith(f"({was[0]:.3f}, {was[1]:.3f} s)")
+            factor = 0.0 if column == "tau0.1s" else float(column[3:])
+            for i, tau in zip(taus, was):
+                assert GENES[i].decode(scaled["genes"][i]) == pytest.approx(max(0.1, factor * tau), abs=1e-9)
+            assert int(cell) == walks_of(f"{here}/tau-scaled/{prefix}-{column}-12deg-mujoco/step-timing.csv")
+        if row[2]:
+            moves.append(int(row[2]) - int(row[1]))
+    exudyn = [walks_of(f"{here}/steep3-seed1-12deg-exudyn/step-timing.csv"),
+              walks_of(f"{here}/tau-scaled/steep3-seed1-tau0.5-12deg-exudyn/step-timing.csv")]
+    said = re.search(r"halving them moves the (\w+) walkers by (-?\d+) to \+(\d+) of 31, and in Exudyn steep3\s+"
+                     r"seed 1's from (\d+) to (\d+)", doc_text("results.md"))
+    assert said and [WORDS.index(said.group(1)), *(int(v) for v in said.groups()[1:])] == [
+        len(moves), min(moves), max(moves), *exudyn]
+
+
 def test_the_step_timing_table_is_its_scans_csv():
     """Each cell of results.md's step-timing table, "N of 31 (falls at ... s) / M" <- the walker's
     step-timing.csv in Exudyn and in MuJoCo (step-timing/<prefix>-<slope>deg-<engine>/); an empty
