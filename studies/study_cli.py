@@ -41,6 +41,7 @@ STUDIES: dict[str, Study] = {
     "calibration-seeds": Study("tailwalker.studies.calibration_seeds", "main"),
     "cycles": Study("tailwalker.studies.cycles", "main"),
     "step-timing": Study("tailwalker.studies.step_timing", "main"),
+    "slope-range-timing": Study("tailwalker.studies.slope_range_timing", "main"),
     "walkers": Study("tailwalker.studies.walkers", "main"),
 }
 

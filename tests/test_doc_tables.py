@@ -429,28 +429,40 @@ def test_the_steep125_row_is_its_walkers_claims_and_validation_csv():
     assert [float(said.group(3)), float(said.group(4))] == [round(min(slow), 3), round(max(slow), 3)]
 
 
-STEEP3_SEEDS = (1,)  # the seeds of every-claim-updown-f70-steep3 committed as levers/steep3-seed<seed>
+STEEP3_SEEDS = (1, 2)  # the seeds of every-claim-updown-f70-steep3 committed as levers/steep3-seed<seed>
+STEEP3_VALIDATED = (1,)  # those whose search found walkers to validate
 
 
 def test_the_steep3_row_is_its_runs_claims_and_scans_csv():
     """The levers row of every-claim-updown-f70-steep3, seed by seed: "in MuJoCo N of M walk all 16
-    trials, in Exudyn N of the M confirmed" <- the run's generations.csv and confirm.csv; "N of 116
-    validation trials (the other two N and N)" <- its validation.csv, the choice first; "the choice
-    holds N of 14" <- claims-updown-f70-steep3/claims.csv, "its other two walkers hold N and N" <-
-    walkers/steep3-seed<seed>/claims/claims.csv (the choice there as in the side by side); seed 1's scans, "12 degrees after level
-    ground at N of 31 step times (N in MuJoCo" and "9 degrees at N of 31 (falls at ... s)" <-
-    step-timing/steep3-seed1-*/step-timing.csv; "falls on 11.5 degrees after level ground at N of its
-    20 validation steps" <- the choice's 11.5-degree steps in validation.csv."""
+    trials, in Exudyn N of the M confirmed; the generation's mean A m at generation 39 and B m at 79"
+    <- the run's generations.csv and confirm.csv; "the choice holds N of 14" <-
+    claims-updown-f70-steep3/claims.csv; the verdict, "N of 2 seeds hold every claim (N and N of 14"
+    <- the same; a validated seed's "N of 116 validation trials (the other two N and N)" <- its
+    validation.csv, the choice first, and "its other two walkers hold N and N" <-
+    walkers/steep3-seed<seed>/claims/claims.csv (the choice there as in the side by side); seed 1's
+    scans, "12 degrees after level ground at N of 31 step times (N in MuJoCo" and "9 degrees at N of
+    31 (falls at ... s)" <- step-timing/steep3-seed1-*/step-timing.csv; "falls on 11.5 degrees after
+    level ground at N of its 20 validation steps" <- the choice's 11.5-degree steps in validation.csv."""
     row = next(cells for cells in doc_table("results.md", "| config | what changes | genomes that walk all five |")
                if cells[0].startswith("every-claim-updown-f70-steep3.toml"))
     held = claims_held("results/calibrated-foot/claims-updown-f70-steep3/claims.csv")
     for seed in STEEP3_SEEDS:
         run = f"results/calibrated-foot/levers/steep3-seed{seed}"
         generations, confirmed = read_csv(f"{run}/generations.csv"), read_csv(f"{run}/confirm.csv")
-        said = re.search(rf"seed {seed}: in MuJoCo (\d+) of (\d+) walk all 16 trials, in Exudyn (\d+) of the (\d+) confirmed", row[2])
-        assert said and [int(v) for v in said.groups()] == [
+        said = re.search(rf"seed {seed}: in MuJoCo (\d+) of (\d+) walk all 16 trials, in Exudyn (\d+) of the (\d+) "
+                         r"confirmed.*?; the generation's mean ([\d.]+) m at generation 39 and ([\d.]+) m at 79", row[2])
+        assert said and [int(v) for v in said.groups()[:4]] == [
             sum(int(r["ok_trials"]) for r in generations), 15 * len(generations),
             sum(r["exudyn_status"] == "ok" for r in confirmed), len(confirmed)]
+        assert [said.group(5), said.group(6)] == [f"{float(generations[g]['mean_m']):.2f}" for g in (39, 79)]
+        said = re.search(rf"seed {seed}: the choice holds (\d+) of 14", row[4])
+        assert said and int(said.group(1)) == held[f"steep3-seed{seed}"]
+    said = re.search(r"not kept: (\d+) of 2 seeds hold every claim \((\d+) and (\d+) of 14", row[6])
+    side_by_side = [held[f"steep3-seed{seed}"] for seed in STEEP3_SEEDS]
+    assert said and [int(v) for v in said.groups()] == [side_by_side.count(14), *side_by_side]
+    for seed in STEEP3_VALIDATED:
+        run = f"results/calibrated-foot/levers/steep3-seed{seed}"
         trials = read_csv(f"{run}/validation.csv")
         walked = {}
         for r in trials:
@@ -459,12 +471,11 @@ def test_the_steep3_row_is_its_runs_claims_and_scans_csv():
         others = sorted((sum(w) for source, w in walked.items() if source != choice), reverse=True)
         said = re.search(rf"seed {seed}: generation [^,]+, [\d.]+ / [\d.]+ m, (\d+) of (\d+) validation trials \(the other two (\d+) and (\d+)\)", row[3])
         assert said and [int(v) for v in said.groups()] == [sum(walked[choice]), len(walked[choice]), *others]
-        said = re.search(rf"seed {seed}: the choice holds (\d+) of 14: .*?other two walkers hold (\d+) and (\d+)", row[4])
+        said = re.search(rf"seed {seed}: the choice holds \d+ of 14: .*?other two walkers hold (\d+) and (\d+)", row[4])
         walkers = claims_held(f"results/calibrated-foot/walkers/steep3-seed{seed}/claims/claims.csv")
-        assert said and [int(v) for v in said.groups()] == [held[f"steep3-seed{seed}"], *sorted(
-            (n for name, n in walkers.items() if name != f"steep3-seed{seed}"), reverse=True)]
+        assert said and [int(v) for v in said.groups()] == sorted(
+            (n for name, n in walkers.items() if name != f"steep3-seed{seed}"), reverse=True)
         assert walkers[f"steep3-seed{seed}"] == held[f"steep3-seed{seed}"]
-    assert re.search(rf"seed 1 holds {held['steep3-seed1']} of 14", row[6])
     scans = "results/calibrated-foot/step-timing/steep3-seed1"
     twelve = [scan_words(f"{scans}-12deg-{engine}/step-timing.csv", engine) for engine in ("exudyn", "mujoco")]
     assert f"12 degrees after level ground at {twelve[0].split(' (')[0]} step times ({twelve[1]} in MuJoCo" in row[6]

@@ -213,7 +213,8 @@ def test_the_paper_study_screened_in_mujoco_replays_to_the_bit(seed, fitness, ex
                                                  ("levers/steep125-seed1", 3.365107621936303, 3.432470563770364),
                                                  ("levers/steep125-seed2", 3.3992589366777146, 3.4647725606551507),
                                                  ("levers/steep125-seed3", 3.6748989767342364, 3.842067962189499),
-                                                 ("levers/steep3-seed1", 3.464642803675511, 3.4425589406409185)])
+                                                 ("levers/steep3-seed1", 3.464642803675511, 3.4425589406409185),
+                                                 ("levers/steep3-seed2", 3.4713318898501804, 3.709475759167024)])
 def test_the_every_claim_controllers_replay_to_the_bit(run, mujoco, exudyn, tmp_path):
     """The every-claim-f65, -select, -jitter, -validated, -draws, -dense, -phase, -updown and -updown-f70 runs and -updown-f70-best3's,
     -restarts3's, -updown-f62's, -updown-ground's, -updown-f70-pop30's, -updown-f70-capped's, -updown-f70-margin's, -updown-f70-draws4's, -updown-f70-theta25's, -updown-f70-steep125's and -updown-f70-steep3's (docs/results.md leads with them and its levers table), screened in MuJoCo: each best.json replays on the paper trial in MuJoCo, the engine it records, to the bit; its
@@ -280,7 +281,8 @@ def test_the_every_claim_controllers_replay_to_the_bit(run, mujoco, exudyn, tmp_
                                          ("levers/steep125-seed1", 3.432470563770364),
                                          ("levers/steep125-seed2", 3.4647725606551507),
                                          ("levers/steep125-seed3", 3.842067962189499),
-                                         ("levers/steep3-seed1", 3.4425589406409185)])
+                                         ("levers/steep3-seed1", 3.4425589406409185),
+                                         ("levers/steep3-seed2", 3.709475759167024)])
 def test_the_every_claim_controllers_replay_in_exudyn_to_the_bit(run, exudyn, tmp_path):
     from tailwalker.studies.cli import main
 
