@@ -120,8 +120,8 @@ def _figure(rows: list[dict[str, Any]], summary: list[dict[str, Any]], slopes: l
     ax.set_ylim(-0.6, len(slopes) - 0.4)
     ax.set_xlabel("time of the step from level ground [s]; below: does the slope-range claim hold there")
     ax.set_ylabel("slope stepped to [deg]")
-    ax.set_title(f"slope-range's trial at each step time: green walks, red does not; "
-                 f"{verdict(summary, min(slopes), max(slopes))}\n({origin})", fontsize=9)
+    ax.set_title(f"slope-range's trial at each step time: green walks, red does not\n"
+                 f"{verdict(summary, min(slopes), max(slopes))} ({origin})", fontsize=9)
     save(fig, path)
 
 
