@@ -588,6 +588,65 @@ def test_the_tau_scaled_table_is_its_genomes_and_scans_csv():
         len(moves), min(moves), max(moves), *exudyn]
 
 
+#: the slope-range-timing table's walkers: label -> (folder prefix under slope-range-timing/, the
+#: run folder whose slope-range study is its 5.0 s column, the claims csv's folder, its column there)
+SLOPE_RANGE_TIMING = {
+    "every-claim-validated seed 3": ("validated-seed3", "every-claim-validated-seed3", "claims-validated",
+                                     "every-claim-validated-seed3"),
+    "every-claim-updown-f70 seed 1": ("updown-f70-seed1", "every-claim-updown-f70-seed1", "claims-updown-f70",
+                                      "every-claim-updown-f70-seed1"),
+    "every-claim-updown seed 2": ("updown-seed2", "levers/updown-seed2", "claims-updown", "updown-seed2"),
+    "restarts3 seed 3, search 2's generation 68 best": (
+        "restarts3-seed3-g68", "levers/validation-groups/restarts3-seed3-search-2-generation-68-best",
+        "levers/validation-groups/claims", "restarts3-seed3-search-2-generation-68-best"),
+    "steep125 seed 2 (generation 44's best)": ("steep125-seed2", "levers/steep125-seed2",
+                                               "walkers/steep125-seed2/claims", "steep125-seed2"),
+    "steep3 seed 1 (generation 78 #13)": ("steep3-seed1", "levers/steep3-seed1", "claims-updown-f70-steep3",
+                                          "steep3-seed1"),
+}
+
+
+def misses_words(times: list[dict[str, str]]) -> str:
+    """The step times a slope-range-timing-times.csv does not hold the claim at, as the table writes
+    them: "4.5 s: 10, 11; 5.2 s: 11"."""
+    return "; ".join(f"{float(t['step_s']):g} s: {t['falls_on_deg'].replace(' ', ', ')}" for t in times
+                     if t["holds"] != "True")
+
+
+def test_the_slope_range_timing_table_is_its_scans_and_claims_csv():
+    """results.md's slope-range-timing table: "claims" <- the walker's column of its claims csv;
+    "N / M" <- the step times its Exudyn and MuJoCo slope-range-timing-times.csv hold the claim at;
+    where it does not hold in Exudyn <- the same csv's times and slopes fallen on. Each scan's 5.0 s
+    trials are, to the bit, the walker's committed slope-range study on those slopes (two commands,
+    one trial), and the 5.0 s column agrees with the claims' slope-range row."""
+    here = "results/calibrated-foot/slope-range-timing"
+    table = doc_table("results.md", "| walker | claims | the slope-range claim holds at")
+    assert [r[0] for r in table[1:]] == list(SLOPE_RANGE_TIMING)
+    for label, claims, holds, misses in table[1:]:
+        prefix, run, claims_dir, column = SLOPE_RANGE_TIMING[label]
+        assert claims == f"{claims_held(f'results/calibrated-foot/{claims_dir}/claims.csv')[column]} of 14", label
+        times = {e: read_csv(f"{here}/{prefix}-{e}/slope-range-timing-times.csv") for e in ("exudyn", "mujoco")}
+        assert holds == " / ".join(f"{sum(t['holds'] == 'True' for t in times[e])} of {len(times[e])}"
+                                   if e == "exudyn" else str(sum(t["holds"] == "True" for t in times[e]))
+                                   for e in ("exudyn", "mujoco")), label
+        assert misses == misses_words(times["exudyn"]), label
+        at_five = {float(r["slope_deg"]): r for r in read_csv(f"{here}/{prefix}-exudyn/slope-range-timing.csv")
+                   if float(r["step_s"]) == 5.0}
+        study = {float(r["slope_deg"]): r for r in read_csv(f"results/calibrated-foot/{run}/studies/slope-range/slope-range.csv")}
+        assert [(r["fitness_m"], r["walks"]) for r in at_five.values()] == [
+            (study[s]["fitness_m"], study[s]["walks"]) for s in at_five], label
+        row = next(r for r in read_csv(f"results/calibrated-foot/{claims_dir}/claims.csv")
+                   if r["claim"].startswith("constant slopes walked onto after level ground"))
+        five = next(t for t in times["exudyn"] if float(t["step_s"]) == 5.0)
+        assert row[f"{column}: holds"].startswith("yes") == (five["holds"] == "True"), label
+    every = [int(r[2].split(" of ")[0]) for r in table[1:] if r[1] == "14 of 14"]
+    mujoco = [int(r[2].split(" / ")[1]) for r in table[1:]]
+    said = re.search(r"The (\w+) walkers that hold every claim hold the slope-range claim at (\d+) to (\d+) of the 15 "
+                     r"times.*?MuJoCo counts (\d+) to (\d+)", doc_text("results.md"), re.S)
+    assert said and [WORDS.index(said.group(1)), *(int(v) for v in said.groups()[1:])] == [
+        len(every), min(every), max(every), min(mujoco), max(mujoco)]
+
+
 def test_the_step_timing_table_is_its_scans_csv():
     """Each cell of results.md's step-timing table, "N of 31 (falls at ... s) / M" <- the walker's
     step-timing.csv in Exudyn and in MuJoCo (step-timing/<prefix>-<slope>deg-<engine>/); an empty
