@@ -596,6 +596,9 @@ SLOPE_RANGE_TIMING = {
     "every-claim-updown-f70 seed 1": ("updown-f70-seed1", "every-claim-updown-f70-seed1", "claims-updown-f70",
                                       "every-claim-updown-f70-seed1"),
     "every-claim-updown seed 2": ("updown-seed2", "levers/updown-seed2", "claims-updown", "updown-seed2"),
+    "every-claim-phase seed 2, generation 65 #4": (
+        "phase-seed2-g65-4", "levers/validation-groups/phase-seed2-generation-65-4", "levers/validation-groups/claims",
+        "phase-seed2-generation-65-4"),
     "restarts3 seed 3, search 2's generation 68 best": (
         "restarts3-seed3-g68", "levers/validation-groups/restarts3-seed3-search-2-generation-68-best",
         "levers/validation-groups/claims", "restarts3-seed3-search-2-generation-68-best"),
