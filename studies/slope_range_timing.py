@@ -17,7 +17,6 @@ resumable).
 from __future__ import annotations
 
 import argparse
-import csv
 from pathlib import Path
 from typing import Any
 
@@ -28,9 +27,10 @@ from tailwalker.trial.walking import contiguous_limits
 from . import controller_source
 from .jobs import Job, run_jobs
 from .slopes import inclusive_range, slope_trial, walked
+from .step_timing import step_times
+from .tables import write_rows
 
 FIELDS = ["step_s", "slope_deg", "walks", "status", "fitness_m", "forward_m", "speed_on_slope_mps", "time_s"]
-TIME_FIELDS = ["step_s", "steepest_up_deg", "steepest_down_deg", "falls_on_deg", "holds"]
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
@@ -49,16 +49,13 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
 
 def grid(lowest: float, highest: float, step: float, lo: float, hi: float, every: float,
          duration: float) -> tuple[list[float], list[float]]:
-    """The slopes and step times scanned; an empty or reversed range, a step time outside the
-    trial or slopes that leave out level ground are errors naming the value."""
+    """The slopes and step times scanned; slopes that leave out level ground, or step times that
+    :func:`~.step_timing.step_times` refuses, are errors naming the value."""
     if not (step > 0 and lowest <= 0 <= highest):
         raise ValueError(f"slopes from {lowest:g} to {highest:g} deg every {step:g}: expected --lowest <= 0 <= "
                          f"--highest and --step > 0 (the claim counts slopes outward from level ground)")
-    if not (every > 0 and 0 < lo <= hi < duration):
-        raise ValueError(f"step times from {lo:g} to {hi:g} s every {every:g} s in a {duration:g} s trial: "
-                         f"expected 0 < --from <= --to < --duration and --every > 0")
     slopes = sorted(set(inclusive_range(lowest, highest, step)) | {0.0})
-    return slopes, inclusive_range(lo, hi, every)
+    return slopes, step_times(lo, hi, every, duration)
 
 
 def time_summary(rows: list[dict[str, Any]], lowest: float, highest: float) -> list[dict[str, Any]]:
@@ -92,12 +89,8 @@ def study(source: controller_source.ControllerSource, out: Path, slopes: list[fl
     rows = [{"step_s": t, "slope_deg": s, **r, "walks": walked(r)}
             for (t, s), r in zip(pairs, run_jobs(jobs, out, workers, "slope-range-timing"))]
     summary = time_summary(rows, min(slopes), max(slopes))
-    for name, fields, table in (("slope-range-timing.csv", FIELDS, rows),
-                                ("slope-range-timing-times.csv", TIME_FIELDS, summary)):
-        with open(out / name, "w", newline="") as fh:
-            w = csv.DictWriter(fh, fieldnames=fields, extrasaction="ignore")
-            w.writeheader()
-            w.writerows(table)
+    write_rows([{k: r.get(k) for k in FIELDS} for r in rows], out / "slope-range-timing.csv")
+    write_rows(summary, out / "slope-range-timing-times.csv")
     _figure(rows, summary, slopes, times, out / "slope-range-timing.png",
             f"{source.origin}, {source.config.model.solver.engine}")
     return rows, summary

@@ -104,7 +104,7 @@ def step_times(lo: float, hi: float, every: float, duration: float,
     """The step times scanned; a scan that is empty, reaches past the trial or moves a profile's
     change past its neighbours is an error naming it."""
     if not (np.isfinite([lo, hi, every]).all() and every > 0 and 0 < lo <= hi < duration):
-        raise ValueError(f"step times from {lo} to {hi} s every {every} s in a {duration} s trial: expected "
+        raise ValueError(f"step times from {lo:g} to {hi:g} s every {every:g} s in a {duration:g} s trial: expected "
                          f"0 < --from <= --to < --duration and --every > 0")
     before, after = step.bounds()
     if not before < lo <= hi < after:

@@ -518,12 +518,17 @@ STEP_TIMING_SCANS = {"every-claim-dense seed 1": "dense-seed1", "every-claim-den
                      "steep3 seed 1 (generation 78 #13)": "steep3-seed1"}
 
 
+def walks_of(relative: str) -> int:
+    """How many step times of a committed step-timing.csv walk."""
+    return sum(r["walks"] == "True" for r in read_csv(relative))
+
+
 def scan_words(relative: str, engine: str) -> str:
     """A step-timing.csv as the table writes it: "N of M (falls at 4.2-4.4, 5.1 s)" in Exudyn
     (neighbouring times 0.1 s apart as one window; "N of M" alone when every time walks), "N" in
     MuJoCo."""
     rows = read_csv(relative)
-    walked = sum(r["walks"] == "True" for r in rows)
+    walked = walks_of(relative)
     if engine == "mujoco":
         return str(walked)
     windows: list[list[float]] = []
@@ -537,11 +542,6 @@ def scan_words(relative: str, engine: str) -> str:
 
 
 TAU_COLUMNS = {"halved": "tau0.5", "0.1 s both": "tau0.1s", "x1.5": "tau1.5", "x2": "tau2.0", "x3": "tau3.0"}
-
-
-def walks_of(relative: str) -> int:
-    """How many step times of a committed step-timing.csv walk."""
-    return sum(r["walks"] == "True" for r in read_csv(relative))
 
 
 def test_the_tau_scaled_table_is_its_genomes_and_scans_csv():
@@ -629,9 +629,8 @@ def test_the_slope_range_timing_table_is_its_scans_and_claims_csv():
         prefix, run, claims_dir, column = SLOPE_RANGE_TIMING[label]
         assert claims == f"{claims_held(f'results/calibrated-foot/{claims_dir}/claims.csv')[column]} of 14", label
         times = {e: read_csv(f"{here}/{prefix}-{e}/slope-range-timing-times.csv") for e in ("exudyn", "mujoco")}
-        assert holds == " / ".join(f"{sum(t['holds'] == 'True' for t in times[e])} of {len(times[e])}"
-                                   if e == "exudyn" else str(sum(t["holds"] == "True" for t in times[e]))
-                                   for e in ("exudyn", "mujoco")), label
+        held_at = {e: sum(t["holds"] == "True" for t in times[e]) for e in times}
+        assert holds == f"{held_at['exudyn']} of {len(times['exudyn'])} / {held_at['mujoco']}", label
         assert misses == misses_words(times["exudyn"]), label
         at_five = {float(r["slope_deg"]): r for r in read_csv(f"{here}/{prefix}-exudyn/slope-range-timing.csv")
                    if float(r["step_s"]) == 5.0}
