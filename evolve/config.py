@@ -36,11 +36,11 @@ from tailwalker.trial.trial import TrialSettings
 #: the [trial] keys that say how a trial runs (:class:`~.trial.TrialSettings`), and those that set the
 #: controller's numerics (:class:`~tailwalker.controller.interface.ControllerSettings`); the rest of
 #: the table (scenario, extra_scenarios, duration) is :class:`TrialConfig`
-LOOP_KEYS = ("controller", "fmi_version", "communication_step")
+LOOP_KEYS = ("controller", "fmi_version", "communication_step", "network_settle")
 CONTROLLER_KEYS = ("internal_step", "integrator", "slope_unit", "tau_map")
 #: the form of the record :meth:`EvolutionConfig.to_dict` writes (its ``record_version``); a record
 #: of an earlier form is read through :mod:`.records`, which upgrades it to this one
-RECORD_VERSION = 11
+RECORD_VERSION = 12
 VERSION_KEY = "record_version"
 
 

@@ -150,10 +150,19 @@ def _v10_to_v11(record: dict[str, Any]) -> dict[str, Any]:
     return record
 
 
+def _v11_to_v12(record: dict[str, Any]) -> dict[str, Any]:
+    """Version 12 adds [trial] ``network_settle``, how long the network runs on the starting slope
+    before a trial's t = 0. Every run of version 11 started its network at y = 0, which is a settling
+    time of 0: the record gets ``network_settle = 0.0`` and replays, resumes and reuses its scores as
+    it did."""
+    _fill(record, {"trial": {"network_settle": 0.0}})
+    return record
+
+
 #: ``UPGRADES[v]`` brings a config of version ``v`` to version ``v + 1``: one step per version
 UPGRADES: tuple[Callable[[dict[str, Any]], dict[str, Any]], ...] = (
     _v0_to_v1, _v1_to_v2, _v2_to_v3, _v3_to_v4, _v4_to_v5, _v5_to_v6, _v6_to_v7, _v7_to_v8, _v8_to_v9, _v9_to_v10,
-    _v10_to_v11)
+    _v10_to_v11, _v11_to_v12)
 
 
 def version_of(record: Mapping[str, Any]) -> int:

@@ -20,12 +20,13 @@ GENERATION_TOOL = "tailwalker.fmu.export"
 
 
 def fmu_files(fmi_version: int, genes: Sequence[float] | None = None,
-              settings: ControllerSettings | None = None, generated: str | None = None) -> dict[str, str]:
+              settings: ControllerSettings | None = None, generated: str | None = None,
+              y0: Sequence[float] = (0.0, 0.0)) -> dict[str, str]:
     """Every text file of the FMU (path inside the zip -> content): XML and sources, not the binary.
 
     ``generated`` is the generationDateAndTime to write (none when the files only identify a build)."""
     version = check_fmi_version(fmi_version)
-    variables = model_variables(genes, settings)
+    variables = model_variables(genes, settings, y0)
     token = instantiation_token(version, variables)
     sources = source_files(version)
     files = {f"sources/{name}": (C_DIR / name).read_text() for name in sources + COMMON_HEADERS}
@@ -44,14 +45,15 @@ def binary_path(fmi_version: int) -> str:
 
 
 def export_fmu(path: str | Path, fmi_version: int = FMI_VERSION, genes: Sequence[float] | None = None,
-               settings: ControllerSettings | None = None) -> Path:
+               settings: ControllerSettings | None = None, y0: Sequence[float] = (0.0, 0.0)) -> Path:
     """Build the FMU and write it to ``path``; returns the path.
 
     ``genes`` (checked, GenomeError if invalid) become the start values of gene[1]..gene[24];
-    ``settings`` give the start values of the integrator, time-constant map, internal step, output ranges and slope scale.
+    ``settings`` give the start values of the integrator, time-constant map, internal step, output ranges and slope scale;
+    ``y0`` the start values of the state y (0: the paper's start; a settled network's state otherwise).
     """
     path = check_output_path(path, ".fmu", "FMU")
-    files = fmu_files(fmi_version, genes, settings, generated=generation_time())
+    files = fmu_files(fmi_version, genes, settings, generated=generation_time(), y0=y0)
     with tempfile.TemporaryDirectory(prefix="tailwalker-fmu-") as tmp:
         root = Path(tmp)
         for name, text in files.items():

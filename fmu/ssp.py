@@ -46,6 +46,9 @@ class Loop:
     plant: PlantSetup
     duration: float = 25.0          #: s
     communication_step: float = COMMUNICATION_STEP  #: s
+    #: the network's state at t = 0, the controller FMU's start values of y[1], y[2]: 0, or the
+    #: state a run that settles its network reaches on the starting slope
+    y0: tuple[float, float] = (0.0, 0.0)
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "genes", check_genome(self.genes))
@@ -124,7 +127,7 @@ def export_loop_ssp(path: str | Path, loop: Loop) -> Path:
     sources = {CONTROLLER: f"resources/{CONTROLLER}.fmu", PLANT: f"resources/{PLANT}.fmu"}
     with tempfile.TemporaryDirectory(prefix="tailwalker-ssp-") as tmp:
         folder = Path(tmp)
-        export_fmu(folder / f"{CONTROLLER}.fmu", 2, loop.genes, loop.controller_settings)
+        export_fmu(folder / f"{CONTROLLER}.fmu", 2, loop.genes, loop.controller_settings, loop.y0)
         export_plant_fmu(folder / f"{PLANT}.fmu", loop.plant)
         members = {source: (folder / Path(source).name).read_bytes() for source in sources.values()}
     members[SSD_NAME] = system_structure(loop, sources[CONTROLLER], sources[PLANT]).encode("utf-8")

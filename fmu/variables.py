@@ -67,9 +67,11 @@ class Variable:
 
 
 def model_variables(
-    genes: Sequence[float] | None = None, settings: ControllerSettings | None = None
+    genes: Sequence[float] | None = None, settings: ControllerSettings | None = None,
+    y0: Sequence[float] = (0.0, 0.0),
 ) -> tuple[Variable, ...]:
-    """The variable table; ``genes`` and ``settings`` give the start values of the parameters."""
+    """The variable table; ``genes`` and ``settings`` give the start values of the parameters, ``y0``
+    those of the state y (a settled network's, :func:`~tailwalker.trial.loop.settled_state`)."""
     gene_start = check_genome(genes) if genes is not None else (0.5,) * GENE_COUNT
     s = settings or ControllerSettings()
     rows: list[dict] = [
@@ -107,7 +109,7 @@ def model_variables(
     ]
     rows += [
         dict(name=f"y[{i}]", group="y", type="Real", causality="local", variability="continuous",
-             unit="1", start=0.0, initial="exact",
+             unit="1", start=float(y0[i - 1]), initial="exact",
              description=f"state of hidden neuron {i} (settable before initialisation: y(0))")
         for i in (1, 2)
     ]

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import math
 from pathlib import Path
 
 from tailwalker.controller.network import Integrator
@@ -11,6 +12,8 @@ from tailwalker.evolve.replay import genome_settings
 from tailwalker.model.arguments import positive
 
 from tailwalker.fmu.export import export_fmu
+
+from .plant_cli import start_state
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -32,6 +35,10 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     export.add_argument("--internal-step", type=positive, metavar="SECONDS",
                         help="start value of the internal step (default: the genome file's run config, "
                              "else 0.001 s)")
+    export.add_argument("--start-slope", type=float, default=0.0, metavar="DEG",
+                        help="for a genome whose run settles its network before t = 0 ([trial] "
+                             "network_settle): the slope the trial starts on, whose settled state "
+                             "becomes the start values of y[1], y[2] (default 0)")
     export.add_argument("-o", "--output", type=Path, required=True, metavar="PATH.fmu", help="FMU to write")
     export.set_defaults(func=run_export)
     from .plant_cli import register as register_plant
@@ -44,7 +51,12 @@ def run_export(args: argparse.Namespace) -> int:
 
     From a genome file that records its run's config, the FMU's start values are the settings the
     genome was evolved with, so the FMU behaves in another tool as in the evolution."""
-    genes, settings, _, source = genome_settings(args.genome, args.integrator, args.internal_step)
-    path = export_fmu(args.output, args.fmi_version, genes, settings)
-    print(f"wrote {path} (FMI {args.fmi_version}.0 co-simulation; settings from {source})")
+    genes, settings, run_cfg, source = genome_settings(args.genome, args.integrator, args.internal_step)
+    if not math.isfinite(args.start_slope):
+        raise ValueError(f"--start-slope {args.start_slope!r}: expected a finite slope in degrees")
+    settle = run_cfg.settings.network_settle if run_cfg is not None else 0.0
+    y0 = start_state(genes, settings, settle, math.radians(args.start_slope)) if genes is not None else (0.0, 0.0)
+    path = export_fmu(args.output, args.fmi_version, genes, settings, y0)
+    start = f"; y starts at the state settled on {args.start_slope:g} deg" if settle else ""
+    print(f"wrote {path} (FMI {args.fmi_version}.0 co-simulation; settings from {source}{start})")
     return 0

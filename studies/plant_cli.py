@@ -10,7 +10,8 @@ from tailwalker.controller.interface import ControllerSettings
 from tailwalker.controller.reference import ReferenceController
 from tailwalker.evolve.loading import load
 from tailwalker.evolve.replay import genome_settings, trial_inputs
-from tailwalker.model.scenarios import BUILT_IN, recorded_spec
+from tailwalker.model.scenarios import BUILT_IN, get_scenario, recorded_spec
+from tailwalker.trial.loop import settled_state
 from tailwalker.model.arguments import positive
 from tailwalker.model.parameters import VARIANTS, ModelParameters
 from tailwalker.model.command import FLAT_GAIT, GaitCommand
@@ -67,12 +68,24 @@ def scenario_spec(scenario: str | None, run_cfg: Any) -> str | dict:
     return run_cfg.trial.scenario if run_cfg is not None else "paper"
 
 
-def start_command(genes: Sequence[float] | None, settings: ControllerSettings) -> GaitCommand:
-    """The inputs' start values: the controller's outputs at t = 0 for a genome, else the paper's
-    flat-ground gait."""
+def start_state(genes: Sequence[float], settings: ControllerSettings, settle: float, slope_rad: float
+                ) -> tuple[float, float]:
+    """The network's state at t = 0 of a trial that starts on ``slope_rad``: 0, or for a run that
+    settles its network (``settle`` s, [trial] network_settle) the state it settles on there."""
+    if not settle:
+        return (0.0, 0.0)
+    controller = ReferenceController(settings)
+    controller.reset(genes)
+    return settled_state(controller, slope_rad, settle)
+
+
+def start_command(genes: Sequence[float] | None, settings: ControllerSettings,
+                  y0: Sequence[float] = (0.0, 0.0)) -> GaitCommand:
+    """The inputs' start values: the controller's outputs at t = 0 (from the network state ``y0``)
+    for a genome, else the paper's flat-ground gait."""
     if genes is None:
         return FLAT_GROUND_COMMAND
-    return GaitCommand(*ReferenceController(settings).reset(genes))
+    return GaitCommand(*ReferenceController(settings).reset(genes, y0))
 
 
 def plant_setup(args: argparse.Namespace) -> tuple[PlantSetup, str]:
@@ -81,8 +94,11 @@ def plant_setup(args: argparse.Namespace) -> tuple[PlantSetup, str]:
     model = load(args.config).model if args.config else run_cfg.model if run_cfg is not None else ModelParameters()
     if args.variant:
         model = model.replace(solver={"variant": args.variant})
-    return PlantSetup(model=model, command=start_command(genes, settings),
-                      scenario=scenario_text(scenario_spec(args.scenario, run_cfg)),
+    spec = scenario_spec(args.scenario, run_cfg)
+    settle = run_cfg.settings.network_settle if run_cfg is not None else 0.0
+    y0 = start_state(genes, settings, settle, get_scenario(spec).slope(0.0)) if genes is not None else (0.0, 0.0)
+    return PlantSetup(model=model, command=start_command(genes, settings, y0),
+                      scenario=scenario_text(spec),
                       slope_source=SLOPE_SOURCES[args.slope_source]), source
 
 
@@ -105,9 +121,10 @@ def run_export_loop(args: argparse.Namespace) -> int:
                                                      args.variant)
     spec = scenario_spec(args.scenario, load(args.genome).config)
     cs = settings.controller_settings
-    setup = PlantSetup(model=settings.model, command=start_command(genes, cs), scenario=scenario_text(spec))
+    y0 = start_state(genes, cs, settings.network_settle, scenario.slope(0.0))
+    setup = PlantSetup(model=settings.model, command=start_command(genes, cs, y0), scenario=scenario_text(spec))
     loop = Loop(genes=genes, controller_settings=cs, plant=setup, duration=scenario.duration,
-                communication_step=settings.communication_step)
+                communication_step=settings.communication_step, y0=y0)
     path = export_loop_ssp(args.output, loop)
     print(f"wrote {path} (SSP 1.0: controller FMI 2.0 + plant, {scenario.name}, {scenario.duration:g} s at "
           f"{settings.communication_step:g} s; settings from {source})")

@@ -185,6 +185,7 @@ def test_one_settings_type_per_concern_and_the_record_unchanged():
     assert config_of_record(best["config"]).to_dict()["trial"] == {**V0_LEFT_OUT["trial"], "timing_jitter": 0.0,
                                                                    "timing_draws": 1, "model_jitter": {},  # versions 2, 5 and 10's keys
                                                                    "speed_cap": 0.0,  # version 11's
+                                                                   "network_settle": 0.0,  # version 12's
                                                                    **best["config"]["trial"]}
     with pytest.raises(ValueError, match="trial.integrator = 'rk5'"):
         from_mapping({"trial": {"integrator": "rk5"}})

@@ -56,11 +56,39 @@ def test_fmpy_accepts_the_ssd_and_it_holds_the_loop(package):
 def test_libcosim_runs_the_loop_as_tailwalker_does(package):
     """The same controller outputs and torso trajectory, to the bit, as trial/loop.py's cosimulate
     with the settings `tailwalker trial` takes from the genome file."""
-    cfg = config_of_genome_file(READER)
+    _runs_as_tailwalker(package, READER)
+
+
+@pytest.fixture(scope="module")
+def settled(tmp_path_factory):
+    """The slope reader as a run that settles its network 5 s before t = 0 records it, and its loop."""
+    folder = tmp_path_factory.mktemp("settled")
+    genome = json.loads(READER.read_text())
+    genome["config"]["trial"]["network_settle"] = 5.0
+    path = folder / "settled.json"
+    path.write_text(json.dumps(genome))
+    out = folder / "loop.ssp"
+    assert main(["fmu", "export-loop", "--genome", str(path), "--scenario", "scenario-a", "--duration",
+                 str(DURATION), "-o", str(out)]) == 0
+    return path, out
+
+
+def test_a_settled_runs_loop_starts_its_network_where_tailwalker_does(settled):
+    """A genome whose run settles its network gets a controller FMU whose y starts at the state the
+    network settles on at the scenario's first slope (10 degrees, scenario A) and a plant that
+    starts at rest at the lean of that command: libcosim then runs the trial tailwalker runs."""
+    genome, package = settled
+    own = _runs_as_tailwalker(package, genome, "scenario-a")
+    assert own.series["y1"][0] != 0.0
+
+
+def _runs_as_tailwalker(package, genome, scenario="paper"):
+    cfg = config_of_genome_file(genome)
     settings = cfg.settings
-    genes = json.loads(READER.read_text())["genes"]
+    genes = json.loads(genome.read_text())["genes"]
     own = cosimulate(FmuController(settings=settings.controller_settings), genes, settings.model,
-                     get_scenario("paper").slope, DURATION, dt=settings.communication_step)
+                     get_scenario(scenario).slope, DURATION, dt=settings.communication_step,
+                     settle=settings.network_settle)
     names = [f"plant.{n}" for n in ("torso_x", "torso_y", "torso_z", "distance", "status")] + \
             [f"controller.{n}" for n in ("f", "K", "theta0", "b")]
     got = run_ssp(package, settings.communication_step, DURATION, names)
@@ -73,6 +101,7 @@ def test_libcosim_runs_the_loop_as_tailwalker_does(package):
         assert np.array_equal(got.values[f"controller.{k}"][:-1], own.series[k][2:]), k
     assert got.values["plant.distance"][-1] == pytest.approx(own.distance, abs=1e-12)
     assert set(got.values["plant.status"]) == {0}
+    return own
 
 
 def test_fmpy_simulate_ssp_runs_it_with_its_own_scheme(package):

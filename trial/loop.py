@@ -30,6 +30,10 @@ from tailwalker.model.solver import quiet
 from tailwalker.model.slope import SlopeProfile
 from tailwalker.model.status import SOLVER_FAILED
 
+#: the longest a network may settle before a trial [s]: many times the slowest time constant a
+#: search uses, and a bound that catches a settling time given in milliseconds
+MAX_SETTLE = 60.0
+
 
 @dataclass
 class CosimulationResult:
@@ -58,10 +62,32 @@ class CosimulationResult:
         return 1.0 - self.plant_time / loop if loop > 0 else float("nan")
 
 
+def check_settle(settle: float) -> float:
+    """A settling time is a finite number of seconds from 0 to :data:`MAX_SETTLE`; else an error naming it."""
+    if isinstance(settle, bool) or not isinstance(settle, (int, float)) or not 0.0 <= settle <= MAX_SETTLE:
+        raise ValueError(f"network_settle = {settle!r}: expected a time from 0 to {MAX_SETTLE:g} s "
+                         f"(0: the network starts at y = 0)")
+    return float(settle)
+
+
+def settled_state(controller: Controller, slope_rad: float, settle: float, dt: float = COMMUNICATION_STEP
+                  ) -> tuple[float, float]:
+    """The state y the controller's network reaches after ``settle`` s of the slope ``slope_rad`` held,
+    from y = 0, in steps of ``dt``: the network switched on with the robot held on the starting ground,
+    so that the first command is the one it settles on there and not the output of y = 0. The
+    controller must have been reset with the genome; it is left at that state and time."""
+    for _ in range(int(round(check_settle(settle) / dt))):
+        controller.step(slope_rad, dt)
+    return tuple(controller.network_state()[0])
+
+
 def cosimulate(controller: Controller, genes: Sequence[float], params: ModelParameters,
                slope: SlopeProfile, duration: float, dt: float = COMMUNICATION_STEP,
-               record_every: int = 1, poses: bool = False) -> CosimulationResult:
+               record_every: int = 1, poses: bool = False, settle: float = 0.0) -> CosimulationResult:
     """Run one closed-loop trial; a fall or a solver failure ends it early, never raises.
+
+    ``settle`` [s]: the network first runs this long on the starting slope with the robot held, and
+    the trial starts at t = 0 from the state it reached (:func:`settled_state`); 0 starts it at y = 0.
 
     ``record_every`` samples the time series every that many communication steps; 0 records only the
     first and the last state (the GA's scoring: the distance of eq. 15 needs nothing else). The first
@@ -73,8 +99,11 @@ def cosimulate(controller: Controller, genes: Sequence[float], params: ModelPara
         raise ValueError(f"communication step {dt!r}: expected a positive number of seconds")
     if not (isinstance(record_every, int) and record_every >= 0):
         raise ValueError(f"record_every {record_every!r}: expected a whole number >= 0 (0: first and last state only)")
+    settle = check_settle(settle)
     wall0 = time.perf_counter()
     out = controller.reset(genes)
+    if settle:
+        out = controller.reset(genes, settled_state(controller, slope(0.0), settle, dt))
     sim = open_plant(params, out, slope=slope(0.0))
     rec = Recorder(poses=poses)
 

@@ -6,6 +6,7 @@ and resets it per trial: :func:`worker_controller` caches it per process and set
 """
 from __future__ import annotations
 
+import dataclasses
 import functools
 import math
 from dataclasses import dataclass, field
@@ -20,14 +21,14 @@ from tailwalker.model.gait import summarize
 from tailwalker.model.parameters import ModelParameters
 from tailwalker.model.status import SOLVER_FAILED
 
-from .loop import cosimulate
+from .loop import check_settle, cosimulate
 from tailwalker.model.scenarios import Scenario
 from .walking import Progress
 
 ControllerKind = Literal["fmu", "reference"]
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, repr=False)
 class TrialSettings:
     """How trials are simulated: the robot, the controller implementation, the communication step."""
 
@@ -36,8 +37,19 @@ class TrialSettings:
     fmi_version: int = FMI_VERSION
     controller_settings: ControllerSettings = field(default_factory=ControllerSettings)
     communication_step: float = COMMUNICATION_STEP  #: s
+    #: how long the network runs on the starting slope, the robot held, before t = 0 [s]
+    #: (:func:`~.loop.settled_state`); 0, the paper's start, begins every trial at y = 0
+    network_settle: float = 0.0
+
+    def __repr__(self) -> str:
+        """The dataclass's repr, with ``network_settle`` left out while it is 0: the studies key their
+        recorded trials by their arguments' reprs (studies/jobs.py), so trials made before the key
+        existed keep their keys, and a settled trial gets its own."""
+        shown = [f for f in dataclasses.fields(self) if f.name != "network_settle" or self.network_settle]
+        return f"{type(self).__name__}({', '.join(f'{f.name}={getattr(self, f.name)!r}' for f in shown)})"
 
     def __post_init__(self) -> None:
+        check_settle(self.network_settle)
         if self.controller not in ("fmu", "reference"):
             raise ValueError(f"controller {self.controller!r}: expected 'fmu' or 'reference'")
         if self.fmi_version not in (2, 3):
@@ -77,7 +89,8 @@ def run_trial(genes: Sequence[float], scenario: Scenario, settings: TrialSetting
     # scoring needs only the distance (eq. 15): record the first and last state; the gait statistics of
     # the summary are then not available (NaN)
     co = cosimulate(controller, genes, settings.model, scenario.slope, scenario.duration,
-                    dt=settings.communication_step, poses=poses, record_every=1 if keep_series else 0)
+                    dt=settings.communication_step, poses=poses, record_every=1 if keep_series else 0,
+                    settle=settings.network_settle)
     gait = summarize(co.series)
     # eq. 15 to the last solved state: equal to the series' own distance, except after a solver
     # failure when not every step was recorded
