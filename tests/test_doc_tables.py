@@ -429,6 +429,18 @@ def test_the_steep125_row_is_its_walkers_claims_and_validation_csv():
     assert [float(said.group(3)), float(said.group(4))] == [round(min(slow), 3), round(max(slow), 3)]
 
 
+def validation_counts(run: str) -> tuple[str, list[int]]:
+    """A validated run's choice and, from its validation.csv, the trials its choice walks, of how
+    many, then each other walker's walked trials, most first."""
+    trials = read_csv(f"{run}/validation.csv")
+    walked: dict[str, list[bool]] = {}
+    for r in trials:
+        walked.setdefault(r["source"], []).append(r["walks"] == "true")
+    choice = next(r["source"] for r in trials if r["selected"] == "true")
+    others = sorted((sum(w) for source, w in walked.items() if source != choice), reverse=True)
+    return choice, [sum(walked[choice]), len(walked[choice]), *others]
+
+
 STEEP3_SEEDS = (1, 2)  # the seeds of every-claim-updown-f70-steep3 committed as levers/steep3-seed<seed>
 STEEP3_VALIDATED = (1,)  # those whose search found walkers to validate
 
@@ -463,14 +475,9 @@ def test_the_steep3_row_is_its_runs_claims_and_scans_csv():
     assert said and [int(v) for v in said.groups()] == [side_by_side.count(14), *side_by_side]
     for seed in STEEP3_VALIDATED:
         run = f"results/calibrated-foot/levers/steep3-seed{seed}"
-        trials = read_csv(f"{run}/validation.csv")
-        walked = {}
-        for r in trials:
-            walked.setdefault(r["source"], []).append(r["walks"] == "true")
-        choice = next(r["source"] for r in trials if r["selected"] == "true")
-        others = sorted((sum(w) for source, w in walked.items() if source != choice), reverse=True)
+        choice, counts = validation_counts(run)
         said = re.search(rf"seed {seed}: generation [^,]+, [\d.]+ / [\d.]+ m, (\d+) of (\d+) validation trials \(the other two (\d+) and (\d+)\)", row[3])
-        assert said and [int(v) for v in said.groups()] == [sum(walked[choice]), len(walked[choice]), *others]
+        assert said and [int(v) for v in said.groups()] == counts
         said = re.search(rf"seed {seed}: the choice holds \d+ of 14: .*?other two walkers hold (\d+) and (\d+)", row[4])
         walkers = claims_held(f"results/calibrated-foot/walkers/steep3-seed{seed}/claims/claims.csv")
         assert said and [int(v) for v in said.groups()] == sorted(
@@ -483,6 +490,39 @@ def test_the_steep3_row_is_its_runs_claims_and_scans_csv():
     trials = read_csv("results/calibrated-foot/levers/steep3-seed1/validation.csv")
     steps = [r for r in trials if r["selected"] == "true" and r["kind"] == "step" and float(r["slope_deg"]) == 11.5]
     assert f"falls on 11.5 degrees after level ground at {sum(r['walks'] != 'true' for r in steps)} of its {len(steps)} validation steps" in row[6]
+
+
+def test_the_settled_row_is_its_run_walkers_and_claims_csv():
+    """The levers row of every-claim-updown-f70-steep125-settled (seed 1): "in MuJoCo N of M walk all
+    12 trials, in Exudyn N of the M confirmed (generations A, B and C); the generation's mean A m at
+    generation 39 and B m at 79" <- levers/settled-seed1's generations.csv and confirm.csv; "N of 116
+    validation trials (the other two N and N)" <- its validation.csv, the choice first; "the choice
+    holds N of 14 ... its other two walkers hold N and N: both walk level ground at A m/s" <-
+    walkers/settled-seed1/claims/claims.csv (the run's column, then its walkers')."""
+    row = next(cells for cells in doc_table("results.md", "| config | what changes | genomes that walk all five |")
+               if cells[0].startswith("every-claim-updown-f70-steep125-settled.toml"))
+    run = "results/calibrated-foot/levers/settled-seed1"
+    generations, confirmed = read_csv(f"{run}/generations.csv"), read_csv(f"{run}/confirm.csv")
+    walkers = [r for r in confirmed if r["exudyn_status"] == "ok"]
+    said = re.search(r"seed 1: in MuJoCo (\d+) of (\d+) walk all 12 trials .*?, in Exudyn (\d+) of the (\d+) confirmed "
+                     r"\(generations (\d+), (\d+) and (\d+)\); the generation's mean ([\d.]+) m at generation 39 and ([\d.]+) m at 79", row[2])
+    assert said and [int(v) for v in said.groups()[:7]] == [
+        sum(int(r["ok_trials"]) for r in generations), 15 * len(generations), len(walkers), len(confirmed),
+        *(int(r["source"].split()[1]) for r in walkers)]
+    assert [said.group(8), said.group(9)] == [f"{float(generations[g]['mean_m']):.2f}" for g in (39, 79)]
+    choice, counts = validation_counts(run)
+    said = re.search(r"seed 1: generation (\d+)'s best, [\d.]+ \(falls\) / [\d.]+ m, (\d+) of (\d+) validation trials "
+                     r"\(the other two (\d+) and (\d+)\)", row[3])
+    assert said and choice == f"generation {said.group(1)} best" and [int(v) for v in said.groups()[1:]] == counts
+    claims = "results/calibrated-foot/walkers/settled-seed1/claims/claims.csv"
+    held = claims_held(claims)
+    said = re.search(r"seed 1: the choice holds (\d+) of 14: .*?other two walkers hold (\d+) and (\d+): both walk level "
+                     r"ground at ([\d.]+) m/s", row[4])
+    assert said and [int(v) for v in said.groups()[:3]] == [held["settled-seed1"], *sorted(
+        (n for name, n in held.items() if name != "settled-seed1"), reverse=True)]
+    speed = next(r for r in read_csv(claims) if r["claim"].startswith("mean speed on the 0 deg step"))
+    assert {speed[f"{name}: ours"] for name in held if name != "settled-seed1"} == {f"{said.group(4)} m/s"}
+    assert held["settled-seed1"] == claims_held("results/calibrated-foot/claims-updown-f70-steep125-settled/claims.csv")["settled-seed1"]
 
 
 def test_the_group_mean_row_is_its_validation_groups_and_claims_csv():
