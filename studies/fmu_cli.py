@@ -12,8 +12,7 @@ from tailwalker.evolve.replay import genome_settings
 from tailwalker.model.arguments import positive
 
 from tailwalker.fmu.export import export_fmu
-
-from .plant_cli import start_state
+from tailwalker.trial.loop import start_state
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:

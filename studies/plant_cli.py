@@ -11,7 +11,7 @@ from tailwalker.controller.reference import ReferenceController
 from tailwalker.evolve.loading import load
 from tailwalker.evolve.replay import genome_settings, trial_inputs
 from tailwalker.model.scenarios import BUILT_IN, get_scenario, recorded_spec
-from tailwalker.trial.loop import settled_state
+from tailwalker.trial.loop import start_state
 from tailwalker.model.arguments import positive
 from tailwalker.model.parameters import VARIANTS, ModelParameters
 from tailwalker.model.command import FLAT_GAIT, GaitCommand
@@ -66,17 +66,6 @@ def scenario_spec(scenario: str | None, run_cfg: Any) -> str | dict:
     if scenario:
         return recorded_spec(scenario)
     return run_cfg.trial.scenario if run_cfg is not None else "paper"
-
-
-def start_state(genes: Sequence[float], settings: ControllerSettings, settle: float, slope_rad: float
-                ) -> tuple[float, float]:
-    """The network's state at t = 0 of a trial that starts on ``slope_rad``: 0, or for a run that
-    settles its network (``settle`` s, [trial] network_settle) the state it settles on there."""
-    if not settle:
-        return (0.0, 0.0)
-    controller = ReferenceController(settings)
-    controller.reset(genes)
-    return settled_state(controller, slope_rad, settle)
 
 
 def start_command(genes: Sequence[float] | None, settings: ControllerSettings,

@@ -22,7 +22,8 @@ from typing import Sequence
 
 import numpy as np
 
-from tailwalker.controller.interface import COMMUNICATION_STEP, Controller
+from tailwalker.controller.interface import COMMUNICATION_STEP, Controller, ControllerSettings
+from tailwalker.controller.reference import ReferenceController
 from tailwalker.model.parameters import ModelParameters
 from tailwalker.model.recording import Recorder
 from tailwalker.model.plant import open_plant
@@ -79,6 +80,18 @@ def settled_state(controller: Controller, slope_rad: float, settle: float, dt: f
     for _ in range(int(round(check_settle(settle) / dt))):
         controller.step(slope_rad, dt)
     return tuple(controller.network_state()[0])
+
+
+def start_state(genes: Sequence[float], settings: ControllerSettings, settle: float, slope_rad: float
+                ) -> tuple[float, float]:
+    """The network's state at t = 0 of a trial that starts on ``slope_rad``, for a master outside this
+    loop (the exported FMUs and SSP): 0, or for a run that settles its network (``settle`` s,
+    [trial] network_settle) the state :func:`settled_state` gives there with the reference controller."""
+    if not check_settle(settle):
+        return (0.0, 0.0)
+    controller = ReferenceController(settings)
+    controller.reset(genes)
+    return settled_state(controller, slope_rad, settle)
 
 
 def cosimulate(controller: Controller, genes: Sequence[float], params: ModelParameters,
