@@ -54,7 +54,7 @@ def run_export(args: argparse.Namespace) -> int:
     if not math.isfinite(args.start_slope):
         raise ValueError(f"--start-slope {args.start_slope!r}: expected a finite slope in degrees")
     settle = run_cfg.settings.network_settle if run_cfg is not None else 0.0
-    y0 = start_state(genes, settings, settle, math.radians(args.start_slope)) if genes is not None else (0.0, 0.0)
+    y0 = start_state(genes, settings, settle, math.radians(args.start_slope))
     path = export_fmu(args.output, args.fmi_version, genes, settings, y0)
     start = f"; y starts at the state settled on {args.start_slope:g} deg" if settle else ""
     print(f"wrote {path} (FMI {args.fmi_version}.0 co-simulation; settings from {source}{start})")

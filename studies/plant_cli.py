@@ -85,7 +85,7 @@ def plant_setup(args: argparse.Namespace) -> tuple[PlantSetup, str]:
         model = model.replace(solver={"variant": args.variant})
     spec = scenario_spec(args.scenario, run_cfg)
     settle = run_cfg.settings.network_settle if run_cfg is not None else 0.0
-    y0 = start_state(genes, settings, settle, get_scenario(spec).slope(0.0)) if genes is not None else (0.0, 0.0)
+    y0 = start_state(genes, settings, settle, get_scenario(spec).slope(0.0))
     return PlantSetup(model=model, command=start_command(genes, settings, y0),
                       scenario=scenario_text(spec),
                       slope_source=SLOPE_SOURCES[args.slope_source]), source

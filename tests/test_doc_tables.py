@@ -523,6 +523,21 @@ def test_the_settled_row_is_its_run_walkers_and_claims_csv():
     speed = next(r for r in read_csv(claims) if r["claim"].startswith("mean speed on the 0 deg step"))
     assert {speed[f"{name}: ours"] for name in held if name != "settled-seed1"} == {f"{said.group(4)} m/s"}
     assert held["settled-seed1"] == claims_held("results/calibrated-foot/claims-updown-f70-steep125-settled/claims.csv")["settled-seed1"]
+    ours = {r["claim"].split(" (")[0].split(":")[0]: r for r in read_csv(claims)}
+    choice_said = re.search(r"level ground at ([\d.]+) m/s, (-?\d+) to (-?\d+) degrees from rest, .*?after level ground "
+                            r"(-?\d+) to (-?\d+) degrees: .*?shuffled staircase at ([\d.]+) s on (\d+) degrees", row[4])
+    assert choice_said
+    speed_, rest_lo, rest_hi, after_lo, after_hi, fell_at, fell_on = choice_said.groups()
+    mine = lambda claim: ours[claim]["settled-seed1: ours"]  # noqa: E731
+    assert mine("mean speed on the 0 deg step, 0.0-5.0 s") == f"{speed_} m/s"
+    assert mine("constant slopes started on at rest") == f"walks on {rest_lo} to {rest_hi} deg"
+    assert mine("constant slopes walked onto after level ground") == f"walks on {after_lo} to {after_hi} deg"
+    assert mine("shuffled-staircase").startswith(f"fell at {fell_at} s on {fell_on} deg")
+    starts = re.search(r"generation (\d+)'s best walks (-?\d+ to -?\d+) degrees from rest, (\d+)'s #\d+ (-?\d+ to -?\d+)\)", row[4])
+    assert starts
+    for name, said in (starts.groups()[:2], starts.groups()[2:]):
+        column = next(c for c in ours["paper trial"] if c.startswith(f"generation-{name}-") and c.endswith(": ours"))
+        assert ours["constant slopes started on at rest"][column] == f"walks on {said} deg", column
 
 
 def test_the_group_mean_row_is_its_validation_groups_and_claims_csv():

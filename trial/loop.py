@@ -82,12 +82,13 @@ def settled_state(controller: Controller, slope_rad: float, settle: float, dt: f
     return tuple(controller.network_state()[0])
 
 
-def start_state(genes: Sequence[float], settings: ControllerSettings, settle: float, slope_rad: float
+def start_state(genes: Sequence[float] | None, settings: ControllerSettings, settle: float, slope_rad: float
                 ) -> tuple[float, float]:
     """The network's state at t = 0 of a trial that starts on ``slope_rad``, for a master outside this
-    loop (the exported FMUs and SSP): 0, or for a run that settles its network (``settle`` s,
-    [trial] network_settle) the state :func:`settled_state` gives there with the reference controller."""
-    if not check_settle(settle):
+    loop (the exported FMUs and SSP): 0 without a genome or settling, or for a run that settles its
+    network (``settle`` s, [trial] network_settle) the state :func:`settled_state` gives there with
+    the reference controller."""
+    if not check_settle(settle) or genes is None:
         return (0.0, 0.0)
     controller = ReferenceController(settings)
     controller.reset(genes)
