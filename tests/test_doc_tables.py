@@ -30,6 +30,9 @@ Covered:
 - docs/results.md, the levers row of every-claim-updown-f70-steep125: its walkers' claims <-
   walkers/steep125-seed<seed>/claims/claims.csv, their falls on 11.5 degrees after level ground <-
   levers/steep125-seed<seed>/validation.csv
+- docs/results.md, the levers row of every-claim-updown-f70-steep125-settled: each seed's search,
+  validation and choice <- levers/settled-seed<seed>/, its claims <- claims-updown-f70-steep125-settled/
+  and walkers/settled-seed<seed>/ (walkers.csv, claims/claims.csv)
 - docs/results.md, the levers row of the validation ranked by its groups' mean <-
   levers/validation-groups/validation_groups.json and claims/claims.csv
 """
@@ -441,6 +444,17 @@ def validation_counts(run: str) -> tuple[str, list[int]]:
     return choice, [sum(walked[choice]), len(walked[choice]), *others]
 
 
+def search_record(run: str) -> tuple[int, int, list[int], int, list[str]]:
+    """A screened run's search as the levers table gives it, from its generations.csv and
+    confirm.csv: the trials its genomes walk in MuJoCo, of how many, the generation of each Exudyn
+    walker among the confirmed, how many were confirmed, and the generation's mean distance at
+    generations 39 and 79 (m, two decimals)."""
+    generations, confirmed = read_csv(f"{run}/generations.csv"), read_csv(f"{run}/confirm.csv")
+    found = [int(r["source"].split()[1]) for r in confirmed if r["exudyn_status"] == "ok"]
+    return (sum(int(r["ok_trials"]) for r in generations), 15 * len(generations), found, len(confirmed),
+            [f"{float(generations[g]['mean_m']):.2f}" for g in (39, 79)])
+
+
 STEEP3_SEEDS = (1, 2)  # the seeds of every-claim-updown-f70-steep3 committed as levers/steep3-seed<seed>
 STEEP3_VALIDATED = (1,)  # those whose search found walkers to validate
 
@@ -502,14 +516,11 @@ def test_the_settled_row_is_its_run_walkers_and_claims_csv():
     row = next(cells for cells in doc_table("results.md", "| config | what changes | genomes that walk all five |")
                if cells[0].startswith("every-claim-updown-f70-steep125-settled.toml"))
     run = "results/calibrated-foot/levers/settled-seed1"
-    generations, confirmed = read_csv(f"{run}/generations.csv"), read_csv(f"{run}/confirm.csv")
-    walkers = [r for r in confirmed if r["exudyn_status"] == "ok"]
+    ok_trials, trials, found, confirmed, means = search_record(run)
     said = re.search(r"seed 1: in MuJoCo (\d+) of (\d+) walk all 12 trials .*?, in Exudyn (\d+) of the (\d+) confirmed "
                      r"\(generations (\d+), (\d+) and (\d+)\); the generation's mean ([\d.]+) m at generation 39 and ([\d.]+) m at 79", row[2])
-    assert said and [int(v) for v in said.groups()[:7]] == [
-        sum(int(r["ok_trials"]) for r in generations), 15 * len(generations), len(walkers), len(confirmed),
-        *(int(r["source"].split()[1]) for r in walkers)]
-    assert [said.group(8), said.group(9)] == [f"{float(generations[g]['mean_m']):.2f}" for g in (39, 79)]
+    assert said and [int(v) for v in said.groups()[:7]] == [ok_trials, trials, len(found), confirmed, *found]
+    assert [said.group(8), said.group(9)] == means
     choice, counts = validation_counts(run)
     said = re.search(r"seed 1: generation (\d+)'s best, [\d.]+ \(falls\) / [\d.]+ m, (\d+) of (\d+) validation trials "
                      r"\(the other two (\d+) and (\d+)\)", row[3])
@@ -538,6 +549,62 @@ def test_the_settled_row_is_its_run_walkers_and_claims_csv():
     for name, said in (starts.groups()[:2], starts.groups()[2:]):
         column = next(c for c in ours["paper trial"] if c.startswith(f"generation-{name}-") and c.endswith(": ours"))
         assert ours["constant slopes started on at rest"][column] == f"walks on {said} deg", column
+
+
+SETTLED_SEEDS = (1, 2)  # the seeds of every-claim-updown-f70-steep125-settled committed as levers/settled-seed<seed>
+NUMBER_WORDS = {2: "two", 3: "three", 6: "six", 8: "eight"}
+
+
+def test_the_settled_rows_later_seeds_are_their_runs_walkers_and_claims_csv():
+    """The levers row of every-claim-updown-f70-steep125-settled, seed 2 on: the search's counts and
+    means as for seed 1; "generation G #N, ..., N of 116 validation trials (the other eight A-B)" <-
+    validation.csv; "the choice holds N of 14: it walks the paper trial (D m), A to B degrees after
+    level ground, A to B from rest, ..., and walks level ground at V m/s" <- the side by side
+    claims.csv and the paper-trial study's segments.csv; "the two that walk level ground at 0.136
+    m/s or more ... hold N each too: generation G's best (V m/s) ..." <- walkers/settled-seed<seed>/
+    (walkers.csv and claims/claims.csv); the verdict's "(seeds 1 and 2: N and N of 14)"."""
+    row = next(cells for cells in doc_table("results.md", "| config | what changes | genomes that walk all five |")
+               if cells[0].startswith("every-claim-updown-f70-steep125-settled.toml"))
+    side = "results/calibrated-foot/claims-updown-f70-steep125-settled/claims.csv"
+    held = claims_held(side)
+    for seed in SETTLED_SEEDS[1:]:
+        run = f"results/calibrated-foot/levers/settled-seed{seed}"
+        ok_trials, trials, found, confirmed, means = search_record(run)
+        said = re.search(rf"seed {seed}: in MuJoCo (\d+) of (\d+) walk all 12 trials .*?, in Exudyn (\d+) of the (\d+) confirmed "
+                         r"\(from generation (\d+).*?; the generation's mean ([\d.]+) m at generation 39 and ([\d.]+) m at 79", row[2])
+        assert said and [int(v) for v in said.groups()[:5]] == [ok_trials, trials, len(found), confirmed, min(found)]
+        assert [said.group(6), said.group(7)] == means
+        choice, counts = validation_counts(run)
+        said = re.search(rf"seed {seed}: (generation \d+ #\d+|generation \d+'s best), [\d.]+(?: \(falls\))? / [\d.]+ m, "
+                         r"(\d+) of (\d+) validation trials \(the other (\w+) (\d+)-(\d+)\)", row[3])
+        assert said and said.group(1).replace("'s best", " best") == choice
+        assert [int(said.group(2)), int(said.group(3))] == counts[:2]
+        assert [said.group(4), int(said.group(5)), int(said.group(6))] == [
+            NUMBER_WORDS[len(counts) - 2], min(counts[2:]), max(counts[2:])]
+        said = re.search(rf"seed {seed}: the choice holds (\d+) of 14: it walks the paper trial \(([\d.]+) m\), (-?\d+ to -?\d+) "
+                         r"degrees after level ground, (-?\d+ to -?\d+) from rest, .*?walks level ground at ([\d.]+) m/s", row[4])
+        ours = {r["claim"].split(" (")[0].split(":")[0]: r[f"settled-seed{seed}: ours"] for r in read_csv(side)}
+        paper = json.loads((FIGURES / run / "studies" / "paper-trial" / "summary.json").read_text())
+        level = read_csv(f"{run}/studies/paper-trial/segments.csv")[0]
+        assert said and [int(said.group(1)), said.group(2), said.group(5)] == [
+            held[f"settled-seed{seed}"], f"{paper['fitness_m']:.3f}", f"{float(level['mean_velocity_mps']):.4f}"]
+        assert ours["constant slopes walked onto after level ground"] == f"walks on {said.group(3)} deg"
+        assert ours["constant slopes started on at rest"] == f"walks on {said.group(4)} deg"
+        folder = f"results/calibrated-foot/walkers/settled-seed{seed}"
+        speeds = {r["walker"]: float(r["speed_first_segment_mps"]) for r in read_csv(f"{folder}/walkers.csv")}
+        fast = {w: v for w, v in speeds.items() if w != choice and v >= 0.136}  # the claim's floor, unrounded
+        slow = [v for w, v in speeds.items() if w != choice and w not in fast]
+        said = re.search(rf"seed {seed}: .*?the (\w+) that walk level ground at 0.136 m/s or more in the paper trial \(the other "
+                         r"(\w+) ([\d.]+)-([\d.]+), walkers.csv\) hold (\d+) each too: (.*?)\(\[walkers/", row[4])
+        assert said and [said.group(1), said.group(2)] == [NUMBER_WORDS[len(fast)], NUMBER_WORDS[len(slow)]]
+        assert [said.group(3), said.group(4)] == [f"{min(slow):.3f}", f"{max(slow):.4f}"]
+        named = dict(re.findall(r"(\d+)'s best \(([\d.]+) m/s\)", said.group(6)))
+        assert {f"generation {g} best": v for g, v in named.items()} == {w: f"{v:.3f}" for w, v in fast.items()}
+        walkers_held = claims_held(f"{folder}/claims/claims.csv")
+        assert {walkers_held[f"generation-{g}-best"] for g in named} == {int(said.group(5))}
+        assert walkers_held[f"settled-seed{seed}"] == held[f"settled-seed{seed}"]
+    said = re.search(r"not yet \(seeds 1 and 2: (\d+) and (\d+) of 14\)", row[6])
+    assert said and [int(v) for v in said.groups()] == [held[f"settled-seed{seed}"] for seed in SETTLED_SEEDS]
 
 
 def test_the_group_mean_row_is_its_validation_groups_and_claims_csv():
