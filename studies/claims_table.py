@@ -117,17 +117,26 @@ def _text(verdict: Verdict | None) -> str | None:
     return None if verdict is None else str(verdict)
 
 
-def main(args: argparse.Namespace) -> int:
-    """``tailwalker study claims``: write the files, print per run how many claims hold."""
-    rows = study(args.runs, args.out)
-    for j, run in enumerate(args.runs):
+def held_lines(rows: list[dict[str, Any]], runs: list[Path]) -> list[str]:
+    """Per run (column of ``rows``, in ``runs``' order), how many of its measured claims hold and
+    which do not, as a line of text."""
+    lines = []
+    for j, run in enumerate(runs):
         measured = [(row["what"], row["runs"][j]["holds"].grid) for row in rows if row["runs"][j]["holds"]]
         held = sum(v == "yes" for _, v in measured)
         other = sum(v == "other" for _, v in measured)
         failed = [what for what, v in measured if v == "no"]
-        print(f"{run}: {held} of {len(measured)} claims hold"
-              + (f", {other} not measured or without a paper counterpart" if other else "")
-              + (f"; not: {'; '.join(failed)}" if failed else ""))
+        lines.append(f"{run}: {held} of {len(measured)} claims hold"
+                     + (f", {other} not measured or without a paper counterpart" if other else "")
+                     + (f"; not: {'; '.join(failed)}" if failed else ""))
+    return lines
+
+
+def main(args: argparse.Namespace) -> int:
+    """``tailwalker study claims``: write the files, print per run how many claims hold."""
+    rows = study(args.runs, args.out)
+    for line in held_lines(rows, args.runs):
+        print(line)
     if len(args.runs) > 1:
         missed = sorted((row for row in rows if row["held_by"][0] < row["held_by"][1]),
                         key=lambda row: row["held_by"][0] / row["held_by"][1])

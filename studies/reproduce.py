@@ -14,6 +14,7 @@ import dataclasses
 import os
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Callable
 
 from tailwalker.evolve.checkpoint import CHECKPOINT
 from tailwalker.evolve.config import with_overrides
@@ -30,7 +31,7 @@ from tailwalker.model.arguments import add_engine_option
 from tailwalker.model.parameters import ENGINES
 
 from . import animation, paper_trial, parameter_ranges, scenarios, slopes
-from .controller_source import of_run
+from .controller_source import ControllerSource, of_run
 from .jobs import rerun_hint
 from .report import write_report
 from .run_folder import RunFolder
@@ -101,6 +102,21 @@ def add_sensitivity_option(p: argparse.ArgumentParser) -> None:
                         "(one under the run's studies/ is found without it)")
 
 
+def claim_studies(source: ControllerSource, st: Path, preset: Preset, workers: int,
+                  say: Callable[[str], None]) -> None:
+    """The studies ``study claims`` reads a controller's claims from, under ``st`` at ``preset``'s
+    scale, each resumable: paper-trial, slope-range, initial-conditions and scenarios (A, B,
+    paper-reversed and the unseen profiles); ``say`` gets each study's name as it starts."""
+    say("paper-trial")
+    paper_trial.study(source, st / "paper-trial")
+    for name in ("slope-range", "initial-conditions"):
+        say(name)
+        slopes.study(name, source, st / name, list(preset.slopes), preset.slope_duration, preset.settle, workers)
+    say("scenarios")
+    scenarios.study(source, st / "scenarios", ["scenario-a", "scenario-b", "paper-reversed", *UNSEEN], workers,
+                    preset.scenario_duration)
+
+
 def reproduce(out: Path, preset: Preset, config: Path | None = None, seed: int | None = None, workers: int = 1,
               console: ConsoleProgress | None = None, dask: str | None = None,
               engine: str | None = None, studies_engine: str | None = None,
@@ -135,13 +151,7 @@ def reproduce(out: Path, preset: Preset, config: Path | None = None, seed: int |
     if studies_engine:
         source = dataclasses.replace(source, config=with_overrides(source.config, engine=studies_engine))
     st = RunFolder(out).studies
-    say("reproduce: paper-trial")
-    paper_trial.study(source, st / "paper-trial")
-    for name in ("slope-range", "initial-conditions"):
-        say(f"reproduce: {name}")
-        slopes.study(name, source, st / name, list(preset.slopes), preset.slope_duration, preset.settle, workers)
-    say("reproduce: scenarios")
-    scenarios.study(source, st / "scenarios", ["scenario-a", "scenario-b", "paper-reversed", *UNSEEN], workers, preset.scenario_duration)
+    claim_studies(source, st, preset, workers, lambda name: say(f"reproduce: {name}"))
     say("reproduce: parameter-ranges")
     parameter_ranges.study(st / "parameter-ranges", preset.ranges_grid, list(preset.ranges_slopes),
                            preset.ranges_duration, cfg.model.solver.variant, workers, source.config.model.solver.engine)

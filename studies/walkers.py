@@ -11,7 +11,11 @@ the first three steps' length, and the validation profiles walked. Each walker i
 genome file, genomes/<walker>.json, recording the run's settings as best.json does, which every
 command takes (with ``--engine exudyn``, since the file names the engine its run screened in):
 ``tailwalker study slope-range --genome DIR/genomes/generation-62-best.json --engine exudyn``.
-Writes walkers.csv, walkers.png, genomes/ and results.jsonl (raw, resumable).
+Writes walkers.csv, walkers.png, genomes/ and results.jsonl (raw, resumable). With ``--claims``
+the named walkers are measured claim by claim as reproduce measures the run's choice (the same
+studies, in the study's engine): <walker>/best.json and <walker>/studies/, then claims/, the run's
+own column beside theirs, so that whether a claim the choice misses is held by another walker is
+one command.
 """
 from __future__ import annotations
 
@@ -19,6 +23,7 @@ import argparse
 import csv
 import json
 import re
+import shutil
 from pathlib import Path
 from typing import Any
 
@@ -32,10 +37,11 @@ from tailwalker.model.scenarios import Scenario, get_scenario
 from tailwalker.model.status import OK
 from tailwalker.trial.trial import TrialSettings, run_trial
 
-from . import controller_source
+from . import claims_table, controller_source
 from .jobs import Job, run_jobs
 from .paper_figures import segments
 from .paper_trial import gait_measures
+from .reproduce import PRESETS, claim_studies
 
 FIELDS = ["walker", "selected", "validation_walked", "validation_of", "confirmed_fitness_m", "fitness_m",
           "status", "time_s", "theta0_start_rad", "speed_first_segment_mps", "speed_last_segment_mps", "step_length_start_m", "genome"]
@@ -47,6 +53,13 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--scenario", default="paper", help="the scenario each walker runs (default: the paper's)")
     p.add_argument("--duration", type=positive, help="override the scenario's duration [s]")
     add_engine_option(p, "exudyn, the engine the walkers were confirmed in")
+    p.add_argument("--claims", nargs="+", metavar="WALKER",
+                   help="also measure these walkers claim by claim: each one's claims' studies (as reproduce runs them) "
+                        "in OUT/WALKER/studies, then claims/ (study claims over the run and them, side by side; the "
+                        "run's column reads the run's own studies); WALKER is a genome file's name in genomes/ "
+                        "without .json (generation-49-best), or all for every walker but the reported one")
+    p.add_argument("--claims-preset", choices=tuple(PRESETS), default="paper",
+                   help="the scale of the claims' studies, as reproduce's --preset (default: paper, the claims' own)")
 
 
 def walkers_of(run: Path) -> list[dict[str, Any]]:
@@ -118,6 +131,34 @@ def study(run: Path, out: Path, scenario: Scenario, engine: str | None, workers:
     return table
 
 
+def claim_walkers(asked: list[str], run: Path) -> list[str]:
+    """The walkers of ``run`` that ``--claims`` names, as genome file stems: ``all`` is every walker
+    but the reported one; a name that is no walker's is an error listing theirs."""
+    stems = {Path(file_name(r["source"])).stem: r for r in walkers_of(run)}
+    if asked == ["all"]:
+        return [stem for stem, r in stems.items() if not r.get("selected")]
+    unknown = [name for name in asked if name not in stems]
+    if unknown:
+        raise ValueError(f"--claims {' '.join(unknown)}: no such walker; expected all or some of {', '.join(stems)}")
+    return list(dict.fromkeys(asked))
+
+
+def claims(run: Path, out: Path, names: list[str], engine: str | None, workers: int,
+           preset: str = "paper") -> list[dict[str, Any]]:
+    """Each named walker's claims' studies in ``out/<name>/studies`` (its genome file copied to
+    ``out/<name>/best.json``, the folder ``study claims`` reads), in ``engine`` (Exudyn by default),
+    at ``preset``'s scale (reproduce's), then ``out/claims``: the run and the walkers side by side."""
+    folders = []
+    for name in names:
+        folder = out / name
+        folder.mkdir(parents=True, exist_ok=True)
+        shutil.copyfile(out / "genomes" / f"{name}.json", folder / "best.json")
+        source = controller_source.in_engine(controller_source.of_genome_file(folder / "best.json"), engine or REFERENCE)
+        claim_studies(source, folder / "studies", PRESETS[preset], workers, lambda study: print(f"walkers: {name}: {study}"))
+        folders.append(folder)
+    return claims_table.study([Path(run), *folders], out / "claims")
+
+
 def _figure(table: list[dict[str, Any]], path: Path, origin: str) -> None:
     """Per walker: eq. 15's distance (green ended ok, red not) and the speed on the first segment, with
     the floor of the level-ground claim; the reported walker in bold."""
@@ -150,8 +191,14 @@ def main(args: argparse.Namespace) -> int:
     scenario = get_scenario(args.scenario)
     if args.duration is not None:
         scenario = scenario.with_duration(args.duration)
+    names = claim_walkers(args.claims, args.run) if args.claims else []
     table = study(args.run, args.out, scenario, args.engine, args.workers)
     chosen = next((r for r in table if r["selected"]), None)
     print(f"walkers: {len(table)} walker(s) of {args.run.resolve().name} on {scenario.name}"
           + (f", the reported one {chosen['walker']}" if chosen else "") + f"; wrote {args.out}")
+    if names:
+        rows = claims(args.run, args.out, names, args.engine, args.workers, args.claims_preset)
+        for line in claims_table.held_lines(rows, [args.run, *(args.out / name for name in names)]):
+            print(f"walkers: {line}")
+        print(f"walkers: wrote {args.out / 'claims'}")
     return 0

@@ -595,7 +595,7 @@ def test_the_settled_rows_later_seeds_are_their_runs_walkers_and_claims_csv():
         fast = {w: v for w, v in speeds.items() if w != choice and v >= 0.136}  # the claim's floor, unrounded
         slow = [v for w, v in speeds.items() if w != choice and w not in fast]
         said = re.search(rf"seed {seed}: .*?the (\w+) that walk level ground at 0.136 m/s or more in the paper trial \(the other "
-                         r"(\w+) ([\d.]+)-([\d.]+), walkers.csv\) hold (\d+) each too: (.*?)\(\[walkers/", row[4])
+                         r"(\w+) ([\d.]+)-([\d.]+), walkers.csv\) hold (\d+) each too: (.*?)\((?:`[^`]*`; )?\[walkers/", row[4])
         assert said and [said.group(1), said.group(2)] == [NUMBER_WORDS[len(fast)], NUMBER_WORDS[len(slow)]]
         assert [said.group(3), said.group(4)] == [f"{min(slow):.3f}", f"{max(slow):.4f}"]
         named = dict(re.findall(r"(\d+)'s best \(([\d.]+) m/s\)", said.group(6)))

@@ -64,3 +64,31 @@ def test_a_run_without_confirmed_walkers_is_an_error_naming_it(tmp_path, capsys)
         assert main(["study", "walkers", "--run", str(run), "--out", str(tmp_path / "w")]) != 0
         err = capsys.readouterr().err
         assert said in err and "Traceback" not in err and len(err.strip().splitlines()) == 1
+
+
+def test_claims_measures_the_named_walkers_beside_the_run(tmp_path, capsys):
+    """``--claims W``: W's claims' studies run on W's genome file in the study's engine (its
+    paper-trial study is its walkers.csv trial, to the bit), and claims/ puts the run's own column
+    (its committed studies) beside W's; a name that is no walker's is a one-line error naming them."""
+    out = tmp_path / "w"
+    common = ["study", "walkers", "--run", str(RUN), "--engine", "mujoco", "--workers", "2", "--out", str(out),
+              "--claims-preset", "smoke"]
+    assert main([*common[:-4], "--out", str(tmp_path / "e"), "--claims", "nothing-such"]) != 0
+    err = capsys.readouterr().err
+    assert "--claims nothing-such: no such walker; expected all or some of generation-" in err and "Traceback" not in err
+    assert not (tmp_path / "e").exists()  # the names are checked before any trial
+    confirmed = json.loads((RUN / "confirm.json").read_text())["rows"]
+    source = next(r["source"] for r in confirmed if r["exudyn_status"] == "ok" and not r.get("selected"))
+    name = source.replace(" #", "-").replace(" ", "-")  # generation 52 #1 -> generation-52-1
+    assert main([*common, "--claims", name]) == 0
+    assert load(out / name / "best.json").genes == load(out / "genomes" / f"{name}.json").genes
+    trial = next(r for r in rows(out / "walkers.csv") if Path(r["genome"]).stem == name)
+    paper = json.loads((out / name / "studies" / "paper-trial" / "summary.json").read_text())
+    assert repr(paper["fitness_m"]) == trial["fitness_m"]
+    table = rows(out / "claims" / "claims.csv")
+    assert [c for c in table[0] if c.endswith(": ours")] == [f"{RUN.name}: ours", f"{name}: ours"]
+    assert main(["study", "claims", "--runs", str(RUN), "--out", str(tmp_path / "c")]) == 0
+    alone = {r["claim"]: r[f"{RUN.name}: ours"] for r in rows(tmp_path / "c" / "claims.csv")}
+    assert {r["claim"]: r[f"{RUN.name}: ours"] for r in table if r["claim"] in alone} == alone
+    slopes = rows(out / name / "studies" / "slope-range" / "slope-range.csv")
+    assert [float(r["slope_deg"]) for r in slopes] == [0.0, 4.0]  # the smoke preset's slopes
