@@ -137,6 +137,8 @@ def claim_walkers(asked: list[str], run: Path) -> list[str]:
     stems = {Path(file_name(r["source"])).stem: r for r in walkers_of(run)}
     if asked == ["all"]:
         return [stem for stem, r in stems.items() if not r.get("selected")]
+    if "all" in asked:
+        raise ValueError(f"--claims {' '.join(asked)}: all stands alone; expected all or walker names")
     unknown = [name for name in asked if name not in stems]
     if unknown:
         raise ValueError(f"--claims {' '.join(unknown)}: no such walker; expected all or some of {', '.join(stems)}")

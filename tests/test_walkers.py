@@ -4,8 +4,11 @@ import csv
 import json
 from pathlib import Path
 
+import pytest
+
 from tailwalker.evolve.loading import load
 from tailwalker.studies.cli import main
+from tailwalker.studies.walkers import claim_walkers
 
 RESULTS = Path(__file__).resolve().parents[1] / "docs" / "figures" / "results" / "calibrated-foot"
 RUN = RESULTS / "levers" / "updown-seed3"
@@ -92,3 +95,12 @@ def test_claims_measures_the_named_walkers_beside_the_run(tmp_path, capsys):
     assert {r["claim"]: r[f"{RUN.name}: ours"] for r in table if r["claim"] in alone} == alone
     slopes = rows(out / name / "studies" / "slope-range" / "slope-range.csv")
     assert [float(r["slope_deg"]) for r in slopes] == [0.0, 4.0]  # the smoke preset's slopes
+
+
+def test_claims_all_is_every_walker_but_the_reported_one_and_stands_alone():
+
+    confirmed = json.loads((RUN / "confirm.json").read_text())["rows"]
+    others = [r["source"] for r in confirmed if r["exudyn_status"] == "ok" and not r.get("selected")]
+    assert claim_walkers(["all"], RUN) == [s.replace(" #", "-").replace(" ", "-") for s in others]
+    with pytest.raises(ValueError, match="--claims all generation-62-best: all stands alone"):
+        claim_walkers(["all", "generation-62-best"], RUN)
