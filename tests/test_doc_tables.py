@@ -354,6 +354,12 @@ def claims_held(relative: str) -> dict[str, int]:
     return {c[:-len(": holds")]: sum(r[c].startswith("yes") for r in rows) for c in rows[0] if c.endswith(": holds")}
 
 
+def claims_by_name(relative: str) -> dict[str, dict[str, str]]:
+    """A committed ``study claims`` claims.csv's rows by the claim's name, its text before any
+    ``:`` or `` (`` ("constant slopes started on at rest", "shuffled-staircase")."""
+    return {r["claim"].split(" (")[0].split(":")[0]: r for r in read_csv(relative)}
+
+
 def theta25_held(seed: int) -> dict[str, int]:
     """The claims each controller of walkers/theta25-seed<seed>/claims/claims.csv holds."""
     return claims_held(f"results/calibrated-foot/walkers/theta25-seed{seed}/claims/claims.csv")
@@ -534,7 +540,7 @@ def test_the_settled_row_is_its_run_walkers_and_claims_csv():
     speed = next(r for r in read_csv(claims) if r["claim"].startswith("mean speed on the 0 deg step"))
     assert {speed[f"{name}: ours"] for name in held if name != "settled-seed1"} == {f"{said.group(4)} m/s"}
     assert held["settled-seed1"] == claims_held("results/calibrated-foot/claims-updown-f70-steep125-settled/claims.csv")["settled-seed1"]
-    ours = {r["claim"].split(" (")[0].split(":")[0]: r for r in read_csv(claims)}
+    ours = claims_by_name(claims)
     choice_said = re.search(r"level ground at ([\d.]+) m/s, (-?\d+) to (-?\d+) degrees from rest, .*?after level ground "
                             r"(-?\d+) to (-?\d+) degrees: .*?shuffled staircase at ([\d.]+) s on (\d+) degrees", row[4])
     assert choice_said
@@ -583,7 +589,7 @@ def test_the_settled_rows_later_seeds_are_their_runs_walkers_and_claims_csv():
             NUMBER_WORDS[len(counts) - 2], min(counts[2:]), max(counts[2:])]
         said = re.search(rf"seed {seed}: the choice holds (\d+) of 14: it walks the paper trial \(([\d.]+) m\), (-?\d+ to -?\d+) "
                          r"degrees after level ground, (-?\d+ to -?\d+) from rest, .*?walks level ground at ([\d.]+) m/s", row[4])
-        ours = {r["claim"].split(" (")[0].split(":")[0]: r[f"settled-seed{seed}: ours"] for r in read_csv(side)}
+        ours = {claim: r[f"settled-seed{seed}: ours"] for claim, r in claims_by_name(side).items()}
         paper = json.loads((FIGURES / run / "studies" / "paper-trial" / "summary.json").read_text())
         level = read_csv(f"{run}/studies/paper-trial/segments.csv")[0]
         assert said and [int(said.group(1)), said.group(2), said.group(5)] == [
@@ -592,9 +598,10 @@ def test_the_settled_rows_later_seeds_are_their_runs_walkers_and_claims_csv():
         assert ours["constant slopes started on at rest"] == f"walks on {said.group(4)} deg"
         folder = f"results/calibrated-foot/walkers/settled-seed{seed}"
         speeds = {r["walker"]: float(r["speed_first_segment_mps"]) for r in read_csv(f"{folder}/walkers.csv")}
-        fast = {w: v for w, v in speeds.items() if w != choice and v >= 0.136}  # the claim's floor, unrounded
+        floor = SPEED_LEVEL.value * (1 - TOLERANCE)  # the level-ground claim's floor, unrounded
+        fast = {w: v for w, v in speeds.items() if w != choice and v >= floor}
         slow = [v for w, v in speeds.items() if w != choice and w not in fast]
-        said = re.search(rf"seed {seed}: .*?the (\w+) that walk level ground at 0.136 m/s or more in the paper trial \(the other "
+        said = re.search(rf"seed {seed}: .*?the (\w+) that walk level ground at {floor:.3f} m/s or more in the paper trial \(the other "
                          r"(\w+) ([\d.]+)-([\d.]+), walkers.csv\) hold (\d+) each too: (.*?)\((?:`[^`]*`; )?\[walkers/", row[4])
         assert said and [said.group(1), said.group(2)] == [NUMBER_WORDS[len(fast)], NUMBER_WORDS[len(slow)]]
         assert [said.group(3), said.group(4)] == [f"{min(slow):.3f}", f"{max(slow):.4f}"]

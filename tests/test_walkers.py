@@ -8,7 +8,7 @@ import pytest
 
 from tailwalker.evolve.loading import load
 from tailwalker.studies.cli import main
-from tailwalker.studies.walkers import claim_walkers
+from tailwalker.studies.walkers import claim_walkers, file_name
 
 RESULTS = Path(__file__).resolve().parents[1] / "docs" / "figures" / "results" / "calibrated-foot"
 RUN = RESULTS / "levers" / "updown-seed3"
@@ -82,7 +82,7 @@ def test_claims_measures_the_named_walkers_beside_the_run(tmp_path, capsys):
     assert not (tmp_path / "e").exists()  # the names are checked before any trial
     confirmed = json.loads((RUN / "confirm.json").read_text())["rows"]
     source = next(r["source"] for r in confirmed if r["exudyn_status"] == "ok" and not r.get("selected"))
-    name = source.replace(" #", "-").replace(" ", "-")  # generation 52 #1 -> generation-52-1
+    name = Path(file_name(source)).stem
     assert main([*common, "--claims", name]) == 0
     assert load(out / name / "best.json").genes == load(out / "genomes" / f"{name}.json").genes
     trial = next(r for r in rows(out / "walkers.csv") if Path(r["genome"]).stem == name)
@@ -101,6 +101,6 @@ def test_claims_all_is_every_walker_but_the_reported_one_and_stands_alone():
 
     confirmed = json.loads((RUN / "confirm.json").read_text())["rows"]
     others = [r["source"] for r in confirmed if r["exudyn_status"] == "ok" and not r.get("selected")]
-    assert claim_walkers(["all"], RUN) == [s.replace(" #", "-").replace(" ", "-") for s in others]
+    assert claim_walkers(["all"], RUN) == [Path(file_name(s)).stem for s in others]
     with pytest.raises(ValueError, match="--claims all generation-62-best: all stands alone"):
         claim_walkers(["all", "generation-62-best"], RUN)
