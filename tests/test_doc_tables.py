@@ -557,8 +557,7 @@ def test_the_settled_row_is_its_run_walkers_and_claims_csv():
         assert ours["constant slopes started on at rest"][column] == f"walks on {said} deg", column
 
 
-SETTLED_SEEDS = (1, 2)  # the seeds of every-claim-updown-f70-steep125-settled committed as levers/settled-seed<seed>
-NUMBER_WORDS = {2: "two", 3: "three", 6: "six", 8: "eight"}
+SETTLED_SEEDS = (1, 2, 3)  # the seeds of every-claim-updown-f70-steep125-settled committed as levers/settled-seed<seed>
 
 
 def test_the_settled_rows_later_seeds_are_their_runs_walkers_and_claims_csv():
@@ -568,7 +567,9 @@ def test_the_settled_rows_later_seeds_are_their_runs_walkers_and_claims_csv():
     level ground, A to B from rest, ..., and walks level ground at V m/s" <- the side by side
     claims.csv and the paper-trial study's segments.csv; "the two that walk level ground at 0.136
     m/s or more ... hold N each too: generation G's best (V m/s) ..." <- walkers/settled-seed<seed>/
-    (walkers.csv and claims/claims.csv); the verdict's "(seeds 1 and 2: N and N of 14)"."""
+    (walkers.csv and claims/claims.csv), "hold N each too" or "hold N and N" in the order named; the
+    verdict's "(seeds 1-3: N, N and N of 14)", and its "six of its ten walkers, the choice among them,
+    fall from rest on the validation's -2.5 degrees at both solver steps" <- seed 3's validation.csv."""
     row = next(cells for cells in doc_table("results.md", "| config | what changes | genomes that walk all five |")
                if cells[0].startswith("every-claim-updown-f70-steep125-settled.toml"))
     side = "results/calibrated-foot/claims-updown-f70-steep125-settled/claims.csv"
@@ -586,7 +587,7 @@ def test_the_settled_rows_later_seeds_are_their_runs_walkers_and_claims_csv():
         assert said and said.group(1).replace("'s best", " best") == choice
         assert [int(said.group(2)), int(said.group(3))] == counts[:2]
         assert [said.group(4), int(said.group(5)), int(said.group(6))] == [
-            NUMBER_WORDS[len(counts) - 2], min(counts[2:]), max(counts[2:])]
+            WORDS[len(counts) - 2], min(counts[2:]), max(counts[2:])]
         said = re.search(rf"seed {seed}: the choice holds (\d+) of 14: it walks the paper trial \(([\d.]+) m\), (-?\d+ to -?\d+) "
                          r"degrees after level ground, (-?\d+ to -?\d+) from rest, .*?walks level ground at ([\d.]+) m/s", row[4])
         ours = {claim: r[f"settled-seed{seed}: ours"] for claim, r in claims_by_name(side).items()}
@@ -602,16 +603,30 @@ def test_the_settled_rows_later_seeds_are_their_runs_walkers_and_claims_csv():
         fast = {w: v for w, v in speeds.items() if w != choice and v >= floor}
         slow = [v for w, v in speeds.items() if w != choice and w not in fast]
         said = re.search(rf"seed {seed}: .*?the (\w+) that walk level ground at {floor:.3f} m/s or more in the paper trial \(the other "
-                         r"(\w+) ([\d.]+)-([\d.]+), walkers.csv\) hold (\d+) each too: (.*?)\((?:`[^`]*`; )?\[walkers/", row[4])
-        assert said and [said.group(1), said.group(2)] == [NUMBER_WORDS[len(fast)], NUMBER_WORDS[len(slow)]]
+                         r"(\w+) ([\d.]+)-([\d.]+), walkers.csv\) hold (\d+ each too|\d+ and \d+): (.*?)\((?:`[^`]*`; )?\[walkers/", row[4])
+        assert said and [said.group(1), said.group(2)] == [WORDS[len(fast)], WORDS[len(slow)]]
         assert [said.group(3), said.group(4)] == [f"{min(slow):.3f}", f"{max(slow):.4f}"]
-        named = dict(re.findall(r"(\d+)'s best \(([\d.]+) m/s\)", said.group(6)))
-        assert {f"generation {g} best": v for g, v in named.items()} == {w: f"{v:.3f}" for w, v in fast.items()}
+        named = re.findall(r"(\d+)'s best \(([\d.]+) m/s\)", said.group(6))
+        assert {f"generation {g} best": v for g, v in named} == {w: f"{v:.3f}" for w, v in fast.items()}
         walkers_held = claims_held(f"{folder}/claims/claims.csv")
-        assert {walkers_held[f"generation-{g}-best"] for g in named} == {int(said.group(5))}
+        counts = [int(v) for v in re.findall(r"\d+", said.group(5))]  # "N each too" or "N and N", in the named order
+        assert [walkers_held[f"generation-{g}-best"] for g, _ in named] == (
+            counts * len(named) if said.group(5).endswith("each too") else counts)
         assert walkers_held[f"settled-seed{seed}"] == held[f"settled-seed{seed}"]
-    said = re.search(r"not yet \(seeds 1 and 2: (\d+) and (\d+) of 14\)", row[6])
+    each = ", ".join([r"(\d+)"] * (len(SETTLED_SEEDS) - 1)) + r" and (\d+)"
+    said = re.search(rf"not kept \(seeds 1-{len(SETTLED_SEEDS)}: {each} of 14\)", row[6])
     assert said and [int(v) for v in said.groups()] == [held[f"settled-seed{seed}"] for seed in SETTLED_SEEDS]
+    run = "results/calibrated-foot/levers/settled-seed3"
+    choice, _ = validation_counts(run)
+    starts: dict[str, list[bool]] = {}
+    for r in read_csv(f"{run}/validation.csv"):
+        if r["kind"] == "start" and float(r["slope_deg"]) == -2.5:
+            starts.setdefault(r["source"], []).append(r["walks"] == "true")
+    fall = [source for source, walks in starts.items() if not any(walks)]
+    said = re.search(r"as (\w+) of its (\w+) walkers, the choice among them, fall from rest on the validation's -2.5 "
+                     r"degrees at both solver steps", row[6])
+    assert said and [WORDS.index(said.group(1)), WORDS.index(said.group(2))] == [len(fall), len(starts)]
+    assert choice in fall and {len(walks) for walks in starts.values()} == {2}
 
 
 def test_the_group_mean_row_is_its_validation_groups_and_claims_csv():

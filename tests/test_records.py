@@ -216,7 +216,8 @@ def test_the_paper_study_screened_in_mujoco_replays_to_the_bit(seed, fitness, ex
                                                  ("levers/steep3-seed1", 3.464642803675511, 3.4425589406409185),
                                                  ("levers/steep3-seed2", 3.4713318898501804, 3.709475759167024),
                                                  ("levers/settled-seed1", 3.497064036117765, 3.6569411740301336),
-                                                 ("levers/settled-seed2", 3.305083025955815, 3.369118068599229)])
+                                                 ("levers/settled-seed2", 3.305083025955815, 3.369118068599229),
+                                                 ("levers/settled-seed3", 3.5468795181593444, 3.5649437872917487)])
 def test_the_every_claim_controllers_replay_to_the_bit(run, mujoco, exudyn, tmp_path):
     """The every-claim-f65, -select, -jitter, -validated, -draws, -dense, -phase, -updown and -updown-f70 runs and -updown-f70-best3's,
     -restarts3's, -updown-f62's, -updown-ground's, -updown-f70-pop30's, -updown-f70-capped's, -updown-f70-margin's, -updown-f70-draws4's, -updown-f70-theta25's, -updown-f70-steep125's, -updown-f70-steep3's and -updown-f70-steep125-settled's (docs/results.md leads with them and its levers table), screened in MuJoCo: each best.json replays on the paper trial in MuJoCo, the engine it records, to the bit; its
@@ -286,7 +287,8 @@ def test_the_every_claim_controllers_replay_to_the_bit(run, mujoco, exudyn, tmp_
                                          ("levers/steep3-seed1", 3.4425589406409185),
                                          ("levers/steep3-seed2", 3.709475759167024),
                                          ("levers/settled-seed1", 3.6569411740301336),
-                                         ("levers/settled-seed2", 3.369118068599229)])
+                                         ("levers/settled-seed2", 3.369118068599229),
+                                         ("levers/settled-seed3", 3.5649437872917487)])
 def test_the_every_claim_controllers_replay_in_exudyn_to_the_bit(run, exudyn, tmp_path):
     from tailwalker.studies.cli import main
 
@@ -443,7 +445,7 @@ def test_the_committed_slope_reader_is_what_its_command_makes_and_replays(folder
                                  "levers/theta25-seed1", "levers/theta25-seed2",
                                  "levers/theta25-seed3", "levers/steep125-seed1",
                                  "levers/steep125-seed2", "levers/steep3-seed1", "levers/settled-seed1",
-                                 "levers/settled-seed2"])
+                                 "levers/settled-seed2", "levers/settled-seed3"])
 def test_a_validated_run_reports_the_walker_its_validation_chooses(run):
     """Each committed validated run's best.json (every-claim-validated, -draws, -dense, -phase, -drops, -phase-down,
     -updown, -updown-f70, -updown-f70-best3, -updown-f70-restarts3, -updown-f70-capped, -updown-f70-margin, -updown-f70-draws4 and its -best3, -updown-f70-theta25, -updown-f70-steep125, -updown-f70-steep3, -updown-f70-steep125-settled) is, from its own record and with no

@@ -49,7 +49,8 @@ def test_the_committed_walkers_measure_the_reported_one_as_its_paper_trial_study
                       ("phase-seed2", RESULTS / "every-claim-phase-seed2"),
                       ("steep3-seed1", RESULTS / "levers" / "steep3-seed1"),
                       ("settled-seed1", RESULTS / "levers" / "settled-seed1"),
-                      ("settled-seed2", RESULTS / "levers" / "settled-seed2")]:
+                      ("settled-seed2", RESULTS / "levers" / "settled-seed2"),
+                      ("settled-seed3", RESULTS / "levers" / "settled-seed3")]:
         (chosen,) = [r for r in rows(RESULTS / "walkers" / name / "walkers.csv") if r["selected"] == "True"]
         paper = json.loads((run / "studies" / "paper-trial" / "summary.json").read_text())
         for key in ("fitness_m", "speed_first_segment_mps", "speed_last_segment_mps", "step_length_start_m"):
