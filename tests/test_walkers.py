@@ -99,7 +99,8 @@ def test_claims_measures_the_named_walkers_beside_the_run(tmp_path, capsys):
 
 
 def test_claims_all_is_every_walker_but_the_reported_one_and_stands_alone():
-
+    """``--claims all`` names every walker of the run but the reported one, as genome file stems in
+    confirm.json's order; ``all`` beside names is an error saying it stands alone."""
     confirmed = json.loads((RUN / "confirm.json").read_text())["rows"]
     others = [r["source"] for r in confirmed if r["exudyn_status"] == "ok" and not r.get("selected")]
     assert claim_walkers(["all"], RUN) == [Path(file_name(s)).stem for s in others]
